@@ -1,0 +1,28 @@
+# skidvio_module(NAME <name> DEPS <targets...>)
+#
+# One library per top-level module (core, frontend, filter). Sources are the
+# module's *.cpp files, found with CONFIGURE_DEPENDS so that adding a file
+# needs no edit here (see docs/build.md). A module without sources yet is an
+# INTERFACE library so that its dependants still link.
+function(skidvio_module)
+  cmake_parse_arguments(M "" "NAME" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  set(target skidvio_${M_NAME})
+  if(sources)
+    add_library(${target} STATIC ${sources})
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} PUBLIC ${M_DEPS})
+    skidvio_warnings(${target})
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} INTERFACE ${M_DEPS})
+  endif()
+  add_library(skidvio::${M_NAME} ALIAS ${target})
+endfunction()
+
+# Warnings apply to our own code only; third-party headers come in through
+# imported targets and are treated as system headers.
+function(skidvio_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+endfunction()

@@ -1,0 +1,1 @@
+skidvio_module(NAME filter DEPS skidvio::core)

@@ -1,0 +1,1 @@
+skidvio_module(NAME frontend DEPS skidvio::core ${OpenCV_LIBS})

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs what skidvio needs from Debian packages (only what is missing),
+# then configures and builds into build/. Quick when everything is present.
+#
+#   scripts/setup.sh            # install + Release build
+#   BUILD_TYPE=Debug scripts/setup.sh
+#   SKIDVIO_JOBS=1 scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev catch2 libcli11-dev
+          libbenchmark-dev)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing missing Debian packages: ${missing[*]}"
+  if [ "$(id -u)" -eq 0 ]; then
+    sudo=()
+  elif command -v sudo >/dev/null 2>&1; then
+    sudo=(sudo)
+  else
+    echo "setup: error: need root or sudo to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+jobs=${SKIDVIO_JOBS:-$(nproc)}
+cmake -S . -B build -DCMAKE_BUILD_TYPE="${BUILD_TYPE:-Release}" >/dev/null
+cmake --build build -j "$jobs"
+echo "setup: built build/bin/skidvio"

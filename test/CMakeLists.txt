@@ -1,0 +1,26 @@
+include(Catch)
+
+# Catch2's main is compiled once; each module's tests are one executable so a
+# change to one test file rebuilds little.
+add_library(skidvio_test_main STATIC support/test_main.cpp)
+target_link_libraries(skidvio_test_main PUBLIC Catch2::Catch2 Eigen3::Eigen)
+target_include_directories(skidvio_test_main PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+
+function(skidvio_test_suite name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE skidvio_test_main ${ARGN})
+  target_compile_definitions(test_${name} PRIVATE
+    SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  skidvio_warnings(test_${name})
+  catch_discover_tests(test_${name} TEST_PREFIX "${name}: "
+    PROPERTIES ENVIRONMENT "SKIDVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+skidvio_test_suite(core skidvio::core)
+skidvio_test_suite(frontend skidvio::frontend)
+skidvio_test_suite(filter skidvio::filter)
+skidvio_test_suite(tools skidvio_tools)

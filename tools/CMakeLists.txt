@@ -1,0 +1,19 @@
+# The simulator and the evaluation are libraries so that tests can link them;
+# the skidvio executable only parses arguments and dispatches.
+file(GLOB tool_lib_sources CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+if(tool_lib_sources)
+  add_library(skidvio_tools STATIC ${tool_lib_sources})
+  target_include_directories(skidvio_tools PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(skidvio_tools PUBLIC skidvio::filter skidvio::frontend skidvio::core)
+  skidvio_warnings(skidvio_tools)
+else()
+  add_library(skidvio_tools INTERFACE)
+  target_link_libraries(skidvio_tools INTERFACE skidvio::filter skidvio::frontend skidvio::core)
+endif()
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(skidvio ${cli_sources})
+target_link_libraries(skidvio PRIVATE skidvio_tools CLI11::CLI11)
+skidvio_warnings(skidvio)
