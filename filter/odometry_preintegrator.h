@@ -1,0 +1,91 @@
+#pragma once
+/// Wheel-odometry preintegration between two clone times (paper eqs.
+/// propagated_raw2 / propagated_raw, DESIGN.md section 6; derivation in
+/// docs/odometry_constraint.md).
+///
+/// Integrates the ICR body velocity g(xi, o_l, o_r) of the odometer frame O
+/// from O_{k-1} (R = I, p = 0) to O_k under the planar assumption (paper
+/// selection matrix Pi), piecewise-constant wheel speeds over each step, with
+/// exact arc integration inside a step. Produces the relative pose of O_k in
+/// O_{k-1}, its Jacobian w.r.t. xi and its covariance from the wheel noise,
+/// plus the out-of-plane (z, roll, pitch) terrain-roughness noise.
+///
+/// Tangent order of the relative pose everywhere: [dtheta (3); dp (3)], with
+/// dR = dR_hat Exp(dtheta) and dp = dp_hat + delta_p (as core/pose.h).
+#include <vector>
+
+#include "core/icr_model.h"
+#include "core/pose.h"
+#include "core/sensor_data.h"
+
+namespace skidvio {
+
+struct OdometryNoise {
+  /// Continuous-time white-noise density of each track speed, m/s/sqrt(Hz).
+  /// A sensor with per-sample std sigma_d at rate f has density sigma_d / sqrt(f).
+  double speed_density = 0.01;
+  /// Terrain roughness: std of the out-of-plane position (z), m per sqrt(m) travelled.
+  double z_per_sqrt_m = 0.01;
+  /// Terrain roughness: std of roll and pitch, rad per sqrt(m) travelled.
+  double roll_pitch_per_sqrt_m = 0.005;
+  /// Floor of the out-of-plane variances (m^2 and rad^2), so a robot spinning
+  /// in place still has a positive definite covariance.
+  double out_of_plane_floor_var = 1e-8;
+};
+
+/// The relative motion of O between two times, with what the EKF update needs.
+struct OdometryIncrement {
+  TimeNs t_begin_ns = 0;
+  TimeNs t_end_ns = 0;
+  Pose T_Ob_Oe;                         ///< pose of O at t_end in O at t_begin (planar: yaw + x, y)
+  Mat65 d_pose_d_xi = Mat65::Zero();    ///< d [dtheta; dp] / d xi at xi_lin
+  Mat6 covariance = Mat6::Zero();       ///< of [dtheta; dp], wheel noise + roughness
+  Xi xi_lin = Xi::Zero();               ///< xi the increment was integrated with
+  double distance_m = 0.0;              ///< path length of O
+  double yaw_rad = 0.0;                 ///< signed yaw change (not wrapped)
+  /// Largest spacing (s) of the wheel samples over [t_begin, t_end] (clipped to
+  /// it), counting a head or tail that no sample covers: above a few sample
+  /// periods the speeds were interpolated or held over a gap, and the caller
+  /// should distrust or drop the increment.
+  double max_gap_s = 0.0;
+};
+
+/// Accumulates constant-speed steps. Cheap: fixed-size 3x3 algebra per step.
+class OdometryPreintegrator {
+ public:
+  OdometryPreintegrator(const Xi& xi_lin, const OdometryNoise& noise);
+
+  /// One step of dt_s seconds at constant track speeds o_l, o_r (m/s).
+  void integrate(double dt_s, double o_l, double o_r);
+
+  /// The increment so far (times are left for the caller to fill in).
+  OdometryIncrement result() const;
+
+ private:
+  Xi xi_lin_;
+  OdometryNoise noise_;
+  // Planar state s = [x, y, yaw] of O(t) in O_{k-1}, its Jacobian w.r.t. xi
+  // and its covariance from the wheel noise.
+  Vec3 s_ = Vec3::Zero();
+  Eigen::Matrix<double, 3, 5> d_s_d_xi_ = Eigen::Matrix<double, 3, 5>::Zero();
+  Mat3 P_s_ = Mat3::Zero();
+  double distance_m_ = 0.0;
+};
+
+/// Preintegrates the wheel samples between t_begin and t_end. The speeds at
+/// any time are linearly interpolated between the neighbouring samples (held
+/// constant beyond the first/last sample); each step between consecutive
+/// sample times uses the mean of its two end speeds, so constant speeds are
+/// integrated exactly. `samples` must be sorted by time; it needs no sample
+/// exactly at t_begin or t_end.
+OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, TimeNs t_begin_ns,
+                                     TimeNs t_end_ns, const Xi& xi_lin, const OdometryNoise& noise);
+
+/// Planar arc integration of a constant body velocity over one step: the
+/// displacement in the step's start frame is V(theta) [v_x, v_y] dt with
+/// theta = w_z dt and V = [a -b; b a], a = sin(theta)/theta,
+/// b = (1 - cos(theta))/theta (series near theta = 0). Returns V, and its
+/// derivative w.r.t. theta through d_V_d_theta.
+Mat2 arcMatrix(double theta, Mat2* d_V_d_theta = nullptr);
+
+}  // namespace skidvio
