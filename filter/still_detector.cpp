@@ -1,0 +1,35 @@
+#include "filter/still_detector.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace skidvio {
+
+StillStats detectStill(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
+                       const StillDetectorOptions& options) {
+  StillStats s;
+  s.imu_samples = static_cast<int>(imu.size());
+  s.wheel_samples = static_cast<int>(wheels.size());
+  if (imu.size() < 2 || wheels.empty()) return s;
+  for (const WheelSample& w : wheels)
+    s.max_wheel_speed = std::max({s.max_wheel_speed, std::abs(w.v_left), std::abs(w.v_right)});
+  double norm_sum = 0.0, norm_sq_sum = 0.0;
+  for (const ImuSample& m : imu) {
+    s.mean_w_m += m.w_m;
+    s.mean_a_m += m.a_m;
+    const double n = m.a_m.norm();
+    norm_sum += n;
+    norm_sq_sum += n * n;
+  }
+  const double count = static_cast<double>(imu.size());
+  s.mean_w_m /= count;
+  s.mean_a_m /= count;
+  const double mean_norm = norm_sum / count;
+  s.accel_norm_std = std::sqrt(std::max(0.0, norm_sq_sum / count - mean_norm * mean_norm));
+  for (const ImuSample& m : imu) s.max_gyro_dev = std::max(s.max_gyro_dev, (m.w_m - s.mean_w_m).norm());
+  s.still = s.max_wheel_speed <= options.max_wheel_speed && s.max_gyro_dev <= options.max_gyro_norm &&
+            s.accel_norm_std <= options.max_accel_std;
+  return s;
+}
+
+}  // namespace skidvio

@@ -1,0 +1,33 @@
+#pragma once
+/// Decides whether the robot stands still over a window of samples: both
+/// wheels near zero and the IMU quiet. Used by the static initializer and the
+/// zero-velocity update (DESIGN.md section 5).
+#include <vector>
+
+#include "core/sensor_data.h"
+
+namespace skidvio {
+
+struct StillDetectorOptions {
+  double max_wheel_speed = 0.005;  ///< m/s, each track, every sample
+  double max_gyro_norm = 0.02;     ///< rad/s, |w_m - mean(w_m)| of every sample (bias-free test)
+  double max_accel_std = 0.1;      ///< m/s^2, std of |a_m| over the window
+};
+
+/// Statistics of a window, so callers can report why it was (not) still.
+struct StillStats {
+  bool still = false;
+  int imu_samples = 0;
+  int wheel_samples = 0;
+  double max_wheel_speed = 0.0;  ///< m/s
+  double max_gyro_dev = 0.0;     ///< rad/s from the window mean
+  double accel_norm_std = 0.0;   ///< m/s^2
+  Vec3 mean_w_m = Vec3::Zero();
+  Vec3 mean_a_m = Vec3::Zero();
+};
+
+/// Needs at least 2 IMU samples and 1 wheel sample, else not still.
+StillStats detectStill(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
+                       const StillDetectorOptions& options);
+
+}  // namespace skidvio
