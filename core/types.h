@@ -12,6 +12,7 @@ using Vec5 = Eigen::Matrix<double, 5, 1>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat2 = Eigen::Matrix2d;
 using Mat3 = Eigen::Matrix3d;
+using Mat5 = Eigen::Matrix<double, 5, 5>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Mat23 = Eigen::Matrix<double, 2, 3>;
 using Mat32 = Eigen::Matrix<double, 3, 2>;
