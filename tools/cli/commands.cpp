@@ -3,11 +3,15 @@
 namespace skidvio::cli {
 
 // Each subcommand's add function, defined in its own file (cli/<name>_command.cpp).
-// (none yet)
+void addCheckConfigCommand(CLI::App& app, Commands& commands);
+void addCheckDatasetCommand(CLI::App& app, Commands& commands);
+void addSimulateCommand(CLI::App& app, Commands& commands);
 
 Commands registerCommands(CLI::App& app) {
   Commands commands;
-  (void)app;
+  addCheckConfigCommand(app, commands);
+  addCheckDatasetCommand(app, commands);
+  addSimulateCommand(app, commands);
   return commands;
 }
 

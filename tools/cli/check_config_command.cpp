@@ -1,0 +1,29 @@
+// skidvio check-config FILE [--set key=value]...: load and validate a config,
+// print the effective configuration as YAML (stdout). A bad config is an
+// InputError, which main prints with file, line and key path (exit 2).
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/config_file.h"
+#include "tools/cli/commands.h"
+
+namespace skidvio::cli {
+
+void addCheckConfigCommand(CLI::App& app, Commands& commands) {
+  CLI::App* sub = app.add_subcommand(
+      "check-config", "Validate a config file and print the effective configuration (YAML) it gives");
+  auto file = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::vector<std::string>>();
+  sub->add_option("FILE", *file, "config file (YAML), e.g. config/sim_robot.yaml")->required();
+  sub->add_option("--set", *overrides, "override a key, e.g. --set imu.rate_hz=400 (repeatable)")
+      ->allow_extra_args(false);
+  commands.push_back({sub, [file, overrides]() {
+                        const SkidvioConfig config = loadConfigFile(*file, *overrides);
+                        std::cout << configToYaml(config);
+                        return 0;
+                      }});
+}
+
+}  // namespace skidvio::cli

@@ -1,0 +1,154 @@
+// skidvio check-dataset DIR [--strict]: open a dataset folder, stream every
+// file through its strict reader and report, per file, rows, time span, mean
+// rate, dropped samples and the first warnings (docs/dataset_format.md).
+// Exit 0 when the dataset is usable, 2 otherwise (the errors are printed).
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "core/dataset.h"
+#include "core/error.h"
+#include "tools/cli/commands.h"
+
+namespace skidvio::cli {
+namespace {
+
+struct FileReport {
+  ReadStats stats;
+  std::size_t missing_images = 0;
+  std::string first_missing_image;
+};
+
+/// Reads every sample of reader; its stats.
+template <typename Reader, typename Sample>
+ReadStats drain(Reader reader, Sample sample) {
+  while (reader.next(sample)) {
+  }
+  return reader.stats();
+}
+
+std::string formatSeconds(TimeNs t_ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f s", toSeconds(t_ns));
+  return buf;
+}
+
+void printStats(DatasetFile file, const FileReport& report) {
+  const ReadStats& s = report.stats;
+  const bool tracks = file == DatasetFile::kTracks;
+  char rate[32];
+  std::snprintf(rate, sizeof(rate), "%.2f Hz", s.meanRateHz());
+  std::cout << "  " << datasetFileName(file) << ": " << s.samples << (tracks ? " frames" : " rows");
+  if (tracks) std::cout << " (" << s.data_rows - s.dropped() << " observations)";
+  std::cout << ", " << s.first_t_ns << " .. " << s.last_t_ns << " ns (" << formatSeconds(s.spanNs()) << "), " << rate
+            << ", dropped " << s.dropped() << " (duplicated " << s.duplicated << ", out of order " << s.out_of_order;
+  if (tracks) std::cout << ", duplicate feature ids " << s.duplicate_ids;
+  std::cout << ")\n";
+  for (const std::string& w : s.warnings) std::cout << "    warning: " << w << "\n";
+  if (s.warning_count > s.warnings.size()) {
+    std::cout << "    (" << s.warning_count - s.warnings.size() << " more warnings)\n";
+  }
+  if (report.missing_images > 0) {
+    std::cout << "    warning: " << report.missing_images << " listed images are missing from cam0/data/, e.g. "
+              << report.first_missing_image << "\n";
+  }
+}
+
+FileReport checkFile(const Dataset& dataset, DatasetFile file) {
+  FileReport report;
+  switch (file) {
+    case DatasetFile::kImu:
+      report.stats = drain(dataset.openImu(), ImuSample{});
+      break;
+    case DatasetFile::kWheels:
+      report.stats = drain(dataset.openWheels(), WheelSample{});
+      break;
+    case DatasetFile::kTracks:
+      report.stats = drain(dataset.openTracks(), FeatureFrame{});
+      break;
+    case DatasetFile::kGroundtruth:
+      report.stats = drain(dataset.openGroundtruth(), StampedPose{});
+      break;
+    case DatasetFile::kGps:
+      report.stats = drain(dataset.openGps(), GpsSample{});
+      break;
+    case DatasetFile::kXiTruth:
+      report.stats = drain(dataset.openXiTruth(), StampedXi{});
+      break;
+    case DatasetFile::kImages: {
+      ImageListReader reader = dataset.openImages();
+      ImageEntry image;
+      while (reader.next(image)) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(dataset.layout().imagePath(image), ec)) {
+          if (report.missing_images++ == 0) report.first_missing_image = dataset.layout().imagePath(image).string();
+        }
+      }
+      report.stats = reader.stats();
+      break;
+    }
+  }
+  return report;
+}
+
+int checkDataset(const std::string& dir, bool strict) {
+  const Dataset dataset(dir, strict ? TimestampPolicy::kError : TimestampPolicy::kDropAndWarn);
+  std::cout << "dataset " << dir << (strict ? " (strict: duplicated or out-of-order timestamps are errors)" : "")
+            << "\n";
+  std::size_t errors = 0;
+  ReadStats imu, wheels;
+  for (DatasetFile file : kAllDatasetFiles) {
+    if (!dataset.has(file)) {
+      std::cout << "  " << datasetFileName(file) << ": absent (optional)\n";
+      continue;
+    }
+    try {
+      const FileReport report = checkFile(dataset, file);
+      printStats(file, report);
+      if (file == DatasetFile::kImu) imu = report.stats;
+      if (file == DatasetFile::kWheels) wheels = report.stats;
+      if (strict && report.missing_images > 0) ++errors;
+    } catch (const std::exception& e) {
+      std::cout << "  " << datasetFileName(file) << ": error: " << e.what() << "\n";
+      ++errors;
+    }
+  }
+  if (imu.samples > 0 && wheels.samples > 0) {
+    const TimeNs begin = std::max(imu.first_t_ns, wheels.first_t_ns);
+    const TimeNs end = std::min(imu.last_t_ns, wheels.last_t_ns);
+    if (end <= begin) {
+      std::cout << "  error: imu0 and wheel0 do not overlap in time\n";
+      ++errors;
+    } else {
+      std::cout << "  imu0 and wheel0 overlap for " << formatSeconds(end - begin) << "\n";
+    }
+  }
+  if (errors > 0) {
+    std::cerr << "skidvio: error: dataset " << dir << " is not usable (" << errors << " problem"
+              << (errors > 1 ? "s" : "") << ", see above)\n";
+    return 2;
+  }
+  std::cout << "usable\n";
+  return 0;
+}
+
+}  // namespace
+
+void addCheckDatasetCommand(CLI::App& app, Commands& commands) {
+  CLI::App* sub = app.add_subcommand(
+      "check-dataset", "Read every file of a dataset folder strictly and report rows, rates and problems");
+  auto dir = std::make_shared<std::string>();
+  auto strict = std::make_shared<bool>(false);
+  sub->add_option("DIR", *dir, "dataset folder (imu0/, wheel0/, optional cam0/, groundtruth/, gps0/, truth/)")
+      ->required();
+  sub->add_flag("--strict", *strict,
+                "treat duplicated or out-of-order timestamps, duplicate feature ids and missing images as errors "
+                "(default: drop and warn)");
+  commands.push_back({sub, [dir, strict]() { return checkDataset(*dir, *strict); }});
+}
+
+}  // namespace skidvio::cli
