@@ -28,6 +28,10 @@ add_subdirectory(frontend)
 add_subdirectory(filter)
 add_subdirectory(tools)
 
+if(SKIDVIO_BUILD_BENCHMARKS)
+  add_subdirectory(benchmark)
+endif()
+
 if(SKIDVIO_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   include(CTest)

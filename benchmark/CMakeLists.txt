@@ -1,0 +1,13 @@
+# Google Benchmark targets (Debian libbenchmark-dev). Sources live in
+# test/benchmarks/ beside the test support they share. Run on one core:
+#   build/bin/bench_frontend --benchmark_repetitions=10
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "Google Benchmark not found: benchmarks are not built")
+  return()
+endif()
+
+add_executable(bench_frontend ${PROJECT_SOURCE_DIR}/test/benchmarks/frontend_benchmark.cpp)
+target_link_libraries(bench_frontend PRIVATE skidvio::frontend benchmark::benchmark)
+target_include_directories(bench_frontend PRIVATE ${PROJECT_SOURCE_DIR}/test)
+skidvio_warnings(bench_frontend)

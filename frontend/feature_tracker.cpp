@@ -1,0 +1,132 @@
+#include "frontend/feature_tracker.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace skidvio {
+
+namespace {
+
+const CameraModel& requireCamera(const std::shared_ptr<const CameraModel>& camera) {
+  if (!camera) throw std::invalid_argument("FeatureTracker: camera model is null");
+  return *camera;
+}
+
+/// The mask's zero region grown by border_px (a feature's KLT window should
+/// not reach onto the robot's body, which moves with the camera).
+cv::Mat usableRegionOf(const cv::Mat& mask, const CameraModel& camera, double border_px) {
+  if (mask.empty()) return cv::Mat();
+  if (mask.type() != CV_8UC1 || mask.cols != camera.width() || mask.rows != camera.height())
+    throw std::invalid_argument("FeatureTracker: mask must be CV_8UC1 of the camera's resolution");
+  cv::Mat usable;
+  cv::compare(mask, 0, usable, cv::CMP_GT);
+  const int r = static_cast<int>(std::ceil(border_px));
+  if (r > 0) {
+    const cv::Mat disk = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1));
+    cv::erode(usable, usable, disk);  // the image edge is not eroded (default border value)
+  }
+  return usable;
+}
+
+}  // namespace
+
+FeatureTracker::FeatureTracker(const FrontendOptions& options, std::shared_ptr<const CameraModel> camera,
+                               const cv::Mat& mask)
+    : options_(options),
+      camera_(std::move(camera)),
+      usable_(usableRegionOf(mask, requireCamera(camera_), options.border_px)),
+      detector_(options, camera_->width(), camera_->height()),
+      klt_(options),
+      rejector_(options, camera_) {}
+
+void FeatureTracker::reset() {
+  has_previous_ = false;
+  previous_uv_.clear();
+  previous_ids_.clear();
+  previous_pyramid_.clear();
+}
+
+FeatureFrame FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats) {
+  if (grey.type() != CV_8UC1 || grey.cols != camera_->width() || grey.rows != camera_->height()) {
+    throw std::invalid_argument("FeatureTracker::track: image must be CV_8UC1 of " + std::to_string(camera_->width()) +
+                                " x " + std::to_string(camera_->height()) + " px (the camera's resolution)");
+  }
+  if (has_previous_ && t_ns <= previous_t_ns_)
+    throw std::invalid_argument("FeatureTracker::track: timestamps must increase");
+
+  TrackingStats s;
+  klt_.buildPyramid(grey, pyramid_);
+
+  // 1. KLT from the previous frame, with its own checks.
+  std::vector<cv::Point2f> kept_prev, kept_uv;
+  std::vector<std::int64_t> kept_ids;
+  if (has_previous_ && !previous_uv_.empty()) {
+    std::vector<cv::Point2f> next_uv;
+    std::vector<KltStatus> klt_status;
+    klt_.track(previous_pyramid_, pyramid_, previous_uv_, next_uv, klt_status, usable_);
+    kept_prev.reserve(previous_uv_.size());
+    kept_uv.reserve(previous_uv_.size());
+    kept_ids.reserve(previous_uv_.size());
+    for (std::size_t i = 0; i < previous_uv_.size(); ++i) {
+      switch (klt_status[i]) {
+        case KltStatus::kTracked:
+          kept_prev.push_back(previous_uv_[i]);
+          kept_uv.push_back(next_uv[i]);
+          kept_ids.push_back(previous_ids_[i]);
+          break;
+        case KltStatus::kLostFlow: ++s.lost_flow; break;
+        case KltStatus::kLostBorder: ++s.lost_border; break;
+        case KltStatus::kLostForwardBackward: ++s.lost_fb; break;
+      }
+    }
+
+    // 2. RANSAC on the undistorted pairs.
+    const RansacResult ransac = rejector_.classify(kept_prev, kept_uv);
+    s.ransac_fitted = ransac.model_fitted;
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < kept_uv.size(); ++k) {
+      if (ransac.status[k] == RansacStatus::kOutlier) {
+        ++s.lost_ransac;
+      } else if (ransac.status[k] == RansacStatus::kUndistortFailed) {
+        ++s.lost_undistort;
+      } else {
+        kept_uv[n] = kept_uv[k];
+        kept_ids[n] = kept_ids[k];
+        ++n;
+      }
+    }
+    kept_uv.resize(n);
+    kept_ids.resize(n);
+  }
+  s.tracked = static_cast<int>(kept_uv.size());
+
+  // 3. Top up with new corners away from the tracks.
+  const std::vector<cv::Point2f> fresh = detector_.detect(grey, kept_uv, usable_);
+  s.new_features = static_cast<int>(fresh.size());
+  for (const cv::Point2f& p : fresh) {
+    kept_uv.push_back(p);
+    kept_ids.push_back(next_id_++);
+  }
+  s.total = static_cast<int>(kept_uv.size());
+
+  FeatureFrame frame;
+  frame.t_ns = t_ns;
+  frame.features.resize(kept_uv.size());
+  for (std::size_t i = 0; i < kept_uv.size(); ++i) {
+    frame.features[i].feature_id = kept_ids[i];
+    frame.features[i].uv = Vec2(kept_uv[i].x, kept_uv[i].y);
+  }
+
+  previous_uv_ = std::move(kept_uv);
+  previous_ids_ = std::move(kept_ids);
+  std::swap(previous_pyramid_, pyramid_);
+  previous_t_ns_ = t_ns;
+  has_previous_ = true;
+  if (stats) *stats = s;
+  return frame;
+}
+
+}  // namespace skidvio

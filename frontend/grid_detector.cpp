@@ -1,0 +1,111 @@
+#include "frontend/grid_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace skidvio {
+
+namespace {
+
+/// Buckets of the spatial hash are at least this large (px), so that a small
+/// min_distance_px does not create a bucket per pixel.
+constexpr double kMinBucketSizePx = 16.0;
+
+bool strongerFirst(const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; }
+
+}  // namespace
+
+GridDetector::GridDetector(const FrontendOptions& options, int width, int height)
+    : options_(options), width_(width), height_(height), rows_(options.grid_rows), cols_(options.grid_cols) {
+  const std::string problem = frontendOptionsProblem(options);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  if (width <= 0 || height <= 0) throw std::invalid_argument("GridDetector: image size must be positive");
+  const int cells = rows_ * cols_;
+  cell_capacity_ = (options.num_features + cells - 1) / cells;
+  min_distance_px_ = std::max(options.min_distance_px, 1.0);
+  bucket_size_px_ = std::max(min_distance_px_, kMinBucketSizePx);
+  bucket_cols_ = static_cast<int>(std::ceil(width / bucket_size_px_));
+  bucket_rows_ = static_cast<int>(std::ceil(height / bucket_size_px_));
+  buckets_.resize(static_cast<std::size_t>(bucket_cols_ * bucket_rows_));
+  cell_count_.resize(static_cast<std::size_t>(cells));
+}
+
+int GridDetector::cellOf(const cv::Point2f& p) const {
+  const int col = std::clamp(static_cast<int>(std::floor(p.x * cols_ / width_)), 0, cols_ - 1);
+  const int row = std::clamp(static_cast<int>(std::floor(p.y * rows_ / height_)), 0, rows_ - 1);
+  return row * cols_ + col;
+}
+
+bool GridDetector::farFromAll(const cv::Point2f& p) const {
+  const int bc = std::clamp(static_cast<int>(p.x / bucket_size_px_), 0, bucket_cols_ - 1);
+  const int br = std::clamp(static_cast<int>(p.y / bucket_size_px_), 0, bucket_rows_ - 1);
+  const double d2_min = min_distance_px_ * min_distance_px_;
+  for (int r = std::max(br - 1, 0); r <= std::min(br + 1, bucket_rows_ - 1); ++r) {
+    for (int c = std::max(bc - 1, 0); c <= std::min(bc + 1, bucket_cols_ - 1); ++c) {
+      for (const cv::Point2f& q : buckets_[static_cast<std::size_t>(r * bucket_cols_ + c)]) {
+        const double dx = p.x - q.x, dy = p.y - q.y;
+        if (dx * dx + dy * dy < d2_min) return false;
+      }
+    }
+  }
+  return true;
+}
+
+void GridDetector::insert(const cv::Point2f& p) {
+  const int bc = std::clamp(static_cast<int>(p.x / bucket_size_px_), 0, bucket_cols_ - 1);
+  const int br = std::clamp(static_cast<int>(p.y / bucket_size_px_), 0, bucket_rows_ - 1);
+  buckets_[static_cast<std::size_t>(br * bucket_cols_ + bc)].push_back(p);
+}
+
+void GridDetector::accept(const std::vector<cv::KeyPoint>& candidates, const cv::Mat& usable, int wanted,
+                          std::vector<cv::Point2f>& out) {
+  const double border = options_.border_px;
+  const double u_max = width_ - 1 - border, v_max = height_ - 1 - border;
+  for (const cv::KeyPoint& kp : candidates) {
+    if (static_cast<int>(out.size()) >= wanted) return;
+    const cv::Point2f& p = kp.pt;
+    if (p.x < border || p.y < border || p.x > u_max || p.y > v_max) continue;
+    int& count = cell_count_[static_cast<std::size_t>(cellOf(p))];
+    if (count >= cell_capacity_) continue;
+    if (!usable.empty() && usable.at<unsigned char>(cvRound(p.y), cvRound(p.x)) == 0) continue;
+    if (!farFromAll(p)) continue;
+    ++count;
+    insert(p);
+    out.push_back(p);
+  }
+}
+
+std::vector<cv::Point2f> GridDetector::detect(const cv::Mat& grey, const std::vector<cv::Point2f>& existing,
+                                              const cv::Mat& usable) {
+  if (grey.type() != CV_8UC1 || grey.cols != width_ || grey.rows != height_)
+    throw std::invalid_argument("GridDetector::detect: image must be CV_8UC1 of the detector's size");
+  if (!usable.empty() && (usable.type() != CV_8UC1 || usable.size() != grey.size()))
+    throw std::invalid_argument("GridDetector::detect: usable mask must be CV_8UC1 of the image size");
+
+  std::vector<cv::Point2f> out;
+  const int wanted = options_.num_features - static_cast<int>(existing.size());
+  if (wanted <= 0) return out;
+
+  std::fill(cell_count_.begin(), cell_count_.end(), 0);
+  for (auto& bucket : buckets_) bucket.clear();
+  for (const cv::Point2f& p : existing) {
+    ++cell_count_[static_cast<std::size_t>(cellOf(p))];
+    insert(p);
+  }
+  out.reserve(static_cast<std::size_t>(wanted));
+
+  cv::FAST(grey, keypoints_, options_.fast_threshold, /*nonmaxSuppression=*/true);
+  std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
+  accept(keypoints_, usable, wanted, out);
+
+  if (static_cast<int>(out.size()) < wanted && options_.fast_min_threshold < options_.fast_threshold) {
+    // Corners already accepted are rejected again by the distance test.
+    cv::FAST(grey, keypoints_, options_.fast_min_threshold, /*nonmaxSuppression=*/true);
+    std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
+    accept(keypoints_, usable, wanted, out);
+  }
+  return out;
+}
+
+}  // namespace skidvio

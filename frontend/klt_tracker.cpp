@@ -1,0 +1,89 @@
+#include "frontend/klt_tracker.h"
+
+#include <opencv2/video/tracking.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace skidvio {
+
+KltTracker::KltTracker(const FrontendOptions& options)
+    : options_(options),
+      window_(options.klt_window_px, options.klt_window_px),
+      criteria_(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.klt_max_iterations, options.klt_epsilon) {
+  const std::string problem = frontendOptionsProblem(options);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+}
+
+void KltTracker::buildPyramid(const cv::Mat& grey, ImagePyramid& pyramid) const {
+  if (grey.type() != CV_8UC1) throw std::invalid_argument("KltTracker::buildPyramid: image must be CV_8UC1");
+  // With gradients: each image is the template of two flows (backward check
+  // of this frame, forward flow to the next), so they are computed once.
+  // The input is copied (tryReuseInputImage = false), so the caller may reuse
+  // its buffer.
+  cv::buildOpticalFlowPyramid(grey, pyramid, window_, options_.klt_pyramid_levels, /*withDerivatives=*/true,
+                              cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT, /*tryReuseInputImage=*/false);
+}
+
+bool KltTracker::inUsableRegion(const cv::Point2f& p, const cv::Size& size, const cv::Mat& usable) const {
+  const double b = options_.border_px;
+  if (!(p.x >= b && p.y >= b && p.x <= size.width - 1 - b && p.y <= size.height - 1 - b)) return false;  // NaN too
+  if (usable.empty()) return true;
+  const int u = std::clamp(cvRound(p.x), 0, usable.cols - 1), v = std::clamp(cvRound(p.y), 0, usable.rows - 1);
+  return usable.at<unsigned char>(v, u) != 0;
+}
+
+void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
+                       std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
+                       const cv::Mat& usable) const {
+  const std::size_t n = prev_uv.size();
+  next_uv.assign(n, cv::Point2f(0.0f, 0.0f));
+  status.assign(n, KltStatus::kLostFlow);
+  if (n == 0) return;
+  if (prev.empty() || next.empty()) throw std::invalid_argument("KltTracker::track: empty pyramid");
+  // Level 0 of a pyramid with gradients is the image padded by the window;
+  // its ROI size is the image size.
+  const cv::Size image_size = prev[0].size();
+  if (next[0].size() != image_size) throw std::invalid_argument("KltTracker::track: images differ in size");
+  if (!usable.empty() && (usable.type() != CV_8UC1 || usable.size() != image_size))
+    throw std::invalid_argument("KltTracker::track: usable mask must be CV_8UC1 of the image size");
+
+  std::vector<unsigned char> ok;
+  std::vector<float> err;
+  cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_);
+
+  // Backward flow only for the points that survived the forward checks.
+  std::vector<std::size_t> alive;
+  std::vector<cv::Point2f> forward;
+  alive.reserve(n);
+  forward.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ok[i]) continue;  // stays kLostFlow
+    if (!inUsableRegion(next_uv[i], image_size, usable)) {
+      status[i] = KltStatus::kLostBorder;
+      continue;
+    }
+    alive.push_back(i);
+    forward.push_back(next_uv[i]);
+  }
+  if (alive.empty()) return;
+
+  // The backward flow starts at the original position (as VINS-Mono does):
+  // a true track converges there at once, so one pyramid level above the
+  // image is enough; a wrong one drifts away or fails. This halves the cost
+  // of the check.
+  std::vector<cv::Point2f> back;
+  back.reserve(alive.size());
+  for (std::size_t i : alive) back.push_back(prev_uv[i]);
+  cv::calcOpticalFlowPyrLK(next, prev, forward, back, ok, err, window_, std::min(options_.klt_pyramid_levels, 1),
+                           criteria_, cv::OPTFLOW_USE_INITIAL_FLOW);
+  const double fb2 = options_.fb_threshold_px * options_.fb_threshold_px;
+  for (std::size_t k = 0; k < alive.size(); ++k) {
+    const std::size_t i = alive[k];
+    const double dx = back[k].x - prev_uv[i].x, dy = back[k].y - prev_uv[i].y;
+    status[i] = (ok[k] && dx * dx + dy * dy <= fb2) ? KltStatus::kTracked : KltStatus::kLostForwardBackward;
+  }
+}
+
+}  // namespace skidvio

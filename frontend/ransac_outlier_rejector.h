@@ -1,0 +1,56 @@
+#pragma once
+/// Rejection of tracks inconsistent with one rigid camera motion: RANSAC on
+/// the essential (or fundamental) matrix of point pairs undistorted with our
+/// camera model (docs/frontend.md "Outlier rejection").
+///
+/// The pixels are undistorted with CameraModel::undistort (not
+/// cv::undistortPoints, which is unreliable at strong distortion) into
+/// normalized coordinates xy = [x/z, y/z] of C; the model is fitted there,
+/// with the pixel threshold divided by the mean focal length.
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "frontend/frontend_options.h"
+
+namespace skidvio {
+
+/// Fewest point pairs RANSAC is run on; with fewer, every pair that
+/// undistorts is kept (model_fitted false).
+constexpr int kMinRansacPoints = 10;
+
+/// Fate of one point pair.
+enum class RansacStatus : unsigned char {
+  kInlier,
+  kOutlier,            ///< epipolar error above ransac_threshold_px for the best model
+  kUndistortFailed,    ///< a pixel has no normalized coordinates in the camera model
+};
+
+struct RansacResult {
+  std::vector<RansacStatus> status;  ///< one per pair
+  bool model_fitted = false;         ///< false: too few pairs, model kNone, or the fit failed
+};
+
+class RansacOutlierRejector {
+ public:
+  /// Uses ransac_model, ransac_threshold_px and ransac_confidence. Throws
+  /// std::invalid_argument when the options are unusable or camera is null.
+  RansacOutlierRejector(const FrontendOptions& options, std::shared_ptr<const CameraModel> camera);
+
+  /// Classifies the pairs (prev_uv[i], next_uv[i]) (distorted px, the same
+  /// camera at two times). When the fit fails (degenerate data), every pair
+  /// that undistorts is kept. Deterministic: OpenCV's RANSAC uses a fixed seed.
+  RansacResult classify(const std::vector<cv::Point2f>& prev_uv, const std::vector<cv::Point2f>& next_uv) const;
+
+  /// The RANSAC threshold in normalized units: ransac_threshold_px / ((fx + fy) / 2).
+  double thresholdNormalized() const { return threshold_normalized_; }
+
+ private:
+  FrontendOptions options_;
+  std::shared_ptr<const CameraModel> camera_;
+  double threshold_normalized_;
+};
+
+}  // namespace skidvio

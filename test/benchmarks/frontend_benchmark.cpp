@@ -1,0 +1,133 @@
+/// Cost of the visual frontend on one core (issue 7): detection plus tracking
+/// per keyframe on a 640x400 image with 150 features, and image decoding
+/// separately. Run with --benchmark_repetitions=10 for medians.
+#include <benchmark/benchmark.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <vector>
+
+#include "frontend/feature_tracker.h"
+#include "frontend/grid_detector.h"
+#include "frontend/image_loader.h"
+#include "support/synthetic_image.h"
+#include "support/temp_dir.h"
+
+using namespace skidvio;
+using namespace skidvio::test;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+const AnalyticTexture& texture() {
+  static const AnalyticTexture t(1400.0, 1000.0, 7u, 1700);
+  return t;
+}
+
+/// A keyframe-like image sequence: each frame moves ~10 px and rolls 0.3 deg
+/// from the previous one; the sequence goes out and back (ping-pong), so
+/// consecutive frames are always one step apart and features keep leaving
+/// and entering the view.
+const std::vector<cv::Mat>& keyframes() {
+  static const std::vector<cv::Mat> frames = [] {
+    std::vector<cv::Mat> out;
+    const int n = 24;
+    for (int k = 0; k < n; ++k) {
+      const double a = 0.3 * kDeg * std::sin(0.4 * k);
+      const cv::Point2d shift(380.0 + 9.0 * k, 300.0 + 4.0 * std::sin(0.3 * k) * k);
+      out.push_back(texture().render(viewMap(a, shift, syntheticPrincipalPoint()), syntheticViewSize()));
+    }
+    for (int k = n - 2; k > 0; --k) out.push_back(out[static_cast<std::size_t>(k)]);
+    return out;
+  }();
+  return frames;
+}
+
+void BM_TrackKeyframe(benchmark::State& state) {
+  const std::vector<cv::Mat>& frames = keyframes();
+  FeatureTracker tracker(FrontendOptions{}, syntheticCamera());
+  TimeNs t = 0;
+  std::size_t i = 0;
+  tracker.track(t, frames[i]);
+  double tracked = 0.0, fresh = 0.0, frames_done = 0.0;
+  for (auto _ : state) {
+    i = (i + 1) % frames.size();
+    t += 100'000'000;
+    TrackingStats s;
+    benchmark::DoNotOptimize(tracker.track(t, frames[i], &s));
+    tracked += s.tracked;
+    fresh += s.new_features;
+    frames_done += 1.0;
+  }
+  state.counters["tracked"] = tracked / frames_done;
+  state.counters["new"] = fresh / frames_done;
+}
+BENCHMARK(BM_TrackKeyframe)->Unit(benchmark::kMillisecond);
+
+void BM_DetectOnly(benchmark::State& state) {
+  const cv::Mat& frame = keyframes().front();
+  GridDetector detector(FrontendOptions{}, frame.cols, frame.rows);
+  for (auto _ : state) benchmark::DoNotOptimize(detector.detect(frame, {}));
+}
+BENCHMARK(BM_DetectOnly)->Unit(benchmark::kMillisecond);
+
+void BM_KltOnly(benchmark::State& state) {
+  const std::vector<cv::Mat>& frames = keyframes();
+  const FrontendOptions options;
+  GridDetector detector(options, frames[0].cols, frames[0].rows);
+  const std::vector<cv::Point2f> points = detector.detect(frames[0], {});
+  KltTracker klt(options);
+  ImagePyramid a, b;
+  klt.buildPyramid(frames[0], a);
+  std::vector<cv::Point2f> next;
+  std::vector<KltStatus> status;
+  for (auto _ : state) {
+    klt.buildPyramid(frames[1], b);  // one new pyramid per keyframe
+    klt.track(a, b, points, next, status);
+    benchmark::DoNotOptimize(next.data());
+  }
+}
+BENCHMARK(BM_KltOnly)->Unit(benchmark::kMillisecond);
+
+std::vector<unsigned char> encoded(const char* extension) {
+  std::vector<unsigned char> bytes;
+  cv::imencode(extension, keyframes().front(), bytes);
+  return bytes;
+}
+
+void BM_DecodePng(benchmark::State& state) {
+  const std::vector<unsigned char> bytes = encoded(".png");
+  for (auto _ : state) benchmark::DoNotOptimize(decodeGreyImage(bytes));
+  state.counters["kB"] = static_cast<double>(bytes.size()) / 1024.0;
+}
+BENCHMARK(BM_DecodePng)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeJpeg(benchmark::State& state) {
+  const std::vector<unsigned char> bytes = encoded(".jpg");
+  for (auto _ : state) benchmark::DoNotOptimize(decodeGreyImage(bytes));
+  state.counters["kB"] = static_cast<double>(bytes.size()) / 1024.0;
+}
+BENCHMARK(BM_DecodeJpeg)->Unit(benchmark::kMillisecond);
+
+/// Read from the (page-cached) file plus decode, as ImageLoader does.
+void BM_LoadPngFile(benchmark::State& state) {
+  TempDir dir;
+  const std::vector<unsigned char> bytes = encoded(".png");
+  const std::string path = dir.write("frame.png", std::string(bytes.begin(), bytes.end())).string();
+  for (auto _ : state) benchmark::DoNotOptimize(loadGreyImage(path));
+}
+BENCHMARK(BM_LoadPngFile)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::setNumThreads(1);  // the issue's budget is for one core
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,125 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "frontend/grid_detector.h"
+#include "support/synthetic_image.h"
+
+using namespace skidvio;
+using namespace skidvio::test;
+
+namespace {
+
+cv::Mat richImage() {
+  static const cv::Mat image =
+      AnalyticTexture(640.0, 400.0, 21u, 300).render(viewMap(0.0, {0.0, 0.0}, {0.0, 0.0}), syntheticViewSize());
+  return image;
+}
+
+std::vector<int> perCell(const GridDetector& d, const std::vector<cv::Point2f>& a,
+                         const std::vector<cv::Point2f>& b = {}) {
+  std::vector<int> count(static_cast<std::size_t>(d.numCells()), 0);
+  for (const auto& p : a) ++count[static_cast<std::size_t>(d.cellOf(p))];
+  for (const auto& p : b) ++count[static_cast<std::size_t>(d.cellOf(p))];
+  return count;
+}
+
+double closestPair(const std::vector<cv::Point2f>& a, const std::vector<cv::Point2f>& b, bool same) {
+  double best = 1e9;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = same ? i + 1 : 0; j < b.size(); ++j) best = std::min(best, cv::norm(a[i] - b[j]));
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("GridDetector: corners spread over the grid, apart from each other", "[frontend]") {
+  const FrontendOptions options;  // 150 features, 5 x 8 cells: at most 4 a cell
+  GridDetector detector(options, 640, 400);
+  REQUIRE(detector.cellCapacity() == 4);
+  const std::vector<cv::Point2f> corners = detector.detect(richImage(), {});
+  CHECK(static_cast<int>(corners.size()) == options.num_features);
+
+  const std::vector<int> count = perCell(detector, corners);
+  int used = 0;
+  for (int c : count) {
+    CHECK(c <= detector.cellCapacity());
+    used += c > 0;
+  }
+  CHECK(used >= 36);  // of 40: the features cover the whole image
+  CHECK(closestPair(corners, corners, true) >= options.min_distance_px);
+  for (const auto& p : corners) {
+    CHECK(p.x >= options.border_px);
+    CHECK(p.y >= options.border_px);
+    CHECK(p.x <= 639 - options.border_px);
+    CHECK(p.y <= 399 - options.border_px);
+  }
+}
+
+TEST_CASE("GridDetector: tops up around existing tracks", "[frontend]") {
+  const FrontendOptions options;
+  GridDetector detector(options, 640, 400);
+  // 60 existing tracks, 4 of them filling cell (0, 0).
+  std::vector<cv::Point2f> existing = {{10, 10}, {40, 10}, {10, 40}, {40, 40}};
+  for (int i = 0; i < 56; ++i) existing.emplace_back(100.0f + 9.0f * i, 200.0f + (i % 2) * 40.0f);
+  const std::vector<cv::Point2f> fresh = detector.detect(richImage(), existing);
+  CHECK(fresh.size() == 90u);  // exactly up to num_features
+  CHECK(closestPair(fresh, existing, false) >= options.min_distance_px);
+  for (const auto& p : fresh) CHECK(detector.cellOf(p) != 0);  // the full cell gets nothing new
+  // New corners only fill cells up to their capacity, counting the tracks.
+  const std::vector<int> old_count = perCell(detector, existing), new_count = perCell(detector, fresh);
+  for (std::size_t c = 0; c < old_count.size(); ++c)
+    CHECK(new_count[c] <= std::max(detector.cellCapacity() - old_count[c], 0));
+
+  // Enough tracks: nothing to detect.
+  std::vector<cv::Point2f> many(150, cv::Point2f(320, 200));
+  CHECK(detector.detect(richImage(), many).empty());
+}
+
+TEST_CASE("GridDetector: a low-contrast region gets features from the second pass", "[frontend]") {
+  // Right half at a tenth of the contrast: FAST at threshold 20 finds nothing there.
+  cv::Mat image = richImage().clone();
+  cv::Mat right = image(cv::Rect(320, 0, 320, 400));
+  right.convertTo(right, CV_8U, 0.1, 115.0);
+
+  FrontendOptions options;
+  const auto countRight = [](const std::vector<cv::Point2f>& corners) {
+    int n = 0;
+    for (const auto& p : corners) n += p.x >= 320.0f;
+    return n;
+  };
+  options.fast_min_threshold = options.fast_threshold;  // no second pass
+  const std::vector<cv::Point2f> single = GridDetector(options, 640, 400).detect(image, {});
+  CHECK(countRight(single) == 0);
+  CHECK(single.size() <= 80u);  // the left half's 20 cells hold at most 80
+
+  options.fast_min_threshold = 3;
+  const std::vector<cv::Point2f> both = GridDetector(options, 640, 400).detect(image, {});
+  CHECK(countRight(both) >= 50);
+  CHECK(both.size() >= 140u);
+}
+
+TEST_CASE("GridDetector: honours the usable mask", "[frontend]") {
+  cv::Mat usable(400, 640, CV_8UC1, cv::Scalar(255));
+  usable(cv::Rect(200, 250, 440, 150)).setTo(0);  // the robot's body, bottom right
+  const FrontendOptions options;
+  GridDetector detector(options, 640, 400);
+  const std::vector<cv::Point2f> corners = detector.detect(richImage(), {}, usable);
+  CHECK(corners.size() >= 100u);
+  for (const auto& p : corners) CHECK_FALSE((p.x >= 199.5f && p.y >= 249.5f));
+}
+
+TEST_CASE("GridDetector: bad arguments", "[frontend]") {
+  const FrontendOptions options;
+  GridDetector detector(options, 640, 400);
+  CHECK_THROWS_AS(detector.detect(cv::Mat(400, 641, CV_8UC1, cv::Scalar(0)), {}), std::invalid_argument);
+  CHECK_THROWS_AS(detector.detect(richImage(), {}, cv::Mat(10, 10, CV_8UC1)), std::invalid_argument);
+  FrontendOptions bad;
+  bad.grid_rows = 0;
+  CHECK_THROWS_AS(GridDetector(bad, 640, 400), std::invalid_argument);
+  CHECK_THROWS_AS(GridDetector(options, 0, 400), std::invalid_argument);
+  // A blank image has no corners.
+  CHECK(detector.detect(cv::Mat(400, 640, CV_8UC1, cv::Scalar(90)), {}).empty());
+}
