@@ -1,0 +1,230 @@
+#pragma once
+/// The filter state and its one dense covariance (DESIGN.md section 4;
+/// conventions and derivations in docs/filter_state.md).
+///
+/// Error-state layout (rows/columns of the covariance):
+///   [ IMU (15) | xi (5) | m (6, only when the manifold is enabled) | clones (6 each) ]
+/// The IMU, xi and m blocks have fixed offsets (StateLayout); clones follow
+/// in the order they were added, and the offsets of later clones shift down
+/// when one is marginalized. Each variable has a boxplus: the IMU and clone
+/// rotations are perturbed on the right (R = R_hat Exp(dtheta)), everything
+/// else is additive.
+///
+/// First estimates (FEJ) are kept beside the current estimates:
+///   - IMU: the propagated value at the current time, before any update
+///     changed it (set by every propagation; see docs/filter_state.md);
+///   - clone: the IMU pose at cloning;
+///   - xi, m: the value at initialization.
+/// Updates never change first estimates.
+///
+/// The state never prints or exits; covariance trouble is returned as a
+/// status (CovarianceHealth, UpdateResult) for the caller to report.
+/// Programmer errors (wrong sizes, unknown clone) throw std::invalid_argument.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/pose.h"
+#include "core/types.h"
+#include "filter/imu_state.h"
+
+namespace skidvio {
+
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+
+/// A contiguous range [offset, offset + size) of the error state.
+struct StateBlock {
+  int offset = 0;
+  int size = 0;
+};
+
+/// Fixed offsets and sizes of the error state (see the file comment).
+struct StateLayout {
+  static constexpr int kImuOffset = 0;
+  static constexpr int kImuDim = ImuErr::kDim;  // 15
+  static constexpr int kXiOffset = kImuOffset + kImuDim;  // 15
+  static constexpr int kXiDim = 5;
+  static constexpr int kManifoldOffset = kXiOffset + kXiDim;  // 20, when enabled
+  static constexpr int kManifoldDim = 6;
+  static constexpr int kCloneDim = kPoseDim;  // [dtheta; dp]
+};
+
+/// One clone of the IMU pose, T_G_Ik at its timestamp (the map key).
+struct Clone {
+  Pose T_G_I;      ///< current estimate
+  Pose T_G_I_fej;  ///< first estimate: the IMU pose when the clone was made
+  int offset = 0;  ///< of its [dtheta; dp] error in the covariance
+  StateBlock block() const { return {offset, StateLayout::kCloneDim}; }
+};
+
+/// Everything needed to start a filter; cross covariances start at zero.
+struct StateInit {
+  TimeNs t_ns = 0;
+  ImuState imu;
+  Mat15 P_imu = Mat15::Identity();  ///< IMU error covariance, ImuErr order
+  Vec5 xi = Vec5::Zero();
+  Mat5 P_xi = Mat5::Identity();
+  bool use_manifold = false;  ///< when false the state has no m block at all
+  Vec6 m = Vec6::Zero();
+  Mat6 P_m = Mat6::Identity();
+};
+
+/// What checkHealth looks at.
+enum class HealthCheckLevel {
+  kDiagonal,  ///< O(n): diagonal finite and positive
+  kFull,      ///< also every entry finite, symmetric, |correlation| <= 1, Cholesky succeeds
+};
+
+enum class CovarianceProblem {
+  kNone,
+  kNonFinite,            ///< NaN or inf at (row, col)
+  kNonPositiveDiagonal,  ///< P(row, row) <= 0
+  kAsymmetric,           ///< P(row, col) != P(col, row) beyond rounding
+  kCorrelationAboveOne,  ///< |P(row, col)| > sqrt(P(row, row) P(col, col))
+  kNotPositiveDefinite,  ///< Cholesky failed (row = col = -1)
+};
+
+/// Result of State::checkHealth; describe() gives a sentence for the caller's log.
+struct CovarianceHealth {
+  CovarianceProblem problem = CovarianceProblem::kNone;
+  int row = -1;
+  int col = -1;
+  double value = 0.0;
+  bool ok() const { return problem == CovarianceProblem::kNone; }
+  std::string describe() const;
+};
+
+enum class UpdateStatus {
+  kOk,
+  kNonFiniteInput,                 ///< H, r or R has NaN/inf; nothing changed
+  kInnovationNotPositiveDefinite,  ///< S = H P H^T + R failed Cholesky; nothing changed
+  kCovarianceUnhealthy,            ///< applied, but the diagonal of P is now bad (see health)
+};
+
+/// What State::update did.
+struct UpdateResult {
+  UpdateStatus status = UpdateStatus::kOk;
+  double mahalanobis_sq = 0.0;  ///< r^T S^-1 r (chi-square with `dof` degrees of freedom)
+  int dof = 0;                  ///< number of residual rows
+  CovarianceHealth health;      ///< diagonal check after the update
+  bool ok() const { return status == UpdateStatus::kOk; }
+};
+
+class State {
+ public:
+  /// Throws std::invalid_argument when a prior covariance is not finite,
+  /// not symmetric, or has a non-positive diagonal.
+  explicit State(const StateInit& init);
+
+  // --- layout -------------------------------------------------------------
+
+  /// Time of the IMU state, ns.
+  TimeNs timeNs() const { return t_ns_; }
+  /// Size of the error state (rows of the covariance).
+  int dim() const { return static_cast<int>(P_.rows()); }
+
+  static constexpr StateBlock imuBlock() { return {StateLayout::kImuOffset, StateLayout::kImuDim}; }
+  /// The IMU pose [dtheta; dp], the part a clone copies.
+  static constexpr StateBlock imuPoseBlock() { return {StateLayout::kImuOffset, ImuErr::kPoseDim}; }
+  static constexpr StateBlock xiBlock() { return {StateLayout::kXiOffset, StateLayout::kXiDim}; }
+  /// Throws std::invalid_argument when the manifold is disabled.
+  StateBlock manifoldBlock() const;
+  /// Throws std::invalid_argument when there is no clone at t_ns.
+  StateBlock cloneBlock(TimeNs t_ns) const { return clone(t_ns).block(); }
+
+  // --- values -------------------------------------------------------------
+
+  const ImuState& imu() const { return imu_; }
+  const ImuState& imuFej() const { return imu_fej_; }
+  const Vec5& xi() const { return xi_; }
+  const Vec5& xiFej() const { return xi_fej_; }
+  bool hasManifold() const { return use_manifold_; }
+  /// Throws std::invalid_argument when the manifold is disabled.
+  const Vec6& manifold() const;
+  const Vec6& manifoldFej() const;
+
+  /// Clones by timestamp (oldest first).
+  const std::map<TimeNs, Clone>& clones() const { return clones_; }
+  bool hasClone(TimeNs t_ns) const { return clones_.count(t_ns) > 0; }
+  /// Throws std::invalid_argument when there is no clone at t_ns.
+  const Clone& clone(TimeNs t_ns) const;
+
+  // --- covariance ---------------------------------------------------------
+
+  const MatX& covariance() const { return P_; }
+  /// The joint covariance of the stacked blocks (in the order given).
+  MatX covarianceOf(const std::vector<StateBlock>& blocks) const;
+  /// H P H^T for a compact H over `blocks` (as in update); e.g. for a
+  /// chi-square gate before deciding to update.
+  MatX projectCovariance(const MatX& H, const std::vector<StateBlock>& blocks) const;
+
+  /// Checks the covariance; never throws, prints or exits.
+  CovarianceHealth checkHealth(HealthCheckLevel level = HealthCheckLevel::kDiagonal) const;
+
+  // --- operations ---------------------------------------------------------
+
+  /// Moves the IMU state to t_ns (>= timeNs()) after an IMU propagation:
+  ///   imu = imu_propagated, and its first estimate too;
+  ///   P_II = Phi P_II Phi^T + Qd_imu,  P_I,rest = Phi P_I,rest  (only the blocks that change);
+  ///   P_xi += diag(Qd_xi_diag),  P_m += diag(Qd_m_diag)  (random walks; m ignored when disabled).
+  /// Phi, Qd_imu: 15x15 in ImuErr order, over the whole interval (imu_propagator.h).
+  void applyImuPropagation(TimeNs t_ns, const ImuState& imu_propagated, const Mat15& Phi,
+                           const Mat15& Qd_imu, const Vec5& Qd_xi_diag, const Vec6& Qd_m_diag);
+
+  /// Adds a clone of the current IMU pose T_G_I at timeNs(), appended at the
+  /// end of the covariance: its rows/columns copy the IMU pose rows/columns
+  /// (the clone's error is the IMU pose error), cross terms included.
+  /// Returns the clone's key. Throws std::invalid_argument when a clone with
+  /// this timestamp exists.
+  TimeNs augmentClone();
+
+  /// Removes the clone at t_ns and its rows/columns; later clones' offsets
+  /// shift down by 6. Throws std::invalid_argument when there is no such clone.
+  void marginalizeClone(TimeNs t_ns);
+
+  /// EKF update with a residual r = z - h(x_hat) ~ H dx + n, n ~ N(0, R).
+  /// Compact form: the columns of H are the blocks in `blocks`, in that order
+  /// (a block given twice counts as the sum of its columns). Standard form,
+  /// computed symmetric (docs/filter_state.md "Update"):
+  ///   S = H P H^T + R = L L^T,  W = P H^T L^-T,
+  ///   dx = W L^-1 r,  P <- P - W W^T,  x <- x [+] dx  (every variable).
+  /// First estimates are not touched. Throws std::invalid_argument on
+  /// inconsistent sizes or blocks outside the state.
+  UpdateResult update(const MatX& H, const std::vector<StateBlock>& blocks, const VecX& r, const MatX& R);
+  /// Dense form: H has dim() columns.
+  UpdateResult update(const MatX& H_full, const VecX& r, const MatX& R);
+
+  /// x <- x [+] dx for the whole state (dx of size dim()): IMU and clones
+  /// through their boxplus, xi and m additively. First estimates unchanged.
+  void boxplusInPlace(const VecX& dx);
+
+  /// Replaces m by m_new = f(m), a change of parametrization with Jacobian
+  /// d_new_d_old (e.g. re-anchoring the manifold at a new origin): the rows
+  /// and columns of m in P are multiplied by it, and m and its first
+  /// estimate become m_new. Throws std::invalid_argument when disabled.
+  void reparameterizeManifold(const Mat6& d_new_d_old, const Vec6& m_new);
+
+ private:
+  void checkBlocks(const std::vector<StateBlock>& blocks, int h_cols) const;
+
+  TimeNs t_ns_ = 0;
+  ImuState imu_;
+  ImuState imu_fej_;
+  Vec5 xi_ = Vec5::Zero();
+  Vec5 xi_fej_ = Vec5::Zero();
+  bool use_manifold_ = false;
+  Vec6 m_ = Vec6::Zero();
+  Vec6 m_fej_ = Vec6::Zero();
+  std::map<TimeNs, Clone> clones_;
+  MatX P_;
+};
+
+/// The whole state moved by dx (a copy), for tests and numerical Jacobians.
+State boxplus(const State& x, const VecX& dx);
+
+/// boxminus(boxplus(x0, d), x0) == d. Both states must have the same layout
+/// (same clone timestamps and offsets, manifold on/off); otherwise throws
+/// std::invalid_argument.
+VecX boxminus(const State& x1, const State& x0);
+
+}  // namespace skidvio
