@@ -300,6 +300,13 @@ void State::boxplusInPlace(const VecX& dx) {
   }
 }
 
+void State::addProcessNoise(const StateBlock& block, const VecX& variance) {
+  checkBlocks({block}, block.size);
+  if (variance.size() != block.size || !variance.allFinite() || (variance.array() < 0.0).any())
+    throw std::invalid_argument("State::addProcessNoise: variance must have the block's size, finite and >= 0");
+  P_.diagonal().segment(block.offset, block.size) += variance;
+}
+
 void State::reparameterizeManifold(const Mat6& d_new_d_old, const Vec6& m_new) {
   const int o = manifoldBlock().offset;
   constexpr int kM = StateLayout::kManifoldDim;

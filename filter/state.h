@@ -198,6 +198,11 @@ class State {
   /// through their boxplus, xi and m additively. First estimates unchanged.
   void boxplusInPlace(const VecX& dx);
 
+  /// Adds `variance` (>= 0, block.size entries) to the diagonal of a block of
+  /// P: process noise injected outside a propagation, e.g. when the terrain
+  /// under the robot changed and xi must be let free again.
+  void addProcessNoise(const StateBlock& block, const VecX& variance);
+
   /// Replaces m by m_new = f(m), a change of parametrization with Jacobian
   /// d_new_d_old (e.g. re-anchoring the manifold at a new origin): the rows
   /// and columns of m in P are multiplied by it, and m and its first

@@ -11,8 +11,14 @@ StillStats detectStill(const std::vector<ImuSample>& imu, const std::vector<Whee
   s.imu_samples = static_cast<int>(imu.size());
   s.wheel_samples = static_cast<int>(wheels.size());
   if (imu.size() < 2 || wheels.empty()) return s;
-  for (const WheelSample& w : wheels)
-    s.max_wheel_speed = std::max({s.max_wheel_speed, std::abs(w.v_left), std::abs(w.v_right)});
+  // The mean, not every sample: encoder noise makes single samples of a
+  // parked robot non-zero, and the gyro and accelerometer catch oscillation.
+  double sum_l = 0.0, sum_r = 0.0;
+  for (const WheelSample& w : wheels) {
+    sum_l += w.v_left;
+    sum_r += w.v_right;
+  }
+  s.max_wheel_speed = std::max(std::abs(sum_l), std::abs(sum_r)) / static_cast<double>(wheels.size());
   double norm_sum = 0.0, norm_sq_sum = 0.0;
   for (const ImuSample& m : imu) {
     s.mean_w_m += m.w_m;

@@ -9,7 +9,7 @@
 namespace skidvio {
 
 struct StillDetectorOptions {
-  double max_wheel_speed = 0.005;  ///< m/s, each track, every sample
+  double max_wheel_speed = 0.02;   ///< m/s, |mean speed| of each track over the window
   double max_gyro_norm = 0.02;     ///< rad/s, |w_m - mean(w_m)| of every sample (bias-free test)
   double max_accel_std = 0.1;      ///< m/s^2, std of |a_m| over the window
 };
@@ -19,7 +19,7 @@ struct StillStats {
   bool still = false;
   int imu_samples = 0;
   int wheel_samples = 0;
-  double max_wheel_speed = 0.0;  ///< m/s
+  double max_wheel_speed = 0.0;  ///< m/s, larger |mean speed| of the two tracks
   double max_gyro_dev = 0.0;     ///< rad/s from the window mean
   double accel_norm_std = 0.0;   ///< m/s^2
   Vec3 mean_w_m = Vec3::Zero();

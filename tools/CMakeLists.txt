@@ -2,7 +2,8 @@
 # the skidvio executable only parses arguments and dispatches.
 file(GLOB tool_lib_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp)
 if(tool_lib_sources)
   add_library(skidvio_tools STATIC ${tool_lib_sources})
   target_include_directories(skidvio_tools PUBLIC ${PROJECT_SOURCE_DIR})

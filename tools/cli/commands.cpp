@@ -5,12 +5,14 @@ namespace skidvio::cli {
 // Each subcommand's add function, defined in its own file (cli/<name>_command.cpp).
 void addCheckConfigCommand(CLI::App& app, Commands& commands);
 void addCheckDatasetCommand(CLI::App& app, Commands& commands);
+void addRunCommand(CLI::App& app, Commands& commands);
 void addSimulateCommand(CLI::App& app, Commands& commands);
 
 Commands registerCommands(CLI::App& app) {
   Commands commands;
   addCheckConfigCommand(app, commands);
   addCheckDatasetCommand(app, commands);
+  addRunCommand(app, commands);
   addSimulateCommand(app, commands);
   return commands;
 }

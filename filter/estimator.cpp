@@ -1,0 +1,438 @@
+#include "filter/estimator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace skidvio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+PropagatorParams withoutXiWalk(PropagatorParams p) {
+  p.sigma_xi_rw.setZero();
+  return p;
+}
+
+PropagatorParams forMode(const PropagatorParams& p, KinematicsMode mode) {
+  // The ordinary baselines keep xi fixed (or b constant): no random walk.
+  return mode == KinematicsMode::kXi ? p : withoutXiWalk(p);
+}
+
+template <class Sample>
+std::vector<Sample> window(const std::vector<Sample>& samples, TimeNs t0, TimeNs t1) {
+  const auto first = std::lower_bound(samples.begin(), samples.end(), t0,
+                                      [](const Sample& s, TimeNs t) { return s.t_ns < t; });
+  const auto last = std::upper_bound(samples.begin(), samples.end(), t1,
+                                     [](TimeNs t, const Sample& s) { return t < s.t_ns; });
+  return std::vector<Sample>(first, last);
+}
+
+// Planar ICR direction of the track width b in xi: xi = [0, b/2, -b/2, 1, 1].
+Xi trackWidthDirection() { return (Xi() << 0.0, 0.5, -0.5, 0.0, 0.0).finished(); }
+
+constexpr double kImuGapS = 0.05;
+// Variance of a parameter that the mode keeps fixed: tiny but positive, so
+// the covariance stays positive definite.
+constexpr double kFixedVariance = 1e-14;
+
+}  // namespace
+
+Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibration)
+    : options_(options),
+      calib_(calibration),
+      propagator_(forMode(options.propagation, options.kinematics.mode)),
+      propagator_xi_held_(withoutXiWalk(options.propagation)),
+      odometry_(options.odometry, calibration.T_I_O),
+      xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
+  if (options_.use_camera) {
+    if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
+    msckf_ = std::make_unique<MsckfUpdater>(options_.msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
+  }
+  if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
+  const XiOptions& k = options_.kinematics;
+  validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
+}
+
+// --- input --------------------------------------------------------------------
+
+void Estimator::addImu(const ImuSample& s) {
+  ++counters_.imu_samples;
+  if (!s.w_m.allFinite() || !s.a_m.allFinite() || (!imu_.empty() && s.t_ns <= imu_.back().t_ns)) {
+    ++counters_.imu_dropped;
+    event(s.t_ns, "IMU sample dropped (non-finite or not after the previous one)");
+    return;
+  }
+  imu_.push_back(s);
+  if (!initialized()) {
+    tryInitialize();
+    return;
+  }
+  processPending();
+}
+
+void Estimator::addWheel(const WheelSample& s) {
+  ++counters_.wheel_samples;
+  if (!std::isfinite(s.v_left) || !std::isfinite(s.v_right) || (!wheels_.empty() && s.t_ns <= wheels_.back().t_ns)) {
+    ++counters_.wheel_dropped;
+    event(s.t_ns, "wheel sample dropped (non-finite or not after the previous one)");
+    return;
+  }
+  wheels_.push_back(s);
+  if (!initialized()) return;
+
+  // Observability of xi from the motion: wheel speeds and the gyro's yaw rate of O.
+  if (!imu_.empty()) {
+    const Vec3 w_O = calib_.T_I_O.R.transpose() * (imu_.back().w_m - state_->imu().b_g);
+    xi_observability_.add(s.t_ns, state_->xi(), s.v_left, s.v_right, w_O.z());
+  }
+
+  const bool camera_expected = options_.use_camera;
+  const bool camera_live =
+      camera_expected && last_frame_ns_ >= 0 && toSeconds(s.t_ns - last_frame_ns_) <= options_.camera_timeout_s;
+  if (camera_expected && !camera_live && !camera_silent_ && last_frame_ns_ >= 0) {
+    camera_silent_ = true;
+    ++counters_.camera_blackouts;
+    event(s.t_ns, "camera silent: continuing wheel-inertial");
+  }
+  if (camera_live || pending_) return;
+  // Wheel-inertial mode: the wheels' clock drives keyframes and still updates.
+  const KeyframeReason reason = decide(s.t_ns);
+  if (reason != KeyframeReason::kNone) {
+    pending_ = PendingKeyframe{s.t_ns, std::nullopt, reason, false};
+  } else if (options_.use_zupt && toSeconds(s.t_ns - last_still_update_ns_) >= options_.zupt_interval_s &&
+             isStill(s.t_ns)) {
+    pending_ = PendingKeyframe{s.t_ns, std::nullopt, KeyframeReason::kNone, true};
+  }
+  processPending();
+}
+
+void Estimator::addFrame(const FeatureFrame& frame) {
+  ++counters_.frames;
+  if (last_frame_ns_ >= 0 && frame.t_ns <= last_frame_ns_) {
+    ++counters_.frames_dropped;
+    event(frame.t_ns, "camera frame dropped (not after the previous one)");
+    return;
+  }
+  if (camera_silent_) event(frame.t_ns, "camera back");
+  camera_silent_ = false;
+  last_frame_ns_ = frame.t_ns;
+  if (!options_.use_camera || !initialized()) return;
+  if (pending_) {
+    // The IMU has not reached the previous request (a gap): do it with what there is.
+    const PendingKeyframe p = *pending_;
+    pending_.reset();
+    p.zupt ? processStill(p.t_ns) : processKeyframe(p);
+  }
+  const KeyframeReason reason = decide(frame.t_ns);
+  if (reason != KeyframeReason::kNone) {
+    pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
+  } else {
+    ++counters_.frames_skipped;
+    if (options_.use_zupt && toSeconds(frame.t_ns - last_still_update_ns_) >= options_.zupt_interval_s &&
+        isStill(frame.t_ns))
+      pending_ = PendingKeyframe{frame.t_ns, std::nullopt, KeyframeReason::kNone, true};
+  }
+  processPending();
+}
+
+bool Estimator::wantsFrame(TimeNs t_ns) const {
+  return options_.use_camera && initialized() && decide(t_ns) != KeyframeReason::kNone;
+}
+
+void Estimator::finish() {
+  if (!pending_ || !initialized()) return;
+  const PendingKeyframe p = *pending_;
+  pending_.reset();
+  p.zupt ? processStill(p.t_ns) : processKeyframe(p);
+}
+
+std::vector<KeyframeEstimate> Estimator::takeEstimates() {
+  std::vector<KeyframeEstimate> out;
+  out.swap(estimates_);
+  return out;
+}
+
+// --- initialization -----------------------------------------------------------
+
+void Estimator::tryInitialize() {
+  if (imu_.size() < 2 || wheels_.size() < 2) return;
+  const TimeNs t = imu_.back().t_ns;
+  const TimeNs t0 = t - fromSeconds(options_.init_window_s);
+  if (imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return;  // not enough data yet
+  const std::vector<ImuSample> imu = window(imu_, t0, t);
+  const std::vector<WheelSample> wheels = window(wheels_, t0, t);
+  if (imu.size() < 2 || wheels.size() < 2) return;
+  const XiOptions& k = options_.kinematics;
+  const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
+  const InitialState init = initializeState(imu, wheels, calib_.T_I_O, xi, options_.initialization);
+  initial_ = makeStateInit(init);
+  state_ = std::make_unique<State>(initial_);
+  last_keyframe_ns_ = init.t_ns;
+  last_still_update_ns_ = init.t_ns;
+  std::ostringstream msg;
+  msg << "initialized " << (init.from_motion ? "in motion" : "at rest") << " from " << imu.size() << " IMU samples";
+  event(init.t_ns, msg.str());
+  trimBuffers();
+}
+
+StateInit Estimator::makeStateInit(const InitialState& init) const {
+  StateInit s;
+  s.t_ns = init.t_ns;
+  s.imu = init.imu;
+  s.P_imu = init.P;
+  const XiOptions& k = options_.kinematics;
+  switch (k.mode) {
+    case KinematicsMode::kXi:
+      s.xi = k.xi_prior;
+      s.P_xi = k.xi_prior_sigma.array().square().matrix().asDiagonal();
+      break;
+    case KinematicsMode::kOrdinary:
+      s.xi = differentialDriveXi(k.track_width_m);
+      s.P_xi = Mat5::Identity() * kFixedVariance;
+      break;
+    case KinematicsMode::kOrdinaryB: {
+      s.xi = differentialDriveXi(k.track_width_m);
+      const Xi J = trackWidthDirection();
+      s.P_xi = J * J.transpose() * (k.track_width_sigma_m * k.track_width_sigma_m) +
+               Mat5::Identity() * kFixedVariance;
+      break;
+    }
+  }
+  s.use_manifold = false;
+  return s;
+}
+
+// --- decisions ----------------------------------------------------------------
+
+MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns) const {
+  MotionSinceKeyframe m;
+  m.elapsed_s = toSeconds(t_ns - last_keyframe_ns_);
+  m.still = isStill(t_ns);
+  if (!wheels_.empty() && t_ns > last_keyframe_ns_) {
+    const TimeNs t_end = std::min(t_ns, wheels_.back().t_ns);
+    if (t_end > last_keyframe_ns_) {
+      const OdometryIncrement inc =
+          preintegrateWheels(wheels_, last_keyframe_ns_, t_end, state_->xi(), options_.odometry.noise);
+      m.distance_m = inc.distance_m;
+      m.yaw_rad = inc.yaw_rad;
+    }
+  }
+  return m;
+}
+
+bool Estimator::isStill(TimeNs t_ns) const {
+  const TimeNs t0 = t_ns - fromSeconds(options_.still_window_s);
+  if (imu_.empty() || wheels_.empty() || imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return false;
+  return detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), options_.initialization.still).still;
+}
+
+KeyframeReason Estimator::decide(TimeNs t_ns) const {
+  if (!initialized() || t_ns <= state_->timeNs()) return KeyframeReason::kNone;
+  if (state_->clones().empty()) return KeyframeReason::kMaxInterval;  // the first keyframe
+  const MotionSinceKeyframe motion = motionSinceKeyframe(t_ns);
+  const KeyframeReason reason = keyframeDecision(motion, options_.keyframes);
+  if (reason == KeyframeReason::kNone && motion.still && motion.elapsed_s >= options_.max_still_interval_s)
+    return KeyframeReason::kMaxInterval;
+  return reason;
+}
+
+// --- processing ---------------------------------------------------------------
+
+void Estimator::processPending() {
+  if (!pending_ || imu_.empty() || imu_.back().t_ns < pending_->t_ns) return;
+  const PendingKeyframe p = *pending_;
+  pending_.reset();
+  p.zupt ? processStill(p.t_ns) : processKeyframe(p);
+}
+
+void Estimator::propagateTo(TimeNs t_ns) {
+  if (t_ns <= state_->timeNs()) return;
+  const bool hold = options_.kinematics.hold_xi_when_degenerate && xi_degenerate_;
+  const PropagationReport report = (hold ? propagator_xi_held_ : propagator_).propagate(*state_, imu_, t_ns);
+  if (report.max_step_s > kImuGapS) {
+    ++counters_.imu_gaps;
+    std::ostringstream msg;
+    msg << "IMU gap of " << report.max_step_s << " s bridged";
+    event(t_ns, msg.str());
+  }
+}
+
+void Estimator::processStill(TimeNs t_ns) {
+  if (t_ns <= state_->timeNs()) return;
+  propagateTo(t_ns);
+  const TimeNs t0 = t_ns - fromSeconds(options_.still_window_s);
+  const StillStats still = detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), options_.initialization.still);
+  if (!zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt).ok()) {
+    ++counters_.update_failures;
+    event(t_ns, "zero-velocity update failed");
+  }
+  ++counters_.zero_velocity_updates;
+  last_still_update_ns_ = t_ns;
+  checkHealthAndRecover(t_ns);
+  trimBuffers();
+}
+
+void Estimator::processKeyframe(const PendingKeyframe& p) {
+  if (p.t_ns <= state_->timeNs()) return;
+  const Clock::time_point t_start = Clock::now();
+  KeyframeTiming timing;
+  propagateTo(p.t_ns);
+  timing.propagation_ms = msSince(t_start);
+
+  const TimeNs previous = state_->clones().empty() ? -1 : state_->clones().rbegin()->first;
+  const TimeNs t = state_->augmentClone();
+
+  Clock::time_point t_stage = Clock::now();
+  OdometryUpdateStats odo;
+  if (options_.use_wheels && previous >= 0) {
+    odo = odometry_.update(*state_, wheels_, previous, t);
+    switch (odo.outcome) {
+      case OdometryUpdateOutcome::kApplied: ++counters_.odometry_applied; break;
+      case OdometryUpdateOutcome::kAppliedAfterXiRelease:
+        ++counters_.odometry_applied;
+        ++counters_.xi_releases;
+        event(t, "wheels disagree persistently (terrain change?): xi released");
+        break;
+      case OdometryUpdateOutcome::kGatedOut:
+        ++counters_.odometry_gated_out;
+        event(t, "odometry constraint rejected by the chi-square gate (slip?)");
+        break;
+      case OdometryUpdateOutcome::kSampleGap:
+        ++counters_.odometry_gaps;
+        event(t, "odometry constraint skipped: wheel-sample gap");
+        break;
+      case OdometryUpdateOutcome::kUpdateFailed:
+        ++counters_.update_failures;
+        event(t, "odometry update failed");
+        break;
+      case OdometryUpdateOutcome::kNoSamples: break;
+    }
+  }
+  timing.odometry_ms = msSince(t_stage);
+
+  t_stage = Clock::now();
+  MsckfStats msckf;
+  if (p.frame) {
+    for (const FeatureObservation& f : p.frame->features) {
+      const std::optional<Vec2> xy = calib_.camera->undistort(f.uv);
+      if (!xy) {
+        ++counters_.undistort_failed;
+        continue;
+      }
+      features_.add(f.feature_id, t, *xy);
+    }
+  }
+  std::vector<FeatureTrack> tracks = features_.takeLost(t);
+  const bool window_full = static_cast<int>(state_->clones().size()) > options_.max_clones;
+  const TimeNs oldest = state_->clones().begin()->first;
+  if (window_full) {
+    std::vector<FeatureTrack> spanning = features_.takeObservedAt(oldest);
+    tracks.insert(tracks.end(), std::make_move_iterator(spanning.begin()), std::make_move_iterator(spanning.end()));
+  }
+  if (msckf_ && !tracks.empty()) {
+    msckf = msckf_->update(*state_, std::move(tracks));
+    counters_.msckf_features_used += msckf.used;
+    counters_.msckf_gated_out += msckf.gated_out;
+    counters_.msckf_triangulation_failed += msckf.triangulation_failed;
+    if (!msckf.update_ok) {
+      ++counters_.update_failures;
+      event(t, "MSCKF update failed");
+    }
+  }
+  if (window_full) {
+    state_->marginalizeClone(oldest);
+    features_.removeCloneTime(oldest);
+  }
+  timing.msckf_ms = msSince(t_stage);
+
+  const XiObservability obs = xi_observability_.evaluate();
+  xi_degenerate_ = obs.degenerate;
+  xi_observability_value_ = obs.smallest_singular_value;
+  checkHealthAndRecover(t);
+
+  last_keyframe_ns_ = t;
+  ++counters_.keyframes;
+  if (!p.frame) ++counters_.wheel_keyframes;
+  timing.total_ms = msSince(t_start);
+  KeyframeEstimate e = makeEstimate(p);
+  e.msckf = msckf;
+  e.odometry = odo;
+  e.timing = timing;
+  estimates_.push_back(e);
+  trimBuffers();
+}
+
+KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
+  KeyframeEstimate e;
+  const ImuState& x = state_->imu();
+  e.t_ns = state_->timeNs();
+  e.T_G_O = x.pose() * calib_.T_I_O;
+  // [dtheta_O; dp_G_O] = J [dtheta_I; dp_G_I]: dtheta_O = R_O_I dtheta_I,
+  // dp_G_O = dp_G_I - R_G_I [p_I_O]x dtheta_I.
+  Mat6 J = Mat6::Zero();
+  J.block<3, 3>(kPoseRotOffset, kPoseRotOffset) = calib_.T_I_O.R.transpose();
+  J.block<3, 3>(kPosePosOffset, kPoseRotOffset) = -x.R_G_I * skew(calib_.T_I_O.p);
+  J.block<3, 3>(kPosePosOffset, kPosePosOffset) = Mat3::Identity();
+  const MatX P_I = state_->covarianceOf({State::imuPoseBlock()});
+  e.P_O = J * P_I * J.transpose();
+  e.v_G_I = x.v_G_I;
+  e.b_g = x.b_g;
+  e.b_a = x.b_a;
+  e.xi = state_->xi();
+  e.xi_sigma = state_->covarianceOf({State::xiBlock()}).diagonal().cwiseMax(0.0).cwiseSqrt();
+  e.xi_degenerate = xi_degenerate_;
+  e.xi_observability = xi_observability_value_;
+  e.reason = p.reason;
+  e.from_camera = p.frame.has_value();
+  e.num_clones = static_cast<int>(state_->clones().size());
+  return e;
+}
+
+void Estimator::checkHealthAndRecover(TimeNs t_ns) {
+  const CovarianceHealth health = state_->checkHealth();
+  const bool mean_ok = state_->imu().v_G_I.allFinite() && state_->imu().p_G_I.allFinite() && state_->xi().allFinite();
+  if (health.ok() && mean_ok) return;
+  // Recover: restart the filter around the current mean (or the initial one
+  // if the mean itself is broken), with the initial uncertainty.
+  ++counters_.covariance_resets;
+  event(t_ns, "filter reset: " + (health.ok() ? std::string("non-finite mean") : health.describe()));
+  StateInit s = initial_;
+  s.t_ns = state_->timeNs();
+  if (mean_ok) {
+    s.imu = state_->imu();
+    s.xi = state_->xi();
+  }
+  state_ = std::make_unique<State>(s);
+  features_ = FeatureDatabase();
+  last_keyframe_ns_ = s.t_ns;
+}
+
+void Estimator::trimBuffers() {
+  // IMU: what the still window needs behind the state time. Wheels: from the
+  // last keyframe (the next odometry interval starts there) or the still window.
+  const TimeNs keep_imu = state_->timeNs() - fromSeconds(options_.still_window_s + 0.1);
+  const TimeNs keep_wheels =
+      std::min(last_keyframe_ns_, state_->timeNs() - fromSeconds(options_.still_window_s + 0.1)) - fromSeconds(0.05);
+  auto trim = [](auto& buffer, TimeNs keep_from) {
+    // Keep one sample before keep_from so interpolation at keep_from works.
+    auto it = std::lower_bound(buffer.begin(), buffer.end(), keep_from,
+                               [](const auto& s, TimeNs t) { return s.t_ns < t; });
+    if (it != buffer.begin()) --it;
+    // Erase in chunks: front erases on a vector are O(n).
+    if (it - buffer.begin() > 256) buffer.erase(buffer.begin(), it);
+  };
+  trim(imu_, keep_imu);
+  trim(wheels_, keep_wheels);
+}
+
+void Estimator::event(TimeNs t_ns, const std::string& what) {
+  if (events_.size() < kMaxEvents) events_.push_back({t_ns, what});
+}
+
+}  // namespace skidvio

@@ -1,0 +1,164 @@
+#pragma once
+/// The estimator: the composition of the filter's pieces (DESIGN.md sections
+/// 4-9). It only decides what runs when; each measurement lives in its own
+/// updater. Feed samples in time order (addImu, addWheel, addFrame); take the
+/// per-keyframe estimates with takeEstimates().
+///
+/// Per keyframe (a camera frame the keyframe policy accepts, or in
+/// wheel-inertial mode a wheel sample): IMU propagation to the frame time,
+/// clone augmentation, odometry update between the last two clones, one
+/// MSCKF update with the tracks that ended or span the window,
+/// marginalization of the oldest clone. Frames in between are not processed
+/// at all; a robot standing still gets zero-velocity updates and no clones.
+///
+/// Faults degrade, never kill: non-finite or out-of-order samples are
+/// dropped and counted, sample gaps skip the odometry update, a camera
+/// blackout falls back to wheel-inertial keyframes, an unhealthy covariance
+/// is reset around the current mean; every such event is counted and
+/// recorded (the first ones with their time) for the report.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/camera_model.h"
+#include "filter/estimator_options.h"
+#include "filter/feature_database.h"
+#include "filter/initializer.h"
+#include "filter/state.h"
+#include "filter/xi_observability.h"
+
+namespace skidvio {
+
+/// Fixed calibration of the sensor rig.
+struct Calibration {
+  Pose T_I_O;                                  ///< odometer frame in the IMU frame
+  Pose T_I_C;                                  ///< camera frame in the IMU frame
+  std::shared_ptr<const CameraModel> camera;   ///< may be null when use_camera is false
+};
+
+/// Cost of one keyframe by stage, milliseconds of wall time.
+struct KeyframeTiming {
+  double propagation_ms = 0.0;
+  double odometry_ms = 0.0;
+  double msckf_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+/// The estimate at one keyframe.
+struct KeyframeEstimate {
+  TimeNs t_ns = 0;
+  Pose T_G_O;                ///< robot base pose
+  Mat6 P_O = Mat6::Zero();   ///< covariance of [dtheta_O; dp_G_O] (right perturbation of R_G_O)
+  Vec3 v_G_I = Vec3::Zero();
+  Vec3 b_g = Vec3::Zero();
+  Vec3 b_a = Vec3::Zero();
+  Xi xi = Xi::Zero();
+  Xi xi_sigma = Xi::Zero();
+  bool xi_degenerate = true;         ///< recent motion does not identify xi (paper lemma)
+  double xi_observability = 0.0;     ///< smallest relative singular value of O_c
+  KeyframeReason reason = KeyframeReason::kNone;
+  bool from_camera = true;           ///< false in wheel-inertial mode
+  int num_clones = 0;
+  MsckfStats msckf;
+  OdometryUpdateStats odometry;
+  KeyframeTiming timing;
+};
+
+/// Counts of everything that did not go as planned, and of the work done.
+struct EstimatorCounters {
+  long imu_samples = 0, wheel_samples = 0, frames = 0;
+  long imu_dropped = 0, wheel_dropped = 0, frames_dropped = 0;  ///< non-finite or not after the previous
+  long frames_skipped = 0;       ///< not keyframes: never processed
+  long keyframes = 0, wheel_keyframes = 0;
+  long zero_velocity_updates = 0;
+  long odometry_applied = 0, odometry_gated_out = 0, odometry_gaps = 0;
+  long xi_releases = 0;          ///< terrain changes: xi's covariance re-inflated
+  long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
+  long undistort_failed = 0;
+  long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
+  long imu_gaps = 0;             ///< propagations with a step longer than 50 ms
+  long update_failures = 0, covariance_resets = 0;
+};
+
+/// A fault and when it happened.
+struct HealthEvent {
+  TimeNs t_ns = 0;
+  std::string what;
+};
+
+class Estimator {
+ public:
+  /// Throws std::invalid_argument on inconsistent options (e.g. the camera
+  /// enabled without a camera model, an unusable xi prior).
+  Estimator(const EstimatorOptions& options, const Calibration& calibration);
+
+  void addImu(const ImuSample& sample);
+  void addWheel(const WheelSample& sample);
+  /// A camera frame of distorted pixel tracks. Only keyframes are processed.
+  void addFrame(const FeatureFrame& frame);
+  /// Whether a frame at t_ns would be a keyframe now, so a caller can skip
+  /// decoding an image that would be thrown away.
+  bool wantsFrame(TimeNs t_ns) const;
+  /// Processes what is still pending at the end of the data.
+  void finish();
+
+  bool initialized() const { return state_ != nullptr; }
+  /// Estimates of the keyframes processed since the last call.
+  std::vector<KeyframeEstimate> takeEstimates();
+  const EstimatorCounters& counters() const { return counters_; }
+  /// The first kMaxEvents events (later ones are only counted).
+  const std::vector<HealthEvent>& events() const { return events_; }
+  static constexpr std::size_t kMaxEvents = 200;
+  /// Null before initialization.
+  const State* state() const { return state_.get(); }
+
+ private:
+  struct PendingKeyframe {
+    TimeNs t_ns = 0;
+    std::optional<FeatureFrame> frame;
+    KeyframeReason reason = KeyframeReason::kNone;
+    bool zupt = false;  ///< a zero-velocity update instead of a keyframe
+  };
+
+  void tryInitialize();
+  StateInit makeStateInit(const InitialState& init) const;
+  MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns) const;
+  bool isStill(TimeNs t_ns) const;
+  KeyframeReason decide(TimeNs t_ns) const;
+  void processPending();
+  void processKeyframe(const PendingKeyframe& pending);
+  void processStill(TimeNs t_ns);
+  void propagateTo(TimeNs t_ns);
+  void checkHealthAndRecover(TimeNs t_ns);
+  void trimBuffers();
+  void event(TimeNs t_ns, const std::string& what);
+  KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
+
+  EstimatorOptions options_;
+  Calibration calib_;
+  ImuPropagator propagator_;
+  ImuPropagator propagator_xi_held_;
+  OdometryUpdater odometry_;
+  std::unique_ptr<MsckfUpdater> msckf_;
+  FeatureDatabase features_;
+  XiObservabilityWindow xi_observability_;
+
+  std::unique_ptr<State> state_;
+  StateInit initial_;  ///< kept for covariance resets
+  std::vector<ImuSample> imu_;
+  std::vector<WheelSample> wheels_;
+  std::optional<PendingKeyframe> pending_;
+  TimeNs last_keyframe_ns_ = 0;
+  TimeNs last_frame_ns_ = -1;
+  TimeNs last_still_update_ns_ = 0;
+  bool camera_silent_ = false;
+  bool xi_degenerate_ = true;
+  double xi_observability_value_ = 0.0;
+
+  std::vector<KeyframeEstimate> estimates_;
+  EstimatorCounters counters_;
+  std::vector<HealthEvent> events_;
+};
+
+}  // namespace skidvio

@@ -1,0 +1,130 @@
+#include "filter/estimator_config.h"
+
+namespace skidvio {
+
+const EnumNames<KinematicsMode>& kinematicsModeNames() {
+  static const EnumNames<KinematicsMode> names = {
+      {"xi", KinematicsMode::kXi}, {"ordinary", KinematicsMode::kOrdinary}, {"ordinary-b", KinematicsMode::kOrdinaryB}};
+  return names;
+}
+
+void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
+  in.readEnum("mode", o.kinematics.mode, kinematicsModeNames());
+  in.readInRange("max_clones", o.max_clones, 2, 100);
+  in.read("use_camera", o.use_camera);
+  in.read("use_wheels", o.use_wheels);
+  in.read("use_zupt", o.use_zupt);
+  in.read("use_fej", o.propagation.use_fej);
+  in.readPositive("track_width_sigma", o.kinematics.track_width_sigma_m);
+  in.readPositive("init_window_s", o.init_window_s);
+  in.readPositive("camera_timeout_s", o.camera_timeout_s);
+  {
+    ConfigReader k = in.child("keyframe");
+    k.readPositive("min_translation_m", o.keyframes.min_translation_m);
+    k.readPositive("min_rotation_deg", o.keyframes.min_rotation_deg);
+    k.readPositive("max_interval_s", o.keyframes.max_interval_s);
+    k.readNonNegative("min_interval_s", o.keyframes.min_interval_s);
+    k.readPositive("max_still_interval_s", o.max_still_interval_s);
+  }
+  {
+    ConfigReader m = in.child("msckf");
+    m.readInRange("max_features", o.msckf.max_features, 1, 1000);
+    m.readInRange("min_observations", o.msckf.min_observations, 2, 100);
+    m.readPositive("chi2_multiplier", o.msckf.chi2_multiplier);
+    m.readPositive("min_depth_m", o.msckf.triangulation.min_depth);
+    m.readPositive("max_depth_m", o.msckf.triangulation.max_depth);
+  }
+  {
+    ConfigReader w = in.child("odometry");
+    w.readNonNegative("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m);
+    w.readNonNegative("roll_pitch_per_sqrt_m", o.odometry.noise.roll_pitch_per_sqrt_m);
+    w.readPositive("chi2_multiplier", o.odometry.chi2_multiplier);
+    w.readPositive("max_sample_gap_s", o.odometry.max_sample_gap_s);
+  }
+  {
+    ConfigReader z = in.child("zupt");
+    z.readPositive("sigma_velocity", o.zupt.sigma_velocity);
+    z.readPositive("sigma_gyro", o.zupt.sigma_gyro);
+    z.readPositive("still_window_s", o.still_window_s);
+    z.readPositive("max_wheel_speed", o.initialization.still.max_wheel_speed);
+    z.readPositive("max_gyro_deviation", o.initialization.still.max_gyro_norm);
+    z.readPositive("max_accel_std", o.initialization.still.max_accel_std);
+  }
+  {
+    ConfigReader d = in.child("degeneracy");
+    d.readPositive("window_s", o.kinematics.degeneracy_window_s);
+    d.readInRange("rank_tolerance", o.kinematics.degeneracy_rank_tolerance, 0.0, 1.0);
+    d.read("hold_xi", o.kinematics.hold_xi_when_degenerate);
+  }
+}
+
+void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
+  out.writeEnum("mode", o.kinematics.mode, kinematicsModeNames(), "xi | ordinary | ordinary-b");
+  out.write("max_clones", o.max_clones, "clones in the window");
+  out.write("use_camera", o.use_camera);
+  out.write("use_wheels", o.use_wheels);
+  out.write("use_zupt", o.use_zupt);
+  out.write("use_fej", o.propagation.use_fej);
+  out.write("track_width_sigma", o.kinematics.track_width_sigma_m, "m, prior sigma of b in ordinary-b");
+  out.write("init_window_s", o.init_window_s, "s");
+  out.write("camera_timeout_s", o.camera_timeout_s, "s without frames before wheel-inertial keyframes");
+  out.beginSection("keyframe");
+  out.write("min_translation_m", o.keyframes.min_translation_m, "m");
+  out.write("min_rotation_deg", o.keyframes.min_rotation_deg, "deg");
+  out.write("max_interval_s", o.keyframes.max_interval_s, "s, while moving");
+  out.write("min_interval_s", o.keyframes.min_interval_s, "s");
+  out.write("max_still_interval_s", o.max_still_interval_s, "s, one keyframe this often when parked");
+  out.endSection();
+  out.beginSection("msckf");
+  out.write("max_features", o.msckf.max_features, "per update");
+  out.write("min_observations", o.msckf.min_observations);
+  out.write("chi2_multiplier", o.msckf.chi2_multiplier);
+  out.write("min_depth_m", o.msckf.triangulation.min_depth, "m");
+  out.write("max_depth_m", o.msckf.triangulation.max_depth, "m");
+  out.endSection();
+  out.beginSection("odometry");
+  out.write("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m, "m/sqrt(m), terrain roughness");
+  out.write("roll_pitch_per_sqrt_m", o.odometry.noise.roll_pitch_per_sqrt_m, "rad/sqrt(m), terrain roughness");
+  out.write("chi2_multiplier", o.odometry.chi2_multiplier);
+  out.write("max_sample_gap_s", o.odometry.max_sample_gap_s, "s");
+  out.endSection();
+  out.beginSection("zupt");
+  out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");
+  out.write("sigma_gyro", o.zupt.sigma_gyro, "rad/s");
+  out.write("still_window_s", o.still_window_s, "s");
+  out.write("max_wheel_speed", o.initialization.still.max_wheel_speed, "m/s");
+  out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm, "rad/s");
+  out.write("max_accel_std", o.initialization.still.max_accel_std, "m/s^2");
+  out.endSection();
+  out.beginSection("degeneracy");
+  out.write("window_s", o.kinematics.degeneracy_window_s, "s");
+  out.write("rank_tolerance", o.kinematics.degeneracy_rank_tolerance, "relative singular value");
+  out.write("hold_xi", o.kinematics.hold_xi_when_degenerate, "hold xi's random walk while degenerate");
+  out.endSection();
+}
+
+void applyRobotConfig(const RobotConfig& robot, EstimatorOptions& o) {
+  ImuNoise& n = o.propagation.noise;
+  n.sigma_gyro = robot.imu.gyroscope_noise_density;
+  n.sigma_accel = robot.imu.accelerometer_noise_density;
+  n.sigma_gyro_bias = robot.imu.gyroscope_random_walk;
+  n.sigma_accel_bias = robot.imu.accelerometer_random_walk;
+  o.propagation.gravity_magnitude = robot.imu.gravity_magnitude;
+  o.initialization.gravity = robot.imu.gravity_magnitude;
+  o.propagation.sigma_xi_rw = robot.kinematics.xi_random_walk;
+  o.odometry.noise.speed_density = robot.wheels.speed_noise_density;
+  o.kinematics.xi_prior = robot.kinematics.xi_prior;
+  o.kinematics.xi_prior_sigma = robot.kinematics.xi_prior_sigma;
+  o.kinematics.track_width_m = robot.kinematics.track_width;
+  o.msckf.pixel_sigma = robot.camera.pixel_noise_sigma;
+}
+
+Calibration calibrationFromRobot(const RobotConfig& robot) {
+  Calibration c;
+  c.T_I_O = robot.T_I_O;
+  c.T_I_C = robot.camera.T_I_C;
+  c.camera = makeCamera(robot.camera.intrinsics);
+  return c;
+}
+
+}  // namespace skidvio

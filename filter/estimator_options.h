@@ -1,0 +1,60 @@
+#pragma once
+/// Options of the estimator composition (issue 4/5): which constraints run,
+/// with what noise, and the window. Every field has an in-class default; the
+/// config layer (tools) fills them from YAML.
+#include "core/icr_model.h"
+#include "filter/imu_propagator.h"
+#include "filter/initializer.h"
+#include "filter/keyframe_policy.h"
+#include "filter/msckf_updater.h"
+#include "filter/odometry_updater.h"
+#include "filter/zero_velocity_update.h"
+
+namespace skidvio {
+
+/// How the wheel speeds become motion (paper Tables: with / without xi).
+enum class KinematicsMode {
+  kXi,          ///< the five ICR parameters estimated online (the paper's method)
+  kOrdinary,    ///< xi fixed at [0, b/2, -b/2, 1, 1] (differential drive, "without xi")
+  kOrdinaryB,   ///< differential drive with only the track width b estimated
+};
+
+/// How xi is treated: estimated, fixed, or only b (the robot's geometry and
+/// the prior come from the robot config, core/robot_config.h).
+struct XiOptions {
+  KinematicsMode mode = KinematicsMode::kXi;
+  Xi xi_prior = differentialDriveXi(0.56);
+  Xi xi_prior_sigma = (Xi() << 0.05, 0.1, 0.1, 0.1, 0.1).finished();
+  double track_width_m = 0.56;          ///< b of the ordinary modes
+  double track_width_sigma_m = 0.1;     ///< prior sigma of b in ordinary-b
+  /// Hold xi's random walk while the recent motion makes it unidentifiable.
+  bool hold_xi_when_degenerate = false;
+  double degeneracy_window_s = 10.0;
+  double degeneracy_rank_tolerance = 0.02;
+};
+
+struct EstimatorOptions {
+  int max_clones = 11;
+  bool use_camera = true;
+  bool use_wheels = true;
+  bool use_zupt = true;
+  XiOptions kinematics;
+  PropagatorParams propagation;
+  InitializerOptions initialization;
+  double init_window_s = 1.0;       ///< data used for the initialization
+  KeyframePolicyOptions keyframes;
+  MsckfOptions msckf;
+  OdometryUpdateOptions odometry;
+  ZeroVelocityOptions zupt;
+  double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update
+  /// Without a camera frame for this long, keyframes come from the wheels
+  /// alone (wheel-inertial mode), until frames return.
+  double camera_timeout_s = 0.5;
+  /// A robot parked longer than this still makes one keyframe, so the wheel
+  /// buffer (kept from the last keyframe) stays bounded on any run length.
+  double max_still_interval_s = 30.0;
+  /// Zero-velocity updates at most this often while still (s).
+  double zupt_interval_s = 0.1;
+};
+
+}  // namespace skidvio

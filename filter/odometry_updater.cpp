@@ -1,0 +1,53 @@
+#include "filter/odometry_updater.h"
+
+#include "filter/odometry_residual.h"
+
+namespace skidvio {
+
+OdometryUpdater::OdometryUpdater(const OdometryUpdateOptions& options, const Pose& T_I_O)
+    : options_(options), T_I_O_(T_I_O) {}
+
+OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<WheelSample>& wheels, TimeNs t0,
+                                            TimeNs t1) {
+  OdometryUpdateStats stats;
+  if (wheels.empty()) return stats;
+  const OdometryIncrement inc = preintegrateWheels(wheels, t0, t1, state.xi(), options_.noise);
+  stats.distance_m = inc.distance_m;
+  if (inc.max_gap_s > options_.max_sample_gap_s) {
+    stats.outcome = OdometryUpdateOutcome::kSampleGap;
+    return stats;
+  }
+  const Clone& c0 = state.clone(t0);
+  const Clone& c1 = state.clone(t1);
+  const OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi());
+
+  MatX H(6, 6 + 6 + 5);
+  H << res.H_clone0, res.H_clone1, res.H_xi;
+  const std::vector<StateBlock> blocks = {c0.block(), c1.block(), State::xiBlock()};
+  const MatX R = inc.covariance;
+  ChiSquareTest gate = chiSquareTest(res.r, state.projectCovariance(H, blocks) + R, chi2_, options_.chi2_multiplier);
+  stats.mahalanobis_sq = gate.mahalanobis_squared;
+  bool released = false;
+  if (!gate.passed && options_.release_xi_after_rejections > 0 &&
+      consecutive_rejections_ + 1 >= options_.release_xi_after_rejections) {
+    state.addProcessNoise(State::xiBlock(), options_.xi_release_sigma.array().square().matrix());
+    gate = chiSquareTest(res.r, state.projectCovariance(H, blocks) + R, chi2_, options_.chi2_multiplier);
+    released = true;
+  }
+  if (!gate.passed) {
+    ++consecutive_rejections_;
+    stats.outcome = OdometryUpdateOutcome::kGatedOut;
+    return stats;
+  }
+  consecutive_rejections_ = 0;
+  // State::update takes r = z - h(x) ~ H dx. Our residual is h - z (DESIGN.md
+  // section 6: predicted from the clones minus measured by the wheels) and H
+  // is its derivative, so the update gets -r.
+  const VecX r = -res.r;
+  stats.outcome = !state.update(H, blocks, r, R).ok() ? OdometryUpdateOutcome::kUpdateFailed
+                  : released                          ? OdometryUpdateOutcome::kAppliedAfterXiRelease
+                                                      : OdometryUpdateOutcome::kApplied;
+  return stats;
+}
+
+}  // namespace skidvio

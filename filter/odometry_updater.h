@@ -1,0 +1,58 @@
+#pragma once
+/// The ICR odometry EKF update between two consecutive clones (DESIGN.md
+/// section 6, docs/odometry_constraint.md): preintegrate the wheel speeds
+/// with the current xi, compare with the clones' relative pose through T_I_O,
+/// chi-square gate (a slip burst is rejected, not absorbed), update clones and
+/// xi together.
+#include <vector>
+
+#include "filter/chi_square.h"
+#include "filter/odometry_preintegrator.h"
+#include "filter/state.h"
+
+namespace skidvio {
+
+struct OdometryUpdateOptions {
+  OdometryNoise noise;
+  double chi2_multiplier = 1.0;  ///< scales the 95% threshold (6 dof)
+  /// Wheel-sample spacing (s) above which the interval is not used.
+  double max_sample_gap_s = 0.1;
+  /// Terrain change: after this many consecutive rejections the wheels
+  /// disagree for longer than a slip burst lasts, so xi is let free again
+  /// (its variance grows by (xi_release_sigma)^2) and the gate is retried.
+  /// 0 disables it.
+  int release_xi_after_rejections = 3;
+  Vec5 xi_release_sigma = (Vec5() << 0.02, 0.05, 0.05, 0.05, 0.05).finished();
+};
+
+enum class OdometryUpdateOutcome {
+  kApplied,
+  kAppliedAfterXiRelease,  ///< applied after a terrain change let xi free
+  kGatedOut,
+  kSampleGap,
+  kNoSamples,
+  kUpdateFailed,
+};
+
+struct OdometryUpdateStats {
+  OdometryUpdateOutcome outcome = OdometryUpdateOutcome::kNoSamples;
+  double mahalanobis_sq = 0.0;
+  double distance_m = 0.0;
+};
+
+class OdometryUpdater {
+ public:
+  OdometryUpdater(const OdometryUpdateOptions& options, const Pose& T_I_O);
+
+  /// Uses the interval between the clones at t0 and t1 (both in the state).
+  /// Counts consecutive rejections (see release_xi_after_rejections).
+  OdometryUpdateStats update(State& state, const std::vector<WheelSample>& wheels, TimeNs t0, TimeNs t1);
+
+ private:
+  int consecutive_rejections_ = 0;
+  OdometryUpdateOptions options_;
+  Pose T_I_O_;
+  ChiSquareTable chi2_;
+};
+
+}  // namespace skidvio

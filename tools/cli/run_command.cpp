@@ -1,0 +1,117 @@
+// skidvio run --dataset DIR [--config FILE] [--out DIR] [--set key=value]...
+// [--mode xi|ordinary|ordinary-b] [--camera auto|tracks|images|none]
+// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--quiet]
+// Runs the estimator over a dataset and writes the trajectory, xi, timing,
+// the effective config and a report into the output folder (docs/outputs.md).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "core/error.h"
+#include "tools/cli/commands.h"
+#include "tools/run/dataset_runner.h"
+#include "tools/run/run_report.h"
+
+namespace skidvio::cli {
+namespace {
+
+struct RunArgs {
+  std::string dataset, config, out, mode, camera = "auto", xi_offset;
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+std::string defaultConfig(const std::string& dataset) {
+  const std::filesystem::path in_dataset = std::filesystem::path(dataset) / "config.yaml";
+  if (std::filesystem::exists(in_dataset)) return in_dataset.string();
+  throw InputError(dataset, "no --config given and the dataset has no config.yaml");
+}
+
+Vec5 parseOffset(const std::string& text) {
+  Vec5 v;
+  std::stringstream in(text);
+  std::string field;
+  int i = 0;
+  while (std::getline(in, field, ',')) {
+    if (i >= 5) break;
+    try {
+      std::size_t used = 0;
+      v(i) = std::stod(field, &used);
+      if (used != field.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError("--xi-init-offset", "expected 5 comma-separated numbers, got '" + text + "'");
+    }
+    ++i;
+  }
+  if (i != 5) throw InputError("--xi-init-offset", "expected 5 comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+int run(const RunArgs& a) {
+  RunConfig config = loadRunConfig(a.config.empty() ? defaultConfig(a.dataset) : a.config, a.overrides);
+  if (!a.mode.empty()) {
+    bool found = false;
+    for (const auto& [name, mode] : kinematicsModeNames())
+      if (name == a.mode) config.filter.kinematics.mode = mode, found = true;
+    if (!found) throw InputError("--mode", "expected xi, ordinary or ordinary-b, got '" + a.mode + "'");
+  }
+  if (!a.xi_offset.empty()) config.filter.kinematics.xi_prior += parseOffset(a.xi_offset);
+  const CameraSource source = a.camera == "tracks" ? CameraSource::kTracks
+                              : a.camera == "images" ? CameraSource::kImages
+                              : a.camera == "none"   ? CameraSource::kNone
+                                                     : CameraSource::kAuto;
+  const std::filesystem::path out =
+      a.out.empty() ? std::filesystem::path("runs") / std::filesystem::path(a.dataset).filename() : std::filesystem::path(a.out);
+  RunOutputs outputs(out);
+  {
+    std::ofstream cfg(out / "config_used.yaml");
+    cfg << runConfigToYaml(config);
+  }
+
+  const bool tty = isatty(fileno(stderr));
+  RunCallbacks callbacks;
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
+  callbacks.progress_interval_s = tty ? 0.2 : 10.0;
+  if (!a.quiet) {
+    callbacks.on_progress = [&](const RunProgress& p) {
+      const double speed = p.wall_s > 0 ? p.data_elapsed_s / p.wall_s : 0.0;
+      if (tty)
+        std::fprintf(stderr, "\r  data %8.1f s   %6.1fx real time   %6ld keyframes", p.data_elapsed_s, speed,
+                     p.keyframes);
+      else
+        std::fprintf(stderr, "  data %.1f s, %.1fx real time, %ld keyframes\n", p.data_elapsed_s, speed, p.keyframes);
+    };
+  }
+  const RunSummary summary = runDataset(a.dataset, config, source, callbacks);
+  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  outputs.close();
+  const std::optional<RunAccuracy> accuracy = evaluateRun(outputs.records(), a.dataset);
+  const std::string report = runReportMarkdown(summary, outputs.records(), accuracy, peakResidentMegabytes());
+  std::ofstream(out / "report.md") << report;
+  if (!a.quiet) std::cout << report;
+  std::cout << "outputs in " << out.string() << "/\n";
+  return 0;
+}
+
+}  // namespace
+
+void addRunCommand(CLI::App& app, Commands& commands) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* sub = app.add_subcommand("run", "Run the estimator over a dataset folder and report (docs/outputs.md)");
+  sub->add_option("--dataset", args->dataset, "dataset folder (docs/dataset_format.md)")->required();
+  sub->add_option("--config", args->config, "config file (default: the dataset's config.yaml)");
+  sub->add_option("--out", args->out, "output folder (default: runs/<dataset name>)");
+  sub->add_option("--set", args->overrides, "override a config key, e.g. filter.max_clones=15 (repeatable)");
+  sub->add_option("--mode", args->mode, "kinematics: xi (estimated), ordinary (fixed differential drive), ordinary-b");
+  sub->add_option("--camera", args->camera, "camera input: auto, tracks, images, none")
+      ->check(CLI::IsMember({"auto", "tracks", "images", "none"}));
+  sub->add_option("--xi-init-offset", args->xi_offset, "add dXv,dYl,dYr,dal,dar to the xi prior mean");
+  sub->add_flag("--quiet", args->quiet, "no progress and no report on the terminal");
+  commands.push_back({sub, [args] { return run(*args); }});
+}
+
+}  // namespace skidvio::cli

@@ -1,0 +1,167 @@
+#include "tools/run/dataset_runner.h"
+
+#include <chrono>
+#include <ctime>
+#include <optional>
+
+#include "frontend/feature_tracker.h"
+#include "frontend/image_loader.h"
+
+namespace skidvio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
+// One stream of samples with a look-ahead of one, so streams can be merged by time.
+template <class Reader, class Sample>
+struct Stream {
+  std::optional<Reader> reader;
+  Sample next;
+  bool has_next = false;
+  void advance() { has_next = reader && reader->next(next); }
+  TimeNs t() const { return has_next ? next.t_ns : std::numeric_limits<TimeNs>::max(); }
+};
+
+// The camera: either tracks.csv frames or image entries that are decoded and
+// tracked on demand.
+class CameraInput {
+ public:
+  CameraInput(const Dataset& dataset, CameraSource source, const RunConfig& config, const Calibration& calib) {
+    if (source == CameraSource::kAuto)
+      source = dataset.has(DatasetFile::kTracks)   ? CameraSource::kTracks
+               : dataset.has(DatasetFile::kImages) ? CameraSource::kImages
+                                                   : CameraSource::kNone;
+    if (!config.filter.use_camera) source = CameraSource::kNone;
+    used_ = source;
+    if (source == CameraSource::kTracks) {
+      tracks_.emplace(dataset.openTracks());
+      advance();
+    } else if (source == CameraSource::kImages) {
+      images_.emplace(dataset.openImages());
+      layout_ = dataset.layout();
+      loader_.emplace(config.frontend, calib.camera->width(), calib.camera->height());
+      tracker_.emplace(config.frontend, calib.camera);
+      advance();
+    }
+  }
+  CameraSource used() const { return used_; }
+  TimeNs t() const { return has_next_ ? t_next_ : std::numeric_limits<TimeNs>::max(); }
+
+  /// Feeds the next frame to the estimator (decoding only wanted images).
+  void feed(Estimator& estimator, RunSummary& summary) {
+    if (tracks_) {
+      estimator.addFrame(frame_);
+    } else if (images_) {
+      if (estimator.wantsFrame(image_.t_ns)) {
+        const Clock::time_point t0 = Clock::now();
+        const cv::Mat grey = loader_->load(layout_.imagePath(image_).string());
+        const FeatureFrame frame = tracker_->track(image_.t_ns, grey);
+        summary.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
+        ++summary.images_decoded;
+        estimator.addFrame(frame);
+      } else {
+        estimator.addFrame(FeatureFrame{image_.t_ns, {}});  // counted, skipped unseen
+      }
+    }
+    advance();
+  }
+  ReadStats stats() const {
+    if (tracks_) return tracks_->stats();
+    if (images_) return images_->stats();
+    return ReadStats();
+  }
+
+ private:
+  void advance() {
+    if (tracks_) {
+      has_next_ = tracks_->next(frame_);
+      t_next_ = frame_.t_ns;
+    } else if (images_) {
+      has_next_ = images_->next(image_);
+      t_next_ = image_.t_ns;
+    }
+  }
+
+  CameraSource used_ = CameraSource::kNone;
+  std::optional<TracksReader> tracks_;
+  std::optional<ImageListReader> images_;
+  DatasetLayout layout_{""};
+  std::optional<ImageLoader> loader_;
+  std::optional<FeatureTracker> tracker_;
+  FeatureFrame frame_;
+  ImageEntry image_;
+  bool has_next_ = false;
+  TimeNs t_next_ = 0;
+};
+
+}  // namespace
+
+RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,
+                      const RunCallbacks& callbacks) {
+  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
+  const Calibration calib = calibrationFromRobot(config.base.robot);
+  Estimator estimator(config.filter, calib);
+
+  Stream<ImuReader, ImuSample> imu;
+  imu.reader.emplace(dataset.openImu());
+  imu.advance();
+  Stream<WheelReader, WheelSample> wheels;
+  wheels.reader.emplace(dataset.openWheels());
+  wheels.advance();
+  CameraInput camera(dataset, source, config, calib);
+
+  RunSummary summary;
+  summary.camera_used = camera.used();
+  const Clock::time_point wall0 = Clock::now();
+  const double cpu0 = processCpuSeconds();
+  Clock::time_point last_progress = wall0;
+  TimeNs first_t = -1, last_t = 0;
+
+  auto drain = [&] {
+    for (const KeyframeEstimate& e : estimator.takeEstimates()) {
+      summary.estimator_cpu_s += e.timing.total_ms * 1e-3;
+      if (callbacks.on_keyframe) callbacks.on_keyframe(e);
+    }
+  };
+  while (imu.has_next || wheels.has_next || camera.t() != std::numeric_limits<TimeNs>::max()) {
+    // Merge by time; at equal stamps IMU first, then wheels, then the camera,
+    // so a frame finds the motion data up to its own time.
+    const TimeNs t = std::min({imu.t(), wheels.t(), camera.t()});
+    if (imu.t() == t) {
+      estimator.addImu(imu.next);
+      imu.advance();
+    } else if (wheels.t() == t) {
+      estimator.addWheel(wheels.next);
+      wheels.advance();
+    } else {
+      camera.feed(estimator, summary);
+    }
+    if (first_t < 0) first_t = t;
+    last_t = t;
+    drain();
+    if (callbacks.on_progress) {
+      const Clock::time_point now = Clock::now();
+      if (std::chrono::duration<double>(now - last_progress).count() >= callbacks.progress_interval_s) {
+        last_progress = now;
+        callbacks.on_progress({t, toSeconds(t - first_t), std::chrono::duration<double>(now - wall0).count(),
+                               estimator.counters().keyframes});
+      }
+    }
+  }
+  estimator.finish();
+  drain();
+
+  summary.data_duration_s = first_t >= 0 ? toSeconds(last_t - first_t) : 0.0;
+  summary.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  summary.cpu_s = processCpuSeconds() - cpu0;
+  summary.counters = estimator.counters();
+  summary.events = estimator.events();
+  summary.imu_stats = imu.reader->stats();
+  summary.wheel_stats = wheels.reader->stats();
+  summary.camera_stats = camera.stats();
+  return summary;
+}
+
+}  // namespace skidvio

@@ -1,0 +1,56 @@
+#pragma once
+/// Runs the estimator over a dataset folder (`skidvio run`, issue 8): streams
+/// IMU, wheels and camera in time order into the Estimator and hands every
+/// keyframe estimate to a sink. The camera input is cam0/tracks.csv when
+/// present (simulator) or the images of cam0/data.csv through the frontend;
+/// an image is decoded only when the estimator wants the frame.
+#include <functional>
+#include <string>
+
+#include "core/dataset.h"
+#include "filter/estimator.h"
+#include "tools/run/run_config.h"
+
+namespace skidvio {
+
+enum class CameraSource {
+  kAuto,    ///< tracks.csv if present, else images, else none
+  kTracks,  ///< cam0/tracks.csv (InputError if absent)
+  kImages,  ///< cam0/data.csv through the frontend (InputError if absent)
+  kNone,    ///< wheel-inertial only
+};
+
+struct RunProgress {
+  TimeNs data_t_ns = 0;        ///< time of the latest sample fed
+  double data_elapsed_s = 0.0; ///< data time since the first sample
+  double wall_s = 0.0;         ///< wall time since the start of the run
+  long keyframes = 0;
+};
+
+struct RunSummary {
+  CameraSource camera_used = CameraSource::kNone;
+  double data_duration_s = 0.0;
+  double wall_s = 0.0;
+  double cpu_s = 0.0;            ///< process CPU time of the run
+  double estimator_cpu_s = 0.0;  ///< sum of the keyframe stage timings (s)
+  double decode_s = 0.0;         ///< image decoding and tracking (wall, s)
+  long images_decoded = 0;
+  EstimatorCounters counters;
+  std::vector<HealthEvent> events;
+  ReadStats imu_stats, wheel_stats, camera_stats;
+};
+
+struct RunCallbacks {
+  std::function<void(const KeyframeEstimate&)> on_keyframe;
+  /// Called about every progress_interval_s of wall time.
+  std::function<void(const RunProgress&)> on_progress;
+  double progress_interval_s = 1.0;
+};
+
+/// Runs `config` over the dataset at `dataset_dir`. Throws InputError for an
+/// unusable dataset or config (naming file and line); faults inside the data
+/// are handled by the estimator and reported in the summary.
+RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,
+                      const RunCallbacks& callbacks);
+
+}  // namespace skidvio

@@ -1,0 +1,40 @@
+#include "tools/run/run_outputs.h"
+
+namespace skidvio {
+namespace {
+std::filesystem::path created(const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+}  // namespace
+
+RunOutputs::RunOutputs(const std::filesystem::path& dir)
+    : trajectory_(created(dir) / "trajectory.tum"),
+      xi_(dir / "xi.csv", true),
+      timing_(dir / "timing.csv",
+              "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
+              "odometry_outcome,xi_degenerate") {}
+
+void RunOutputs::write(const KeyframeEstimate& e) {
+  trajectory_.write({e.t_ns, e.T_G_O});
+  xi_.write({e.t_ns, e.xi, e.xi_sigma});
+  timing_.addInt(e.t_ns)
+      .addReal(e.timing.propagation_ms)
+      .addReal(e.timing.odometry_ms)
+      .addReal(e.timing.msckf_ms)
+      .addReal(e.timing.total_ms)
+      .addInt(e.num_clones)
+      .addInt(e.msckf.used)
+      .addInt(static_cast<int>(e.odometry.outcome))
+      .addInt(e.xi_degenerate ? 1 : 0);
+  timing_.endRow();
+  records_.push_back({e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms});
+}
+
+void RunOutputs::close() {
+  trajectory_.close();
+  xi_.close();
+  timing_.close();
+}
+
+}  // namespace skidvio

@@ -1,0 +1,96 @@
+#include "tools/run/run_report.h"
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace skidvio {
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(i, v.size() - 1)];
+}
+
+}  // namespace
+
+double peakResidentMegabytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  }
+  return 0.0;
+}
+
+std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRecord>& records,
+                              const std::optional<RunAccuracy>& acc, double peak_rss_mb) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3);
+  const EstimatorCounters& c = s.counters;
+  const char* camera = s.camera_used == CameraSource::kTracks   ? "cam0/tracks.csv"
+                       : s.camera_used == CameraSource::kImages ? "cam0 images (frontend)"
+                                                                : "none (wheel-inertial)";
+  out << "# skidvio run report\n\n## Data\n\n"
+      << "| | |\n| --- | --- |\n"
+      << "| duration | " << s.data_duration_s << " s |\n"
+      << "| camera input | " << camera << " |\n"
+      << "| IMU / wheel / camera samples | " << c.imu_samples << " / " << c.wheel_samples << " / " << c.frames << " |\n"
+      << "| dropped by the readers (dup./out of order) | " << s.imu_stats.dropped() << " IMU, " << s.wheel_stats.dropped()
+      << " wheel, " << s.camera_stats.dropped() << " camera |\n"
+      << "| dropped by the estimator (non-finite/order) | " << c.imu_dropped << " IMU, " << c.wheel_dropped << " wheel, "
+      << c.frames_dropped << " frames |\n\n";
+
+  std::vector<double> ms;
+  for (const KeyframeRecord& r : records) ms.push_back(r.total_ms);
+  out << "## Timing\n\n| | |\n| --- | --- |\n"
+      << "| wall time | " << s.wall_s << " s (" << (s.wall_s > 0 ? s.data_duration_s / s.wall_s : 0.0)
+      << "x real time) |\n"
+      << "| process CPU | " << s.cpu_s << " s, " << (s.data_duration_s > 0 ? s.cpu_s / s.data_duration_s : 0.0)
+      << " s per s of data |\n"
+      << "| estimator (keyframe stages) | " << s.estimator_cpu_s << " s |\n"
+      << "| image decode + tracking | " << s.decode_s << " s for " << s.images_decoded << " images |\n"
+      << "| per keyframe | median " << percentile(ms, 0.5) << " ms, p99 " << percentile(ms, 0.99) << " ms, max "
+      << percentile(ms, 1.0) << " ms |\n"
+      << "| peak memory | " << peak_rss_mb << " MB |\n\n";
+
+  out << "## Estimator\n\n| | |\n| --- | --- |\n"
+      << "| keyframes | " << c.keyframes << " (" << c.wheel_keyframes << " wheel-inertial), " << c.frames_skipped
+      << " frames skipped |\n"
+      << "| zero-velocity updates | " << c.zero_velocity_updates << " |\n"
+      << "| odometry constraints | " << c.odometry_applied << " applied, " << c.odometry_gated_out
+      << " rejected by the gate, " << c.odometry_gaps << " skipped for wheel gaps, " << c.xi_releases << " xi releases |\n"
+      << "| MSCKF features | " << c.msckf_features_used << " used, " << c.msckf_gated_out << " gated out, "
+      << c.msckf_triangulation_failed << " not triangulated |\n"
+      << "| faults | " << c.imu_gaps << " IMU gaps, " << c.camera_blackouts << " camera blackouts, "
+      << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n\n";
+  if (!s.events.empty()) {
+    out << "## Events (first " << s.events.size() << ")\n\n";
+    for (const HealthEvent& e : s.events) out << "- " << toSeconds(e.t_ns) << " s: " << e.what << "\n";
+    out << "\n";
+  }
+  if (acc) {
+    out << "## Accuracy against ground truth\n\n| | |\n| --- | --- |\n"
+        << "| keyframes matched | " << acc->keyframes_matched << ", path " << acc->path_length_m << " m |\n"
+        << "| ATE (pos-yaw aligned) | RMSE " << acc->ate_posyaw.translation_m.rmse << " m, max "
+        << acc->ate_posyaw.translation_m.max << " m, rotation RMSE " << acc->ate_posyaw.rotation_deg.rmse << " deg |\n"
+        << "| ATE (SE3 aligned) | RMSE " << acc->ate_se3.translation_m.rmse << " m |\n"
+        << "| final drift (x, y, z; norm) | " << acc->final_drift.x() << ", " << acc->final_drift.y() << ", "
+        << acc->final_drift.z() << "; " << acc->final_drift.norm() << " m ("
+        << (acc->path_length_m > 0 ? 100.0 * acc->final_drift.norm() / acc->path_length_m : 0.0) << " %) |\n"
+        << "| NEES position / orientation (expect 3) | " << acc->nees_position << " / " << acc->nees_orientation
+        << " |\n";
+    if (acc->xi) {
+      const XiAccuracy& x = *acc->xi;
+      out << "| xi RMSE [X_v, Y_l, Y_r, a_l, a_r] | " << x.rmse.transpose() << " |\n"
+          << "| xi inside 3 sigma (fraction) | " << x.inside_3sigma.transpose() << " |\n";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace skidvio

@@ -1,0 +1,20 @@
+#pragma once
+/// The human-readable report of a run (report.md) and its one-screen summary.
+#include <optional>
+#include <string>
+
+#include "tools/run/dataset_runner.h"
+#include "tools/run/run_evaluation.h"
+
+namespace skidvio {
+
+/// Markdown: data, timing (CPU per second of data, per-keyframe cost
+/// percentiles, peak memory), counts of dropped and rejected inputs, health
+/// events, and the accuracy when ground truth exists.
+std::string runReportMarkdown(const RunSummary& summary, const std::vector<KeyframeRecord>& records,
+                              const std::optional<RunAccuracy>& accuracy, double peak_rss_mb);
+
+/// Peak resident memory of this process, MB (from /proc/self/status; 0 if unknown).
+double peakResidentMegabytes();
+
+}  // namespace skidvio
