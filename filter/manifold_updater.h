@@ -1,0 +1,117 @@
+#pragma once
+/// The ground-manifold EKF update (DESIGN.md section 7, paper eq. manifold
+/// and M_r; docs/ground_manifold.md): each clone's odometer pose is
+/// constrained to the quadratic surface m (position, 1 row) and its z axis to
+/// the surface normal (2 rows), chi-square gated, one 3-row update of the
+/// clone and m together. The updater owns the anchor of m and moves it with
+/// the robot (maybeReanchor), transforming m and its covariance exactly.
+///
+/// Use from the estimator, with options.enabled:
+///   1. at initialization: prior = updater.initialize(T_G_O); StateInit gets
+///      use_manifold = true, m = prior.m, P_m = prior.P_m (also after a
+///      covariance reset, with the current T_G_O);
+///   2. per keyframe, once the new clone exists (after the odometry update):
+///      updater.update(state, t_clone, T_I_O), then
+///      updater.maybeReanchor(state, p_G_O of that clone).
+/// Each clone is used once: a clone time not after the last one used is refused.
+/// The random walk of m is the propagator's sigma_m_rw (per sqrt(s)) plus
+/// options.sigma_rw_per_sqrt_m (per sqrt(m) driven), in the coordinates of the
+/// current anchor.
+#include "core/pose.h"
+#include "filter/chi_square.h"
+#include "filter/manifold_anchor.h"
+#include "filter/state.h"
+
+namespace skidvio {
+
+struct ManifoldOptions {
+  bool enabled = true;
+  /// Height of the odometer origin above the surface, 1 sigma, m: ground
+  /// roughness plus the quadratic's model error over the window.
+  double sigma_position_m = 0.02;
+  /// Tilt of the robot's z axis against the surface normal, 1 sigma, rad
+  /// (per horizontal axis): suspension, track sinkage, model error.
+  double sigma_normal_rad = 0.02;
+  /// Horizontal distance of the robot from the anchor (m) beyond which the
+  /// anchor moves to the robot.
+  double reanchor_distance_m = 2.0;
+  /// Prior of m at the anchor (the robot's start position, on the ground):
+  /// mean A = 0, c = 0 (the surface through the robot's odometer origin),
+  /// B = the slope normal to the robot's z axis when prior_slope_from_attitude,
+  /// else 0 (level ground). Independent sigmas:
+  bool prior_slope_from_attitude = true;
+  double prior_sigma_curvature = 0.05;  ///< a1, a2, a3, 1/m
+  double prior_sigma_slope = 0.1;       ///< b1, b2 (dimensionless, ~ rad)
+  double prior_sigma_offset_m = 0.05;   ///< c, m
+  double chi2_multiplier = 1.0;         ///< scales the 95% threshold (3 dof)
+  /// Random walk of m per distance driven (units of m per sqrt(metre)), added
+  /// before each clone's update for the horizontal distance since the last
+  /// clone used: the terrain changes with distance, not time. Adds to the
+  /// propagator's per-time sigma_m_rw; zero = off.
+  Vec6 sigma_rw_per_sqrt_m = Vec6::Zero();
+};
+
+/// The prior for StateInit (m, P_m) and the anchor it is expressed in.
+struct ManifoldPrior {
+  Vec6 m = Vec6::Zero();
+  Mat6 P_m = Mat6::Identity();
+  ManifoldAnchor anchor;
+};
+
+/// The prior of the options at the robot pose T_G_O (see ManifoldOptions).
+/// Throws std::invalid_argument on a non-positive sigma or a robot whose z
+/// axis is not upward.
+ManifoldPrior manifoldPrior(const Pose& T_G_O, const ManifoldOptions& options);
+
+enum class ManifoldUpdateOutcome {
+  kApplied,
+  kGatedOut,      ///< rejected by the chi-square gate (the clone counts as used)
+  kDisabled,      ///< options.enabled is false or the state has no manifold
+  kAlreadyUsed,   ///< clone time not after the last one used
+  kUpdateFailed,  ///< State::update refused (see the state's status)
+};
+
+struct ManifoldUpdateStats {
+  ManifoldUpdateOutcome outcome = ManifoldUpdateOutcome::kDisabled;
+  double mahalanobis_sq = 0.0;
+  /// The constraint values before the update, [height (m); tilt (2, rad)].
+  Vec3 residual = Vec3::Zero();
+};
+
+class ManifoldUpdater {
+ public:
+  /// Throws std::invalid_argument on non-positive sigmas, distance or multiplier.
+  explicit ManifoldUpdater(const ManifoldOptions& options);
+
+  const ManifoldOptions& options() const { return options_; }
+  bool enabled() const { return options_.enabled; }
+
+  /// Sets the anchor at the robot's odometer origin and returns the prior of
+  /// m there (manifoldPrior). Call before building the State.
+  ManifoldPrior initialize(const Pose& T_G_O);
+
+  /// The manifold constraints of the clone at clone_time (which must be in
+  /// the state), after the per-distance random walk of m since the last clone
+  /// used. T_I_O: the odometer frame in the IMU frame.
+  ManifoldUpdateStats update(State& state, TimeNs clone_time, const Pose& T_I_O);
+
+  /// When p_G_O (the robot's odometer origin, G) is more than
+  /// reanchor_distance_m from the anchor horizontally, moves the anchor there
+  /// (reanchorManifold) and calls State::reparameterizeManifold. Returns
+  /// whether it re-anchored; does nothing when disabled.
+  bool maybeReanchor(State& state, const Vec3& p_G_O);
+
+  const ManifoldAnchor& anchor() const { return anchor_; }
+  long reanchorCount() const { return reanchor_count_; }
+
+ private:
+  ManifoldOptions options_;
+  ChiSquareTable chi2_;
+  ManifoldAnchor anchor_;
+  bool any_used_ = false;
+  TimeNs last_used_ns_ = 0;
+  Vec3 last_p_G_O_ = Vec3::Zero();  ///< odometer origin of the last clone used (its estimate then)
+  long reanchor_count_ = 0;
+};
+
+}  // namespace skidvio
