@@ -49,6 +49,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_(forMode(options.propagation, options.kinematics.mode)),
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(options.odometry, calibration.T_I_O),
+      manifold_(options.manifold),
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
@@ -181,7 +182,7 @@ void Estimator::tryInitialize() {
   trimBuffers();
 }
 
-StateInit Estimator::makeStateInit(const InitialState& init) const {
+StateInit Estimator::makeStateInit(const InitialState& init) {
   StateInit s;
   s.t_ns = init.t_ns;
   s.imu = init.imu;
@@ -204,7 +205,13 @@ StateInit Estimator::makeStateInit(const InitialState& init) const {
       break;
     }
   }
-  s.use_manifold = false;
+  s.use_manifold = options_.manifold.enabled;
+  if (s.use_manifold) {
+    // m is expressed about an anchor at the robot's odometer origin (docs/ground_manifold.md).
+    const ManifoldPrior prior = manifold_.initialize(init.imu.pose() * calib_.T_I_O);
+    s.m = prior.m;
+    s.P_m = prior.P_m;
+  }
   return s;
 }
 
@@ -317,6 +324,20 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   timing.odometry_ms = msSince(t_stage);
 
   t_stage = Clock::now();
+  ManifoldUpdateStats manifold;
+  if (state_->hasManifold()) {
+    manifold = manifold_.update(*state_, t, calib_.T_I_O);
+    if (manifold.outcome == ManifoldUpdateOutcome::kApplied) ++counters_.manifold_applied;
+    if (manifold.outcome == ManifoldUpdateOutcome::kGatedOut) ++counters_.manifold_gated_out;
+    if (manifold.outcome == ManifoldUpdateOutcome::kUpdateFailed) {
+      ++counters_.update_failures;
+      event(t, "manifold update failed");
+    }
+    if (manifold_.maybeReanchor(*state_, (state_->clone(t).T_G_I * calib_.T_I_O).p)) ++counters_.manifold_reanchors;
+  }
+  timing.manifold_ms = msSince(t_stage);
+
+  t_stage = Clock::now();
   MsckfStats msckf;
   if (p.frame) {
     for (const FeatureObservation& f : p.frame->features) {
@@ -363,6 +384,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   KeyframeEstimate e = makeEstimate(p);
   e.msckf = msckf;
   e.odometry = odo;
+  e.manifold = manifold;
   e.timing = timing;
   estimates_.push_back(e);
   trimBuffers();
@@ -407,6 +429,12 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
   if (mean_ok) {
     s.imu = state_->imu();
     s.xi = state_->xi();
+  }
+  if (s.use_manifold) {
+    // The old m belongs to the old anchor: start the surface afresh here.
+    const ManifoldPrior prior = manifold_.initialize(s.imu.pose() * calib_.T_I_O);
+    s.m = prior.m;
+    s.P_m = prior.P_m;
   }
   state_ = std::make_unique<State>(s);
   features_ = FeatureDatabase();

@@ -42,6 +42,7 @@ struct KeyframeTiming {
   double propagation_ms = 0.0;
   double odometry_ms = 0.0;
   double msckf_ms = 0.0;
+  double manifold_ms = 0.0;
   double total_ms = 0.0;
 };
 
@@ -62,6 +63,7 @@ struct KeyframeEstimate {
   int num_clones = 0;
   MsckfStats msckf;
   OdometryUpdateStats odometry;
+  ManifoldUpdateStats manifold;
   KeyframeTiming timing;
 };
 
@@ -73,6 +75,7 @@ struct EstimatorCounters {
   long keyframes = 0, wheel_keyframes = 0;
   long zero_velocity_updates = 0;
   long odometry_applied = 0, odometry_gated_out = 0, odometry_gaps = 0;
+  long manifold_applied = 0, manifold_gated_out = 0, manifold_reanchors = 0;
   long xi_releases = 0;          ///< terrain changes: xi's covariance re-inflated
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
   long undistort_failed = 0;
@@ -122,7 +125,7 @@ class Estimator {
   };
 
   void tryInitialize();
-  StateInit makeStateInit(const InitialState& init) const;
+  StateInit makeStateInit(const InitialState& init);
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns) const;
   bool isStill(TimeNs t_ns) const;
   KeyframeReason decide(TimeNs t_ns) const;
@@ -140,6 +143,7 @@ class Estimator {
   ImuPropagator propagator_;
   ImuPropagator propagator_xi_held_;
   OdometryUpdater odometry_;
+  ManifoldUpdater manifold_;
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;
   XiObservabilityWindow xi_observability_;

@@ -51,6 +51,20 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     z.readPositive("max_accel_std", o.initialization.still.max_accel_std);
   }
   {
+    ConfigReader g = in.child("manifold");
+    g.read("enabled", o.manifold.enabled);
+    g.readPositive("sigma_position_m", o.manifold.sigma_position_m);
+    g.readPositive("sigma_normal_rad", o.manifold.sigma_normal_rad);
+    g.readPositive("reanchor_distance_m", o.manifold.reanchor_distance_m);
+    g.read("prior_slope_from_attitude", o.manifold.prior_slope_from_attitude);
+    g.readPositive("prior_sigma_curvature", o.manifold.prior_sigma_curvature);
+    g.readPositive("prior_sigma_slope", o.manifold.prior_sigma_slope);
+    g.readPositive("prior_sigma_offset_m", o.manifold.prior_sigma_offset_m);
+    g.readPositive("chi2_multiplier", o.manifold.chi2_multiplier);
+    g.readNonNegative("random_walk_per_sqrt_m", o.manifold.sigma_rw_per_sqrt_m);
+    g.readNonNegative("random_walk_per_sqrt_s", o.propagation.sigma_m_rw);
+  }
+  {
     ConfigReader d = in.child("degeneracy");
     d.readPositive("window_s", o.kinematics.degeneracy_window_s);
     d.readInRange("rank_tolerance", o.kinematics.degeneracy_rank_tolerance, 0.0, 1.0);
@@ -95,6 +109,19 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_wheel_speed", o.initialization.still.max_wheel_speed, "m/s");
   out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm, "rad/s");
   out.write("max_accel_std", o.initialization.still.max_accel_std, "m/s^2");
+  out.endSection();
+  out.beginSection("manifold");
+  out.write("enabled", o.manifold.enabled, "ground-manifold pseudo-measurements");
+  out.write("sigma_position_m", o.manifold.sigma_position_m, "m, height above the surface");
+  out.write("sigma_normal_rad", o.manifold.sigma_normal_rad, "rad, z axis against the normal");
+  out.write("reanchor_distance_m", o.manifold.reanchor_distance_m, "m");
+  out.write("prior_slope_from_attitude", o.manifold.prior_slope_from_attitude);
+  out.write("prior_sigma_curvature", o.manifold.prior_sigma_curvature, "1/m");
+  out.write("prior_sigma_slope", o.manifold.prior_sigma_slope, "-");
+  out.write("prior_sigma_offset_m", o.manifold.prior_sigma_offset_m, "m");
+  out.write("chi2_multiplier", o.manifold.chi2_multiplier);
+  out.write("random_walk_per_sqrt_m", o.manifold.sigma_rw_per_sqrt_m, "[a1 a2 a3 b1 b2 c] per sqrt(m) driven");
+  out.write("random_walk_per_sqrt_s", o.propagation.sigma_m_rw, "[a1 a2 a3 b1 b2 c] per sqrt(s)");
   out.endSection();
   out.beginSection("degeneracy");
   out.write("window_s", o.kinematics.degeneracy_window_s, "s");

@@ -6,6 +6,7 @@
 #include "filter/imu_propagator.h"
 #include "filter/initializer.h"
 #include "filter/keyframe_policy.h"
+#include "filter/manifold_updater.h"
 #include "filter/msckf_updater.h"
 #include "filter/odometry_updater.h"
 #include "filter/zero_velocity_update.h"
@@ -46,6 +47,7 @@ struct EstimatorOptions {
   MsckfOptions msckf;
   OdometryUpdateOptions odometry;
   ZeroVelocityOptions zupt;
+  ManifoldOptions manifold;  ///< ground-manifold pseudo-measurements (enabled: on/off)
   double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update
   /// Without a camera frame for this long, keyframes come from the wheels
   /// alone (wheel-inertial mode), until frames return.

@@ -1,6 +1,6 @@
 // skidvio run --dataset DIR [--config FILE] [--out DIR] [--set key=value]...
 // [--mode xi|ordinary|ordinary-b] [--camera auto|tracks|images|none]
-// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--quiet]
+// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--quiet]
 // Runs the estimator over a dataset and writes the trajectory, xi, timing,
 // the effective config and a report into the output folder (docs/outputs.md).
 #include <unistd.h>
@@ -23,6 +23,7 @@ struct RunArgs {
   std::string dataset, config, out, mode, camera = "auto", xi_offset;
   std::vector<std::string> overrides;
   bool quiet = false;
+  bool no_manifold = false;
 };
 
 std::string defaultConfig(const std::string& dataset) {
@@ -59,6 +60,7 @@ int run(const RunArgs& a) {
       if (name == a.mode) config.filter.kinematics.mode = mode, found = true;
     if (!found) throw InputError("--mode", "expected xi, ordinary or ordinary-b, got '" + a.mode + "'");
   }
+  if (a.no_manifold) config.filter.manifold.enabled = false;
   if (!a.xi_offset.empty()) config.filter.kinematics.xi_prior += parseOffset(a.xi_offset);
   const CameraSource source = a.camera == "tracks" ? CameraSource::kTracks
                               : a.camera == "images" ? CameraSource::kImages
@@ -110,6 +112,7 @@ void addRunCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--camera", args->camera, "camera input: auto, tracks, images, none")
       ->check(CLI::IsMember({"auto", "tracks", "images", "none"}));
   sub->add_option("--xi-init-offset", args->xi_offset, "add dXv,dYl,dYr,dal,dar to the xi prior mean");
+  sub->add_flag("--no-manifold", args->no_manifold, "turn the ground-manifold constraint off");
   sub->add_flag("--quiet", args->quiet, "no progress and no report on the terminal");
   commands.push_back({sub, [args] { return run(*args); }});
 }

@@ -63,6 +63,8 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << "| zero-velocity updates | " << c.zero_velocity_updates << " |\n"
       << "| odometry constraints | " << c.odometry_applied << " applied, " << c.odometry_gated_out
       << " rejected by the gate, " << c.odometry_gaps << " skipped for wheel gaps, " << c.xi_releases << " xi releases |\n"
+      << "| manifold constraints | " << c.manifold_applied << " applied, " << c.manifold_gated_out
+      << " rejected by the gate, " << c.manifold_reanchors << " re-anchorings |\n"
       << "| MSCKF features | " << c.msckf_features_used << " used, " << c.msckf_gated_out << " gated out, "
       << c.msckf_triangulation_failed << " not triangulated |\n"
       << "| faults | " << c.imu_gaps << " IMU gaps, " << c.camera_blackouts << " camera blackouts, "
