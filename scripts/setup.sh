@@ -9,7 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev catch2 libcli11-dev
-          libbenchmark-dev)
+          libbenchmark-dev
+          # evaluation reports as JSON (tools/eval); plots (scripts/plot_run.py)
+          nlohmann-json3-dev python3-matplotlib)
 
 missing=()
 for p in "${packages[@]}"; do

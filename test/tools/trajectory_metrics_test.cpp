@@ -79,10 +79,11 @@ TEST_CASE("NEES of a one-sigma error is one per axis, and averages to 3 for Gaus
   const PoseNees n = poseNees(est, P, gt);
   CHECK(n.orientation == Approx(1.0));
   CHECK(n.position == Approx(1.0));
+  CHECK(n.pose == Approx(2.0));  // both errors, no correlation
 
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
-  double sum_pos = 0.0, sum_rot = 0.0;
+  double sum_pos = 0.0, sum_rot = 0.0, sum_pose = 0.0;
   const int runs = 20000;
   for (int i = 0; i < runs; ++i) {
     Vec6 d;
@@ -90,7 +91,9 @@ TEST_CASE("NEES of a one-sigma error is one per axis, and averages to 3 for Gaus
     const PoseNees s = poseNees(est, P, boxplus(est, d));
     sum_pos += s.position;
     sum_rot += s.orientation;
+    sum_pose += s.pose;
   }
   CHECK(sum_pos / runs == Approx(3.0).epsilon(0.03));
   CHECK(sum_rot / runs == Approx(3.0).epsilon(0.03));
+  CHECK(sum_pose / runs == Approx(6.0).epsilon(0.03));
 }

@@ -5,6 +5,8 @@ namespace skidvio::cli {
 // Each subcommand's add function, defined in its own file (cli/<name>_command.cpp).
 void addCheckConfigCommand(CLI::App& app, Commands& commands);
 void addCheckDatasetCommand(CLI::App& app, Commands& commands);
+void addDemoCommand(CLI::App& app, Commands& commands);
+void addEvalCommand(CLI::App& app, Commands& commands);
 void addRunCommand(CLI::App& app, Commands& commands);
 void addSimulateCommand(CLI::App& app, Commands& commands);
 
@@ -12,6 +14,8 @@ Commands registerCommands(CLI::App& app) {
   Commands commands;
   addCheckConfigCommand(app, commands);
   addCheckDatasetCommand(app, commands);
+  addDemoCommand(app, commands);
+  addEvalCommand(app, commands);
   addRunCommand(app, commands);
   addSimulateCommand(app, commands);
   return commands;
