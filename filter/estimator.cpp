@@ -19,6 +19,12 @@ PropagatorParams withoutXiWalk(PropagatorParams p) {
   return p;
 }
 
+OdometryUpdateOptions odometryForMode(OdometryUpdateOptions o, KinematicsMode mode) {
+  // Releasing xi on a terrain change only makes sense when xi is estimated.
+  if (mode != KinematicsMode::kXi) o.release_xi_after_rejections = 0;
+  return o;
+}
+
 PropagatorParams forMode(const PropagatorParams& p, KinematicsMode mode) {
   // The ordinary baselines keep xi fixed (or b constant): no random walk.
   return mode == KinematicsMode::kXi ? p : withoutXiWalk(p);
@@ -48,7 +54,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       calib_(calibration),
       propagator_(forMode(options.propagation, options.kinematics.mode)),
       propagator_xi_held_(withoutXiWalk(options.propagation)),
-      odometry_(options.odometry, calibration.T_I_O),
+      odometry_(odometryForMode(options.odometry, options.kinematics.mode), calibration.T_I_O),
       manifold_(options.manifold),
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
   if (options_.use_camera) {

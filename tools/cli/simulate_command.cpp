@@ -13,6 +13,7 @@
 #include "core/config_file.h"
 #include "core/error.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/default_paths.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/simulator.h"
 
@@ -29,22 +30,8 @@ struct SimulateArgs {
   bool force = false;
 };
 
-/// config/sim_robot.yaml from the working directory, else from the source
-/// tree the executable was built in (build*/bin/skidvio -> ../../config).
-std::string defaultRobotConfig() {
-  const std::filesystem::path local = "config/sim_robot.yaml";
-  if (std::filesystem::exists(local)) return local.string();
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto candidate = exe.parent_path().parent_path().parent_path() / "config" / "sim_robot.yaml";
-    if (std::filesystem::exists(candidate)) return candidate.string();
-  }
-  throw InputError(local.string(), "default robot config not found; give one with --config");
-}
-
 int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
-  const std::string config_path = a.config.empty() ? defaultRobotConfig() : a.config;
+  const std::string config_path = a.config.empty() ? shippedConfigPath("sim_robot.yaml") : a.config;
   const SkidvioConfig config = loadConfigFile(config_path);
   sim::SimulatorOptions options;
   std::uint64_t seed = a.seed;

@@ -1,0 +1,12 @@
+#pragma once
+/// Where the executable finds the files shipped with skidvio.
+#include <string>
+
+namespace skidvio::cli {
+
+/// config/<name> from the working directory, else from the source tree the
+/// executable was built in (build*/bin/skidvio -> ../../config/<name>).
+/// Throws InputError when neither exists.
+std::string shippedConfigPath(const std::string& name);
+
+}  // namespace skidvio::cli
