@@ -38,13 +38,23 @@ XiObservability xiObservabilityFromGram(const Mat5& gram, double rank_tolerance)
   return out;
 }
 
-XiObservabilityWindow::XiObservabilityWindow(double window_s, double rank_tolerance)
-    : window_ns_(fromSeconds(window_s)), rank_tolerance_(rank_tolerance) {}
+XiObservabilityWindow::XiObservabilityWindow(double window_s, double rank_tolerance, double block_s)
+    : window_ns_(fromSeconds(window_s)), rank_tolerance_(rank_tolerance), block_ns_(fromSeconds(block_s)) {}
 
 void XiObservabilityWindow::add(TimeNs t_ns, const Xi& xi, double o_l, double o_r, double w_z) {
-  const Mat3x5 D = xiObservabilityRows(xi, o_l, o_r, w_z);
+  if (block_start_ns_ < 0) block_start_ns_ = t_ns;
+  sum_o_l_ += o_l;
+  sum_o_r_ += o_r;
+  sum_w_z_ += w_z;
+  ++block_count_;
+  if (t_ns - block_start_ns_ < block_ns_) return;
+  const double n = static_cast<double>(block_count_);
+  const Mat3x5 D = xiObservabilityRows(xi, sum_o_l_ / n, sum_o_r_ / n, sum_w_z_ / n);
   samples_.push_back({t_ns, D.transpose() * D});
   while (!samples_.empty() && samples_.front().t_ns < t_ns - window_ns_) samples_.pop_front();
+  block_start_ns_ = -1;
+  block_count_ = 0;
+  sum_o_l_ = sum_o_r_ = sum_w_z_ = 0.0;
 }
 
 XiObservability XiObservabilityWindow::evaluate() const {

@@ -40,18 +40,23 @@ XiObservability xiObservabilityFromGram(const Mat5& gram, double rank_tolerance)
 
 /// The paper's observability matrix over a sliding time window of the robot's
 /// recent motion; the filter asks it each keyframe whether xi is identifiable.
-/// Memory is bounded by the window length times the sample rate.
+/// The paper's lemma is noise-free: with raw 100 Hz encoder noise a constant
+/// arc looks like varying motion and O_c is always of full rank. So samples
+/// are averaged over blocks of block_s (default 0.5 s) and each block adds
+/// one D(t). Memory is bounded by window_s / block_s.
 class XiObservabilityWindow {
  public:
   /// window_s: how much recent motion counts; rank_tolerance: relative
   /// singular value below which a direction counts as unobservable.
-  XiObservabilityWindow(double window_s, double rank_tolerance);
+  XiObservabilityWindow(double window_s, double rank_tolerance, double block_s = 0.5);
 
-  /// One instant of motion (samples must come in time order).
+  /// One instant of motion (samples must come in time order); xi is the
+  /// value at the end of the block.
   void add(TimeNs t_ns, const Xi& xi, double o_l, double o_r, double w_z);
 
   XiObservability evaluate() const;
 
+  /// Blocks in the window.
   int size() const { return static_cast<int>(samples_.size()); }
 
  private:
@@ -61,7 +66,12 @@ class XiObservabilityWindow {
   };
   TimeNs window_ns_;
   double rank_tolerance_;
+  TimeNs block_ns_;
   std::deque<Sample> samples_;
+  // The block being averaged.
+  TimeNs block_start_ns_ = -1;
+  int block_count_ = 0;
+  double sum_o_l_ = 0.0, sum_o_r_ = 0.0, sum_w_z_ = 0.0;
 };
 
 }  // namespace skidvio

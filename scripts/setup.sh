@@ -11,7 +11,9 @@ cd "$(dirname "$0")/.."
 packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev catch2 libcli11-dev
           libbenchmark-dev
           # evaluation reports as JSON (tools/eval); plots (scripts/plot_run.py)
-          nlohmann-json3-dev python3-matplotlib)
+          nlohmann-json3-dev python3-matplotlib
+          # ROS1 bag import (docs/bag_import.md); optional: skidvio builds without them
+          librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -17,6 +17,13 @@ else()
   target_link_libraries(skidvio_tools INTERFACE skidvio::filter skidvio::frontend skidvio::core)
 endif()
 
+# ROS1 bag import (tools/bag, docs/bag_import.md): only when its Debian packages
+# are found; it then defines SKIDVIO_HAVE_ROSBAG for the tools' users.
+add_subdirectory(bag)
+if(TARGET skidvio_bag)
+  target_link_libraries(skidvio_tools INTERFACE skidvio_bag)
+endif()
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(skidvio ${cli_sources})
 target_link_libraries(skidvio PRIVATE skidvio_tools CLI11::CLI11)

@@ -7,6 +7,8 @@ void addCheckConfigCommand(CLI::App& app, Commands& commands);
 void addCheckDatasetCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
 void addEvalCommand(CLI::App& app, Commands& commands);
+void addImportBagCommand(CLI::App& app, Commands& commands);
+void addObservabilityCommand(CLI::App& app, Commands& commands);
 void addRunCommand(CLI::App& app, Commands& commands);
 void addSimulateCommand(CLI::App& app, Commands& commands);
 
@@ -16,6 +18,8 @@ Commands registerCommands(CLI::App& app) {
   addCheckDatasetCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
+  addImportBagCommand(app, commands);
+  addObservabilityCommand(app, commands);
   addRunCommand(app, commands);
   addSimulateCommand(app, commands);
   return commands;
