@@ -19,9 +19,10 @@ PropagatorParams withoutXiWalk(PropagatorParams p) {
   return p;
 }
 
-OdometryUpdateOptions odometryForMode(OdometryUpdateOptions o, KinematicsMode mode) {
+OdometryUpdateOptions odometryForMode(OdometryUpdateOptions o, KinematicsMode mode, bool use_fej) {
   // Releasing xi on a terrain change only makes sense when xi is estimated.
   if (mode != KinematicsMode::kXi) o.release_xi_after_rejections = 0;
+  o.use_fej = use_fej;  // linearize as the propagation does
   return o;
 }
 
@@ -54,7 +55,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       calib_(calibration),
       propagator_(forMode(options.propagation, options.kinematics.mode)),
       propagator_xi_held_(withoutXiWalk(options.propagation)),
-      odometry_(odometryForMode(options.odometry, options.kinematics.mode), calibration.T_I_O),
+      odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
   if (options_.use_camera) {

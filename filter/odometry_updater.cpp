@@ -19,7 +19,15 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   }
   const Clone& c0 = state.clone(t0);
   const Clone& c1 = state.clone(t1);
-  const OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi());
+  OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi(), !options_.use_fej);
+  if (options_.use_fej) {
+    // Jacobians at the first estimates, residual at the current ones. Mixing
+    // current-estimate Jacobians here with FEJ propagation made the filter
+    // gain spurious yaw information (wheel-inertial orientation NEES ~2500).
+    const Vec6 r = res.r;
+    res = odometryResidual(c0.T_G_I_fej, c1.T_G_I_fej, T_I_O_, inc, state.xi());
+    res.r = r;
+  }
 
   MatX H(6, 6 + 6 + 5);
   H << res.H_clone0, res.H_clone1, res.H_xi;
@@ -30,9 +38,19 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   bool released = false;
   if (!gate.passed && options_.release_xi_after_rejections > 0 &&
       consecutive_rejections_ + 1 >= options_.release_xi_after_rejections) {
-    state.addProcessNoise(State::xiBlock(), options_.xi_release_sigma.array().square().matrix());
-    gate = chiSquareTest(res.r, state.projectCovariance(H, blocks) + R, chi2_, options_.chi2_multiplier);
-    released = true;
+    // Try the release on the gate first; inflate xi only if it makes the
+    // constraint acceptable. (Inflating unconditionally re-added the release
+    // noise at every further rejection, so xi's variance grew without bound
+    // during any long rejection streak and xi wandered far from the truth.)
+    const Vec5 var_release = options_.xi_release_sigma.array().square().matrix();
+    const MatX S_released = state.projectCovariance(H, blocks) + R +
+                            res.H_xi * var_release.asDiagonal() * res.H_xi.transpose();
+    const ChiSquareTest retry = chiSquareTest(res.r, S_released, chi2_, options_.chi2_multiplier);
+    if (retry.passed) {
+      state.addProcessNoise(State::xiBlock(), var_release);
+      gate = retry;
+      released = true;
+    }
   }
   if (!gate.passed) {
     ++consecutive_rejections_;

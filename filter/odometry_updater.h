@@ -23,6 +23,11 @@ struct OdometryUpdateOptions {
   /// 0 disables it.
   int release_xi_after_rejections = 3;
   Vec5 xi_release_sigma = (Vec5() << 0.02, 0.05, 0.05, 0.05, 0.05).finished();
+  /// First-estimate Jacobians: H at the clones' first estimates (the IMU
+  /// poses when they were cloned), as the IMU propagation and the MSCKF
+  /// linearize, so that no update gains information along the unobservable
+  /// yaw and position directions; the residual stays at the current estimates.
+  bool use_fej = true;
 };
 
 enum class OdometryUpdateOutcome {

@@ -1,0 +1,117 @@
+#include <catch2/catch.hpp>
+
+#include "core/icr_model.h"
+#include "core/so3.h"
+#include "filter/odometry_updater.h"
+#include "filter/state.h"
+
+using namespace skidvio;
+
+namespace {
+
+const Xi kXi = (Xi() << 0.01, 0.30, -0.30, 0.97, 0.96).finished();
+const Pose kT_I_O(Mat3::Identity(), Vec3(-0.05, 0.0, -0.20));
+
+// Wheel samples at 100 Hz with constant speeds over [0, t_end].
+std::vector<WheelSample> constantWheels(double t_end_s, double o_l, double o_r) {
+  std::vector<WheelSample> w;
+  for (int i = 0; i <= static_cast<int>(t_end_s * 100.0 + 0.5); ++i) w.push_back({fromSeconds(0.01 * i), o_l, o_r});
+  return w;
+}
+
+// A state with clones at 0, 0.2, ..., n*0.2 s on a straight line along x at
+// `speed_clones` m/s (O's path), IMU poses through T_I_O.
+State straightLineState(int n, double speed_clones) {
+  StateInit init;
+  init.imu.R_G_I = Mat3::Identity();
+  init.imu.p_G_I = kT_I_O.p;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.xi = kXi;
+  init.P_xi = Mat5::Identity() * 1e-4;
+  State s(init);
+  s.augmentClone();
+  for (int k = 1; k <= n; ++k) {
+    ImuState x = s.imu();
+    x.p_G_I = kT_I_O.p + Vec3(speed_clones * 0.2 * k, 0.0, 0.0);
+    s.applyImuPropagation(fromSeconds(0.2 * k), x, Mat15::Identity(), Mat15::Identity() * 1e-6, Vec5::Zero(),
+                          Vec6::Zero());
+    s.augmentClone();
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("odometry update: xi release is not re-applied while the gate keeps failing", "[odometry]") {
+  // The wheels say 1 m/s, the clones 0.5 m/s: no xi release can explain it.
+  const int n = 8;
+  State s = straightLineState(n, 0.5);
+  const PlanarVelocity v = icrVelocity(kXi, 1.0, 1.0);
+  const std::vector<WheelSample> wheels = constantWheels(0.2 * n, 1.0 / v(0), 1.0 / v(0));
+  OdometryUpdateOptions o;
+  o.release_xi_after_rejections = 3;
+  OdometryUpdater updater(o, kT_I_O);
+  const double var_xi_before = s.covarianceOf({State::xiBlock()}).trace();
+  for (int k = 1; k <= n; ++k) {
+    const OdometryUpdateStats st = updater.update(s, wheels, fromSeconds(0.2 * (k - 1)), fromSeconds(0.2 * k));
+    CHECK(st.outcome == OdometryUpdateOutcome::kGatedOut);
+  }
+  // Before the fix every rejection from the third on added xi_release_sigma^2.
+  CHECK(s.covarianceOf({State::xiBlock()}).trace() <= var_xi_before + 1e-12);
+}
+
+TEST_CASE("odometry update with FEJ gains no information along the global yaw direction", "[odometry]") {
+  // Two clones on an arc; the current estimates are moved away from the first
+  // estimates (as earlier updates do). Global yaw about G's z at the first
+  // estimates, N = [R_k^T e3; e3 x p_k] per clone, must stay unobserved: the
+  // update must not change N^T P^-1 N restricted to the clones and xi.
+  StateInit init;
+  init.imu.R_G_I = Mat3::Identity();
+  init.imu.p_G_I = kT_I_O.p;
+  init.P_imu = Mat15::Identity() * 1e-2;
+  init.xi = kXi;
+  init.P_xi = Mat5::Identity() * 1e-4;
+  State s(init);
+  s.augmentClone();
+  const double o_l = 0.5, o_r = 0.8;
+  const std::vector<WheelSample> wheels = constantWheels(0.5, o_l, o_r);
+  const OdometryIncrement inc = preintegrateWheels(wheels, 0, fromSeconds(0.5), kXi, OdometryNoise());
+  const Pose T_G_I1 = s.imu().pose() * kT_I_O * inc.T_Ob_Oe * kT_I_O.inverse();
+  ImuState x = s.imu();
+  x.R_G_I = T_G_I1.R;
+  x.p_G_I = T_G_I1.p;
+  s.applyImuPropagation(fromSeconds(0.5), x, Mat15::Identity(), Mat15::Identity() * 1e-1, Vec5::Zero(), Vec6::Zero());
+  s.augmentClone();
+  // Move the current estimate of clone 0 (not its first estimate) with a
+  // position measurement on it.
+  const Clone c0 = s.clone(0);
+  const Vec6 r = (Vec6() << 0.02, -0.01, 0.03, 0.03, -0.04, 0.02).finished();
+  s.update(MatX::Identity(6, 6), {c0.block()}, r, MatX::Identity(6, 6) * 1e-4);
+  const Pose& T_c1 = s.clone(fromSeconds(0.5)).T_G_I;
+  const Pose& T_c1_fej = s.clone(fromSeconds(0.5)).T_G_I_fej;
+  // The clones moved differently: their relative pose is not the first estimates' one.
+  REQUIRE(boxminus(s.clone(0).T_G_I.inverse() * T_c1, s.clone(0).T_G_I_fej.inverse() * T_c1_fej).norm() > 0.01);
+
+  auto yaw_information = [&](const State& st) {
+    const Clone& a = st.clone(0);
+    const Clone& b = st.clone(fromSeconds(0.5));
+    const std::vector<StateBlock> blocks = {a.block(), b.block(), State::xiBlock()};
+    VecX N = VecX::Zero(17);
+    const Vec3 e3 = Vec3::UnitZ();
+    N.segment<3>(0) = a.T_G_I_fej.R.transpose() * e3;
+    N.segment<3>(3) = e3.cross(a.T_G_I_fej.p);
+    N.segment<3>(6) = b.T_G_I_fej.R.transpose() * e3;
+    N.segment<3>(9) = e3.cross(b.T_G_I_fej.p);
+    const MatX P = st.covarianceOf(blocks);
+    return N.dot(P.ldlt().solve(N));
+  };
+  const double info_before = yaw_information(s);
+  OdometryUpdateOptions o;
+  o.use_fej = true;
+  o.chi2_multiplier = 1e6;  // this test is about the Jacobians, not the gate
+  o.release_xi_after_rejections = 0;
+  OdometryUpdater updater(o, kT_I_O);
+  const OdometryUpdateStats st = updater.update(s, wheels, 0, fromSeconds(0.5));
+  REQUIRE(st.outcome == OdometryUpdateOutcome::kApplied);
+  CHECK(yaw_information(s) == Approx(info_before).epsilon(1e-6));
+}
