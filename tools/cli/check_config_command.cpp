@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config_file.h"
+#include "tools/run/run_config.h"
 #include "tools/cli/commands.h"
 
 namespace skidvio::cli {
@@ -20,8 +20,9 @@ void addCheckConfigCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--set", *overrides, "override a key, e.g. --set imu.rate_hz=400 (repeatable)")
       ->allow_extra_args(false);
   commands.push_back({sub, [file, overrides]() {
-                        const SkidvioConfig config = loadConfigFile(*file, *overrides);
-                        std::cout << configToYaml(config);
+                        // Every section `run` reads: robot, dataset, filter, frontend.
+                        RunConfig config = loadRunConfig(*file, *overrides);
+                        std::cout << runConfigToYaml(config);
                         return 0;
                       }});
 }
