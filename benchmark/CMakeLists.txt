@@ -11,3 +11,9 @@ add_executable(bench_frontend ${PROJECT_SOURCE_DIR}/test/benchmarks/frontend_ben
 target_link_libraries(bench_frontend PRIVATE skidvio::frontend benchmark::benchmark)
 target_include_directories(bench_frontend PRIVATE ${PROJECT_SOURCE_DIR}/test)
 skidvio_warnings(bench_frontend)
+
+add_executable(bench_estimator ${PROJECT_SOURCE_DIR}/test/benchmarks/estimator_benchmark.cpp)
+target_link_libraries(bench_estimator PRIVATE skidvio_tools benchmark::benchmark)
+target_include_directories(bench_estimator PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_compile_definitions(bench_estimator PRIVATE SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+skidvio_warnings(bench_estimator)

@@ -1,0 +1,112 @@
+// Cost of the estimator on this machine (issue 4): the MSCKF update with the
+// default window (11 clones, 40 features) and a whole simulated run fed from
+// memory, reported per keyframe. Run on one core:
+//   build/bin/bench_estimator --benchmark_repetitions=10
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "core/config_file.h"
+#include "filter/estimator_config.h"
+#include "filter/msckf_updater.h"
+#include "filter/msckf_test_scene.h"
+#include "tools/sim/simulator.h"
+
+using namespace skidvio;
+
+namespace {
+
+// A state with `clones` clones along a robot-like path, and `features`
+// tracks seen in every clone with 1 px noise at f = 400 px.
+struct MsckfScene {
+  std::unique_ptr<State> state;
+  std::vector<FeatureTrack> tracks;
+  Pose T_I_C = test::forwardCameraExtrinsics();
+};
+
+MsckfScene makeScene(int clones, int features) {
+  std::mt19937 rng(7);
+  const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.2);
+  MsckfScene scene;
+  StateInit init;
+  init.imu.R_G_I = T_G_I.front().R;
+  init.imu.p_G_I = T_G_I.front().p;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.xi << 0.0, 0.3, -0.3, 1.0, 1.0;
+  init.P_xi = Mat5::Identity() * 1e-2;
+  scene.state = std::make_unique<State>(init);
+  std::vector<TimeNs> times;
+  for (int k = 0; k < clones; ++k) {
+    ImuState x = scene.state->imu();
+    x.R_G_I = T_G_I[static_cast<std::size_t>(k)].R;
+    x.p_G_I = T_G_I[static_cast<std::size_t>(k)].p;
+    const TimeNs t = fromSeconds(0.2 * (k + 1));
+    scene.state->applyImuPropagation(t, x, Mat15::Identity(), Mat15::Identity() * 1e-6, Vec5::Zero(), Vec6::Zero());
+    times.push_back(scene.state->augmentClone());
+  }
+  for (int i = 0; i < features; ++i) {
+    const Vec3 p_G_f = test::visiblePoint(rng, T_G_I, scene.T_I_C, 2.0, 20.0);
+    const std::vector<CloneObservation> obs = test::observe(T_G_I, scene.T_I_C, p_G_f, &rng, 1.0 / 400.0);
+    FeatureTrack track;
+    track.id = i;
+    track.clone_times = times;
+    for (const CloneObservation& o : obs) track.xy.push_back(o.xy);
+    scene.tracks.push_back(track);
+  }
+  return scene;
+}
+
+void BM_MsckfUpdate(benchmark::State& st) {
+  const MsckfScene scene = makeScene(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
+  MsckfOptions options;
+  options.max_features = static_cast<int>(st.range(1));
+  const MsckfUpdater updater(options, scene.T_I_C, 400.0);
+  int used = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    State state = *scene.state;
+    std::vector<FeatureTrack> tracks = scene.tracks;
+    st.ResumeTiming();
+    used = updater.update(state, std::move(tracks)).used;
+    benchmark::DoNotOptimize(state);
+  }
+  st.counters["features_used"] = used;
+}
+BENCHMARK(BM_MsckfUpdate)->Args({11, 40})->Args({11, 20})->Args({15, 40})->Unit(benchmark::kMillisecond);
+
+// The whole estimator on the simulated `short` run (60 s of data), fed from
+// memory: the per-keyframe counter is the mean cost of a keyframe including
+// everything between keyframes (propagation, skipped frames, ZUPTs).
+void BM_EstimatorShortRun(benchmark::State& st) {
+  static const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  static const sim::SimulatedData data = sim::simulate(robot.robot, sim::builtinScenario("short"), 1);
+  EstimatorOptions options;
+  applyRobotConfig(robot.robot, options);
+  const Calibration calib = calibrationFromRobot(robot.robot);
+  long keyframes = 0;
+  for (auto _ : st) {
+    Estimator estimator(options, calib);
+    std::size_t i = 0, w = 0, f = 0;
+    while (i < data.imu.size() || w < data.wheels.size() || f < data.frames.size()) {
+      const TimeNs ti = i < data.imu.size() ? data.imu[i].t_ns : INT64_MAX;
+      const TimeNs tw = w < data.wheels.size() ? data.wheels[w].t_ns : INT64_MAX;
+      const TimeNs tf = f < data.frames.size() ? data.frames[f].t_ns : INT64_MAX;
+      if (ti <= tw && ti <= tf) estimator.addImu(data.imu[i++]);
+      else if (tw <= tf) estimator.addWheel(data.wheels[w++]);
+      else estimator.addFrame(data.frames[f++]);
+      estimator.takeEstimates();
+    }
+    estimator.finish();
+    keyframes = estimator.counters().keyframes;
+  }
+  st.counters["keyframes"] = static_cast<double>(keyframes);
+  // Seconds per keyframe (printed with an SI prefix, e.g. 677u = 0.677 ms).
+  st.counters["s_per_keyframe"] = benchmark::Counter(
+      static_cast<double>(keyframes), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["realtime_factor"] = benchmark::Counter(60.0, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_EstimatorShortRun)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
