@@ -30,6 +30,7 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) 
     cols += StateLayout::kCloneDim;
   }
   const double var = sigma_normalized_ * sigma_normalized_;
+  const MatX P_clones = state.covarianceOf(blocks);
 
   std::vector<MatX> H_rows;
   std::vector<VecX> r_rows;
@@ -62,19 +63,19 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) 
       continue;
     }
     nullspaceProjectInPlace(fj.H_f, fj.H_x, fj.r);
-    // Gate on the feature's own clones only (a compact H over their blocks).
-    std::vector<StateBlock> own_blocks;
-    for (TimeNs t : times) own_blocks.push_back(state.cloneBlock(t));
-    MatX S = state.projectCovariance(fj.H_x, own_blocks);
+    MatX H = MatX::Zero(fj.H_x.rows(), cols);
+    for (std::size_t k = 0; k < times.size(); ++k)
+      H.middleCols(column_of[times[k]], StateLayout::kCloneDim) =
+          fj.H_x.middleCols(static_cast<long>(k) * StateLayout::kCloneDim, StateLayout::kCloneDim);
+    // Gate: S = H P_clones H^T + sigma^2 I, with the clones' covariance taken
+    // out of the state once per update (two GEMMs a feature instead of one
+    // per pair of clone blocks).
+    MatX S = H * P_clones * H.transpose();
     S.diagonal().array() += var;
     if (!chiSquareTest(fj.r, S, chi2_, options_.chi2_multiplier).passed) {
       ++stats.gated_out;
       continue;
     }
-    MatX H = MatX::Zero(fj.H_x.rows(), cols);
-    for (std::size_t k = 0; k < times.size(); ++k)
-      H.middleCols(column_of[times[k]], StateLayout::kCloneDim) =
-          fj.H_x.middleCols(static_cast<long>(k) * StateLayout::kCloneDim, StateLayout::kCloneDim);
     total_rows += static_cast<int>(H.rows());
     H_rows.push_back(std::move(H));
     r_rows.push_back(std::move(fj.r));
