@@ -33,6 +33,8 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     m.readPositive("chi2_multiplier", o.msckf.chi2_multiplier);
     m.readPositive("min_depth_m", o.msckf.triangulation.min_depth);
     m.readPositive("max_depth_m", o.msckf.triangulation.max_depth);
+    m.readPositive("max_depth_to_baseline", o.msckf.triangulation.max_depth_to_baseline);
+    m.readPositive("max_reprojection_error", o.msckf.triangulation.max_reprojection_error);
   }
   {
     ConfigReader w = in.child("odometry");
@@ -98,6 +100,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("chi2_multiplier", o.msckf.chi2_multiplier);
   out.write("min_depth_m", o.msckf.triangulation.min_depth, "m");
   out.write("max_depth_m", o.msckf.triangulation.max_depth, "m");
+  out.write("max_depth_to_baseline", o.msckf.triangulation.max_depth_to_baseline, "depth / largest baseline");
+  out.write("max_reprojection_error", o.msckf.triangulation.max_reprojection_error, "normalized units (px / f)");
   out.endSection();
   out.beginSection("odometry");
   out.write("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m, "m/sqrt(m), terrain roughness");
