@@ -11,6 +11,7 @@ std::filesystem::path created(const std::filesystem::path& dir) {
 RunOutputs::RunOutputs(const std::filesystem::path& dir)
     : trajectory_(created(dir) / "trajectory.tum"),
       xi_(dir / "xi.csv", true),
+      pose_cov_(dir / "pose_cov.csv"),
       timing_(dir / "timing.csv",
               "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
               "odometry_outcome,xi_degenerate") {}
@@ -18,6 +19,7 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir)
 void RunOutputs::write(const KeyframeEstimate& e) {
   trajectory_.write({e.t_ns, e.T_G_O});
   xi_.write({e.t_ns, e.xi, e.xi_sigma});
+  pose_cov_.write({e.t_ns, e.P_O});
   timing_.addInt(e.t_ns)
       .addReal(e.timing.propagation_ms)
       .addReal(e.timing.odometry_ms)
@@ -34,6 +36,7 @@ void RunOutputs::write(const KeyframeEstimate& e) {
 void RunOutputs::close() {
   trajectory_.close();
   xi_.close();
+  pose_cov_.close();
   timing_.close();
 }
 

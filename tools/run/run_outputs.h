@@ -1,13 +1,14 @@
 #pragma once
 /// The files `skidvio run` writes per keyframe into its output folder
 /// (docs/outputs.md): trajectory.tum (T_G_O), xi.csv (xi and sigma),
-/// timing.csv (per stage). Streams: nothing is kept in memory but a compact
+/// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage). Streams: nothing is kept in memory but a compact
 /// copy of the poses and covariances for the evaluation at the end.
 #include <filesystem>
 #include <optional>
 #include <vector>
 
 #include "core/csv_writer.h"
+#include "core/pose_cov_file.h"
 #include "core/tum_file.h"
 #include "core/xi_file.h"
 #include "filter/estimator.h"
@@ -37,6 +38,7 @@ class RunOutputs {
  private:
   TumWriter trajectory_;
   XiWriter xi_;
+  PoseCovWriter pose_cov_;
   CsvWriter timing_;
   std::vector<KeyframeRecord> records_;
 };
