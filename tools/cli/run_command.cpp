@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "tools/cli/commands.h"
 #include "tools/run/dataset_runner.h"
+#include "tools/eval/evaluation_report_format.h"
 #include "tools/run/run_report.h"
 
 namespace skidvio::cli {
@@ -94,6 +95,7 @@ int run(const RunArgs& a) {
   const std::optional<RunAccuracy> accuracy = evaluateRun(outputs.records(), a.dataset);
   const std::string report = runReportMarkdown(summary, outputs.records(), accuracy, peakResidentMegabytes());
   std::ofstream(out / "report.md") << report;
+  if (accuracy) std::ofstream(out / "report.json") << evaluationReportJson(accuracy->report);
   if (!a.quiet) std::cout << report;
   std::cout << "outputs in " << out.string() << "/\n";
   return 0;
