@@ -1,8 +1,9 @@
 #include "filter/measurement_compression.h"
 
-#include <Eigen/Jacobi>
 #include <stdexcept>
 #include <string>
+
+#include "filter/givens_triangularization.h"
 
 namespace skidvio {
 
@@ -14,17 +15,7 @@ void compressMeasurementInPlace(MatX& H, VecX& r) {
                                 std::to_string(r.size()));
   }
   if (m <= d) return;  // nothing to gain
-  Eigen::JacobiRotation<double> G;
-  for (Eigen::Index j = 0; j < d; ++j) {
-    for (Eigen::Index i = m - 1; i > j; --i) {
-      if (H(i, j) == 0.0) continue;
-      G.makeGivens(H(i - 1, j), H(i, j));
-      // Columns left of j are zero in rows i-1 and i (both below the diagonal of column j-1).
-      H.block(i - 1, j, 2, d - j).applyOnTheLeft(0, 1, G.adjoint());
-      H(i, j) = 0.0;  // exactly, not rounding: later rotations skip it
-      r.applyOnTheLeft(i - 1, i, G.adjoint());
-    }
-  }
+  givensTriangularizeInPlace(H, nullptr, r);
   H = H.topRows(d).eval();
   r = r.head(d).eval();
 }
