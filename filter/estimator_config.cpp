@@ -43,7 +43,6 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.readPositive("chi2_multiplier", o.odometry.chi2_multiplier);
     w.readPositive("max_sample_gap_s", o.odometry.max_sample_gap_s);
     w.readInRange("release_xi_after_rejections", o.odometry.release_xi_after_rejections, 0, 1000);
-    w.readInRange("release_xi_after_rejections", o.odometry.release_xi_after_rejections, 0, 1000);
     w.readNonNegative("xi_release_sigma", o.odometry.xi_release_sigma);
   }
   {
@@ -110,8 +109,6 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_sample_gap_s", o.odometry.max_sample_gap_s, "s");
   out.write("release_xi_after_rejections", o.odometry.release_xi_after_rejections,
             "consecutive rejections before xi is released (terrain change); 0 = never");
-  out.write("release_xi_after_rejections", o.odometry.release_xi_after_rejections,
-            "consecutive rejections that count as a terrain change (0 = off)");
   out.write("xi_release_sigma", o.odometry.xi_release_sigma, "added to xi's sigma on a terrain change");
   out.endSection();
   out.beginSection("zupt");

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <random>
+
 #include "core/icr_model.h"
 #include "core/so3.h"
 #include "filter/odometry_updater.h"
@@ -114,4 +116,31 @@ TEST_CASE("odometry update with FEJ gains no information along the global yaw di
   const OdometryUpdateStats st = updater.update(s, wheels, 0, fromSeconds(0.5));
   REQUIRE(st.outcome == OdometryUpdateOutcome::kApplied);
   CHECK(yaw_information(s) == Approx(info_before).epsilon(1e-6));
+}
+
+TEST_CASE("odometry update: wheel noise on a straight line does not inflate dY", "[odometry]") {
+  // Straight driving carries no information on dY = Y_l - Y_r (no yaw). The
+  // wheel yaw is noise / dY; a dY column proportional to it regresses the
+  // noise and shrinks 1/dY (errors in variables: on the 630 m paper loop dY
+  // grew from 0.6 m to 1.3 m in 10 s of driving). With the yaw row in wheel
+  // units the dY column follows the clones' yaw (zero here) and dY stays.
+  const int n = 60;
+  State s = straightLineState(n, 1.0);
+  const PlanarVelocity v = icrVelocity(kXi, 1.0, 1.0);
+  std::mt19937 rng(7);
+  OdometryUpdateOptions o;
+  o.noise.speed_density = 0.005;  // per sample 0.05 m/s at 100 Hz, as config/sim_robot.yaml
+  std::normal_distribution<double> noise(0.0, o.noise.speed_density * std::sqrt(100.0));
+  std::vector<WheelSample> wheels = constantWheels(0.2 * n, 1.0 / v(0), 1.0 / v(0));
+  for (WheelSample& w : wheels) {
+    w.v_left += noise(rng);
+    w.v_right += noise(rng);
+  }
+  o.release_xi_after_rejections = 0;
+  OdometryUpdater updater(o, kT_I_O);
+  const double dY_true = kXi(XiIndex::Y_l) - kXi(XiIndex::Y_r);
+  for (int k = 1; k <= n; ++k) updater.update(s, wheels, fromSeconds(0.2 * (k - 1)), fromSeconds(0.2 * k));
+  const double dY = s.xi()(XiIndex::Y_l) - s.xi()(XiIndex::Y_r);
+  // Prior sigma of dY 0.014 m. Before the fix dY grew by 0.024 m here, with it 0.002 m.
+  CHECK(std::abs(dY - dY_true) < 0.01);
 }
