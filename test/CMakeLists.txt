@@ -24,3 +24,11 @@ skidvio_test_suite(core skidvio::core)
 skidvio_test_suite(frontend skidvio::frontend)
 skidvio_test_suite(filter skidvio::filter)
 skidvio_test_suite(tools skidvio_tools)
+
+# skidvio eval against an independent pure-Python recomputation of every
+# metric (evo itself cannot be installed here; docs/evaluation.md).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tools:eval_matches_reference_computation
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/eval_reference.py --skidvio $<TARGET_FILE:skidvio>)
+endif()
