@@ -5,6 +5,7 @@ namespace skidvio::cli {
 // Each subcommand's add function, defined in its own file (cli/<name>_command.cpp).
 void addCheckConfigCommand(CLI::App& app, Commands& commands);
 void addCheckDatasetCommand(CLI::App& app, Commands& commands);
+void addCompareCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
 void addEvalCommand(CLI::App& app, Commands& commands);
 void addImportBagCommand(CLI::App& app, Commands& commands);
@@ -16,6 +17,7 @@ Commands registerCommands(CLI::App& app) {
   Commands commands;
   addCheckConfigCommand(app, commands);
   addCheckDatasetCommand(app, commands);
+  addCompareCommand(app, commands);
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
   addImportBagCommand(app, commands);

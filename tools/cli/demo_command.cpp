@@ -13,8 +13,7 @@
 #include "core/config_file.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
-#include "tools/run/dataset_runner.h"
-#include "tools/run/run_report.h"
+#include "tools/run/variant_run.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/simulator.h"
 
@@ -26,30 +25,6 @@ struct DemoArgs {
   std::string scenario = "paper-loop";
   std::uint64_t seed = 1;
 };
-
-struct VariantResult {
-  std::string name;
-  std::optional<RunAccuracy> accuracy;
-  RunSummary summary;
-};
-
-VariantResult runVariant(const std::string& name, KinematicsMode mode, const std::filesystem::path& data,
-                         const std::filesystem::path& out) {
-  RunConfig config = loadRunConfig((data / "config.yaml").string());
-  config.filter.kinematics.mode = mode;
-  RunOutputs outputs(out);
-  std::ofstream(out / "config_used.yaml") << runConfigToYaml(config);
-  RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
-  VariantResult r;
-  r.name = name;
-  r.summary = runDataset(data.string(), config, CameraSource::kAuto, callbacks);
-  outputs.close();
-  r.accuracy = evaluateRun(outputs.records(), data.string());
-  std::ofstream(out / "report.md") << runReportMarkdown(r.summary, outputs.records(), r.accuracy,
-                                                        peakResidentMegabytes());
-  return r;
-}
 
 int runDemo(const DemoArgs& a) {
   const std::filesystem::path out(a.out), data = out / "data";
@@ -63,34 +38,31 @@ int runDemo(const DemoArgs& a) {
   sim::writeSimulationConfig(robot, options, a.seed, data);
 
   std::vector<VariantResult> results;
-  for (const auto& [name, mode] : {std::pair<std::string, KinematicsMode>{"xi", KinematicsMode::kXi},
-                                   std::pair<std::string, KinematicsMode>{"ordinary", KinematicsMode::kOrdinary}}) {
+  const std::vector<std::string> names = {"xi", "ordinary"};
+  for (const std::string& name : names) {
     std::cerr << "demo: running the estimator, kinematics '" << name << "'\n";
-    results.push_back(runVariant(name, mode, data, out / name));
+    results.push_back(runVariant(data, "", builtinVariant(name), out / name));
   }
 
   std::ostringstream table;
-  table << std::fixed << std::setprecision(3);
-  table << "Final drift on '" << a.scenario << "' (" << std::setprecision(1) << sim.summary.distance_m
-        << " m closed loop, seed " << a.seed << "), as the paper's Table 'final drift':\n\n"
-        << std::setprecision(3)
-        << "| variant | norm (m) | x (m) | y (m) | z (m) | % of length | ATE pos-yaw (m) | NEES pos / rot | CPU (s) |\n"
-        << "| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  table << std::fixed << std::setprecision(3) << "'" << a.scenario << "', " << std::setprecision(1)
+        << sim.summary.distance_m << " m closed loop, seed " << a.seed << ".\n\n"
+        << driftTableMarkdown(results, names) << "\n"
+        << std::setprecision(3) << "| variant | drift % of length | ATE pos-yaw (m) | NEES pos / rot | CPU (s) |\n"
+        << "| --- | --- | --- | --- | --- |\n";
   for (const VariantResult& r : results) {
     if (!r.accuracy) continue;
     const RunAccuracy& acc = *r.accuracy;
-    table << "| " << r.name << " | " << acc.final_drift.norm() << " | " << acc.final_drift.x() << " | "
-          << acc.final_drift.y() << " | " << acc.final_drift.z() << " | "
-          << 100.0 * acc.final_drift.norm() / std::max(acc.path_length_m, 1e-9) << " | "
-          << acc.ate_posyaw.translation_m.rmse << " | " << acc.nees_position << " / " << acc.nees_orientation << " | "
-          << r.summary.cpu_s << " |\n";
+    table << "| " << r.variant << " | " << 100.0 * acc.final_drift.norm() / std::max(acc.path_length_m, 1e-9)
+          << " | " << acc.ate_posyaw.translation_m.rmse << " | " << acc.nees_position << " / " << acc.nees_orientation
+          << " | " << r.summary.cpu_s << " |\n";
   }
   std::ofstream(out / "drift_table.md") << table.str();
   std::cout << "\n" << table.str() << "\n"
             << "dataset:         " << data.string() << "/\n";
   for (const VariantResult& r : results)
-    std::cout << "run '" << r.name << "':" << std::string(9 - r.name.size(), ' ') << (out / r.name).string()
-              << "/ (trajectory.tum, xi.csv, timing.csv, report.md)\n";
+    std::cout << "run '" << r.variant << "':" << std::string(9 - r.variant.size(), ' ') << r.out_dir.string()
+              << "/ (trajectory.tum, xi.csv, pose_cov.csv, timing.csv, report.md, report.json)\n";
   std::cout << "table:           " << (out / "drift_table.md").string() << "\n";
   return 0;
 }

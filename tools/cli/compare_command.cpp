@@ -1,0 +1,97 @@
+// skidvio compare --dataset DIR... [--config FILE] [--variants xi,ordinary,...]
+// [--out DIR] [--jobs N]: runs each variant on each dataset (in parallel on
+// the available cores) and prints and writes the paper-style tables
+// (Markdown and CSV).
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "tools/cli/commands.h"
+#include "tools/run/variant_run.h"
+
+namespace skidvio::cli {
+namespace {
+
+struct CompareArgs {
+  std::vector<std::string> datasets;
+  std::string config, out = "runs/compare", variants = "xi,ordinary";
+  int jobs = 0;
+};
+
+int runCompare(const CompareArgs& a) {
+  std::vector<Variant> variants;
+  std::vector<std::string> names;
+  std::stringstream list(a.variants);
+  for (std::string name; std::getline(list, name, ',');) {
+    variants.push_back(builtinVariant(name));
+    names.push_back(name);
+  }
+  struct Job {
+    std::filesystem::path dataset;
+    Variant variant;
+  };
+  std::vector<Job> jobs;
+  for (const std::string& d : a.datasets)
+    for (const Variant& v : variants) jobs.push_back({d, v});
+
+  std::vector<VariantResult> results(jobs.size());
+  std::vector<std::string> errors(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      const Job& j = jobs[i];
+      const std::filesystem::path out = std::filesystem::path(a.out) / j.dataset.filename() / j.variant.name;
+      try {
+        results[i] = runVariant(j.dataset, a.config, j.variant, out);
+        std::lock_guard<std::mutex> lock(print);
+        std::cerr << "compare: " << j.dataset.filename().string() << " / " << j.variant.name << " done\n";
+      } catch (const std::exception& e) {
+        errors[i] = j.dataset.string() + " / " + j.variant.name + ": " + e.what();
+      }
+    }
+  };
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned n_threads = a.jobs > 0 ? static_cast<unsigned>(a.jobs) : cores;
+  std::vector<std::thread> threads;
+  for (unsigned t = 0; t < std::min<std::size_t>(n_threads, jobs.size()); ++t) threads.emplace_back(worker);
+  for (std::thread& t : threads) t.join();
+
+  int failed = 0;
+  std::vector<VariantResult> done;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!errors[i].empty()) {
+      std::cerr << "compare: error: " << errors[i] << "\n";
+      ++failed;
+    } else {
+      done.push_back(results[i]);
+    }
+  }
+  std::filesystem::create_directories(a.out);
+  const std::string table = driftTableMarkdown(done, names);
+  std::ofstream(std::filesystem::path(a.out) / "compare.md") << table;
+  std::ofstream(std::filesystem::path(a.out) / "compare.csv") << resultsCsv(done);
+  std::cout << table << "\ntables: " << a.out << "/compare.md, " << a.out << "/compare.csv; runs in " << a.out
+            << "/<dataset>/<variant>/\n";
+  return failed > 0 ? 2 : 0;
+}
+
+}  // namespace
+
+void addCompareCommand(CLI::App& app, Commands& commands) {
+  auto args = std::make_shared<CompareArgs>();
+  CLI::App* sub = app.add_subcommand("compare", "Run variants on datasets and print the paper-style drift table");
+  sub->add_option("--dataset", args->datasets, "dataset folders (repeatable)")->required();
+  sub->add_option("--config", args->config, "config file (default: each dataset's config.yaml)");
+  sub->add_option("--variants", args->variants,
+                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt (default xi,ordinary)");
+  sub->add_option("--out", args->out, "output folder (default runs/compare)");
+  sub->add_option("--jobs", args->jobs, "parallel runs (default: the number of cores)");
+  commands.push_back({sub, [args] { return runCompare(*args); }});
+}
+
+}  // namespace skidvio::cli

@@ -1,0 +1,132 @@
+#include "tools/run/variant_run.h"
+
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "core/error.h"
+#include "tools/eval/evaluation_report_format.h"
+#include "tools/run/run_report.h"
+
+namespace skidvio {
+
+Variant builtinVariant(const std::string& name) {
+  static const std::map<std::string, std::vector<std::string>> kVariants = {
+      {"xi", {"filter.mode=xi"}},
+      {"ordinary", {"filter.mode=ordinary"}},
+      {"ordinary-b", {"filter.mode=ordinary-b"}},
+      {"no-manifold", {"filter.manifold.enabled=false"}},
+      {"no-wheels", {"filter.use_wheels=false"}},
+      {"no-camera", {"filter.use_camera=false"}},
+      {"no-zupt", {"filter.use_zupt=false"}},
+  };
+  const auto it = kVariants.find(name);
+  if (it == kVariants.end()) {
+    std::string valid;
+    for (const auto& [n, o] : kVariants) valid += (valid.empty() ? "" : ", ") + n;
+    throw InputError("--variants", "unknown variant '" + name + "' (valid: " + valid + ")");
+  }
+  return {name, it->second};
+}
+
+VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
+                         const std::filesystem::path& out_dir) {
+  RunConfig config =
+      loadRunConfig(config_path.empty() ? (dataset / "config.yaml").string() : config_path, variant.overrides);
+  RunOutputs outputs(out_dir);
+  std::ofstream(out_dir / "config_used.yaml") << runConfigToYaml(config);
+  RunCallbacks callbacks;
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
+  VariantResult r;
+  r.dataset = dataset.filename().string();
+  r.variant = variant.name;
+  r.out_dir = out_dir;
+  r.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
+  outputs.close();
+  r.accuracy = evaluateRun(outputs.records(), dataset.string());
+  std::ofstream(out_dir / "report.md") << runReportMarkdown(r.summary, outputs.records(), r.accuracy,
+                                                            peakResidentMegabytes());
+  if (r.accuracy) std::ofstream(out_dir / "report.json") << evaluationReportJson(r.accuracy->report);
+  return r;
+}
+
+std::string driftTableMarkdown(const std::vector<VariantResult>& results, const std::vector<std::string>& variants) {
+  // Rows: datasets in first-seen order; columns: variants.
+  std::vector<std::string> datasets;
+  std::map<std::pair<std::string, std::string>, const VariantResult*> cell;
+  for (const VariantResult& r : results) {
+    if (std::find(datasets.begin(), datasets.end(), r.dataset) == datasets.end()) datasets.push_back(r.dataset);
+    cell[{r.dataset, r.variant}] = &r;
+  }
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(3) << "Final drift (m), as the paper's Table 'final drift':\n\n| sequence | length (m) |";
+  for (const std::string& v : variants) out << " " << v << " norm | x | y | z |";
+  out << "\n| --- | --- |";
+  for (std::size_t i = 0; i < variants.size(); ++i) out << " --- | --- | --- | --- |";
+  out << "\n";
+  bool any_gps = false;
+  for (const std::string& d : datasets) {
+    double length = 0.0;
+    for (const std::string& v : variants) {
+      const auto it = cell.find({d, v});
+      if (it != cell.end() && it->second->accuracy) length = it->second->accuracy->path_length_m;
+    }
+    out << "| " << d << " | " << std::setprecision(1) << length << std::setprecision(3) << " |";
+    for (const std::string& v : variants) {
+      const auto it = cell.find({d, v});
+      if (it == cell.end() || !it->second->accuracy) {
+        out << " - | - | - | - |";
+        continue;
+      }
+      const Vec3& f = it->second->accuracy->final_drift;
+      out << " " << f.norm() << " | " << f.x() << " | " << f.y() << " | " << f.z() << " |";
+      any_gps |= it->second->accuracy->report.gps.has_value();
+    }
+    out << "\n";
+  }
+  if (any_gps) {
+    out << "\nRMSE against GPS (m, pos-yaw aligned), as the paper's second table:\n\n| sequence |";
+    for (const std::string& v : variants) out << " " << v << " horizontal | x | y | z |";
+    out << "\n| --- |";
+    for (std::size_t i = 0; i < variants.size(); ++i) out << " --- | --- | --- | --- |";
+    out << "\n";
+    for (const std::string& d : datasets) {
+      out << "| " << d << " |";
+      for (const std::string& v : variants) {
+        const auto it = cell.find({d, v});
+        if (it == cell.end() || !it->second->accuracy || !it->second->accuracy->report.gps) {
+          out << " - | - | - | - |";
+          continue;
+        }
+        const GpsError& g = *it->second->accuracy->report.gps;
+        out << " " << g.rmse_horizontal << " | " << g.rmse_xyz.x() << " | " << g.rmse_xyz.y() << " | "
+            << g.rmse_xyz.z() << " |";
+      }
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string resultsCsv(const std::vector<VariantResult>& results) {
+  std::ostringstream out;
+  out << std::setprecision(9)
+      << "dataset,variant,length_m,drift_norm_m,drift_x_m,drift_y_m,drift_z_m,ate_posyaw_rmse_m,nees_position,"
+         "nees_orientation,gps_rmse_horizontal_m,cpu_s\n";
+  for (const VariantResult& r : results) {
+    out << r.dataset << "," << r.variant << ",";
+    if (r.accuracy) {
+      const RunAccuracy& a = *r.accuracy;
+      out << a.path_length_m << "," << a.final_drift.norm() << "," << a.final_drift.x() << "," << a.final_drift.y()
+          << "," << a.final_drift.z() << "," << a.ate_posyaw.translation_m.rmse << "," << a.nees_position << ","
+          << a.nees_orientation << "," << (a.report.gps ? std::to_string(a.report.gps->rmse_horizontal) : "");
+    } else {
+      out << ",,,,,,,,";
+    }
+    out << "," << r.summary.cpu_s << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace skidvio

@@ -1,0 +1,47 @@
+#pragma once
+/// One estimator variant (xi, ordinary, ordinary-b, or an ablation given as
+/// config overrides) run over one dataset into its own output folder: what
+/// `skidvio demo` and `skidvio compare` are made of.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tools/run/dataset_runner.h"
+#include "tools/run/run_evaluation.h"
+
+namespace skidvio {
+
+/// A named variant: a kinematics mode plus config overrides ("key=value").
+struct Variant {
+  std::string name;
+  std::vector<std::string> overrides;
+};
+
+/// The built-in variants by name: xi, ordinary, ordinary-b, no-manifold,
+/// no-wheels (VIO alone), no-camera (wheel-inertial), no-zupt. Throws
+/// InputError("--variants", ...) listing them for an unknown name.
+Variant builtinVariant(const std::string& name);
+
+struct VariantResult {
+  std::string dataset;  ///< folder name
+  std::string variant;
+  std::filesystem::path out_dir;
+  RunSummary summary;
+  std::optional<RunAccuracy> accuracy;
+};
+
+/// Runs `variant` with `config_path` (empty: the dataset's config.yaml) over
+/// the dataset and writes trajectory.tum, xi.csv, pose_cov.csv, timing.csv,
+/// config_used.yaml, report.md and report.json into out_dir.
+VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
+                         const std::filesystem::path& out_dir);
+
+/// The paper's final-drift table (sequence, length, drift norm/x/y/z per
+/// variant) and, when GPS exists, its RMSE table, as Markdown.
+std::string driftTableMarkdown(const std::vector<VariantResult>& results, const std::vector<std::string>& variants);
+
+/// The same numbers as CSV, one row per (dataset, variant).
+std::string resultsCsv(const std::vector<VariantResult>& results);
+
+}  // namespace skidvio
