@@ -9,4 +9,7 @@ namespace skidvio::cli {
 /// Throws InputError when neither exists.
 std::string shippedConfigPath(const std::string& name);
 
+/// scripts/<name> found the same way; empty when it is not there.
+std::string shippedScriptPath(const std::string& name);
+
 }  // namespace skidvio::cli

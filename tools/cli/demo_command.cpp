@@ -64,6 +64,16 @@ int runDemo(const DemoArgs& a) {
     std::cout << "run '" << r.variant << "':" << std::string(9 - r.variant.size(), ' ') << r.out_dir.string()
               << "/ (trajectory.tum, xi.csv, pose_cov.csv, timing.csv, report.md, report.json)\n";
   std::cout << "table:           " << (out / "drift_table.md").string() << "\n";
+
+  // Plots are a bonus: a missing script, python or matplotlib never fails the demo.
+  const std::string script = shippedScriptPath("plot_run.py");
+  if (!script.empty()) {
+    const std::string command = "python3 '" + script + "' '" + (out / "xi").string() + "' '" +
+                                (out / "ordinary").string() + "' --dataset '" + data.string() + "' --out '" +
+                                (out / "plots").string() + "' >/dev/null 2>&1";
+    if (std::system(command.c_str()) == 0 && std::filesystem::exists(out / "plots"))
+      std::cout << "plots:           " << (out / "plots").string() << "/\n";
+  }
   return 0;
 }
 
