@@ -53,12 +53,18 @@ SkidvioConfig parseConfig(const std::string& yaml_text, const std::string& sourc
   return config;
 }
 
-SkidvioConfig loadConfigFile(const std::string& path, const std::vector<std::string>& overrides) {
+YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
   std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the config file");
+  if (!in) throw InputError(path, "cannot open the " + what + " file");
   std::ostringstream text;
   text << in.rdbuf();
-  return parseConfig(text.str(), path, overrides);
+  return parseYaml(text.str(), path);
+}
+
+SkidvioConfig loadConfigFile(const std::string& path, const std::vector<std::string>& overrides) {
+  SkidvioConfig config;
+  loadConfigSections(loadYamlFile(path), path, overrides, configSections(config));
+  return config;
 }
 
 std::string configToYaml(const SkidvioConfig& config) {

@@ -71,6 +71,11 @@ std::vector<ConfigSection> configSections(SkidvioConfig& config);
 /// Parses YAML text; a syntax error is an InputError at its line.
 YAML::Node parseYaml(const std::string& yaml_text, const std::string& source_name);
 
+/// Reads and parses a YAML file; InputError naming the path when it cannot be
+/// opened (`what` says which file it is: "config", "scenario", ...) or at the
+/// line of a syntax error.
+YAML::Node loadYamlFile(const std::string& path, const std::string& what = "config");
+
 /// Applies the overrides ("key.path=value", applyOverride) to the document,
 /// runs every section's reader and the unknown-key check. Throws InputError.
 void loadConfigSections(YAML::Node document, const std::string& source_name,

@@ -3,7 +3,6 @@
 #include <Eigen/SVD>
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -91,11 +90,7 @@ void readBagImportOptions(ConfigReader& in, BagImportOptions& options) {
 }
 
 BagImportOptions loadBagImportOptions(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw InputError(path, "cannot open the bag-import file");
-  std::stringstream text;
-  text << file.rdbuf();
-  YAML::Node doc = parseYaml(text.str(), path);
+  YAML::Node doc = loadYamlFile(path, "bag-import");
   if (doc.IsMap() && doc["wheels"].IsMap()) {
     flattenJointList(doc["wheels"], "left_joints", path);
     flattenJointList(doc["wheels"], "right_joints", path);

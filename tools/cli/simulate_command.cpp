@@ -3,11 +3,9 @@
 // with ground truth (docs/simulator.md). Progress on stderr, a summary on stdout.
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "core/config_file.h"
@@ -36,11 +34,7 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   sim::SimulatorOptions options;
   std::uint64_t seed = a.seed;
   if (!a.scenario_file.empty()) {
-    std::ifstream in(a.scenario_file);
-    if (!in) throw InputError(a.scenario_file, "cannot open the scenario file");
-    std::stringstream text;
-    text << in.rdbuf();
-    YAML::Node doc = parseYaml(text.str(), a.scenario_file);
+    YAML::Node doc = loadYamlFile(a.scenario_file, "scenario");
     ConfigReader root(doc, a.scenario_file);
     std::string file_seed;
     if (root.read("seed", file_seed) && !seed_given) {

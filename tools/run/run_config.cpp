@@ -1,7 +1,5 @@
 #include "tools/run/run_config.h"
 
-#include <fstream>
-#include <sstream>
 
 namespace skidvio {
 
@@ -13,12 +11,8 @@ std::vector<ConfigSection> runConfigSections(RunConfig& config) {
 }
 
 RunConfig loadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot open the config file");
-  std::stringstream text;
-  text << in.rdbuf();
   RunConfig config;
-  loadConfigSections(parseYaml(text.str(), path), path, overrides, runConfigSections(config));
+  loadConfigSections(loadYamlFile(path), path, overrides, runConfigSections(config));
   applyRobotConfig(config.base.robot, config.filter);
   return config;
 }
