@@ -37,9 +37,7 @@ EndToEnd runShort(const test::TempDir& dir, double blackout_begin_s = -1.0, doub
   const RunConfig config = loadRunConfig((dataset / "config.yaml").string());
   EndToEnd out;
   RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
-    out.records.push_back({e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms});
-  };
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { out.records.push_back(keyframeRecord(e)); };
   out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
   out.accuracy = evaluateRun(out.records, dataset.string());
   return out;

@@ -7,15 +7,13 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
 #include "core/error.h"
 #include "tools/cli/commands.h"
-#include "tools/run/dataset_runner.h"
-#include "tools/eval/evaluation_report_format.h"
-#include "tools/run/run_report.h"
+#include "tools/run/variant_run.h"
 
 namespace skidvio::cli {
 namespace {
@@ -69,18 +67,10 @@ int run(const RunArgs& a) {
                                                      : CameraSource::kAuto;
   const std::filesystem::path out =
       a.out.empty() ? std::filesystem::path("runs") / std::filesystem::path(a.dataset).filename() : std::filesystem::path(a.out);
-  RunOutputs outputs(out);
-  {
-    std::ofstream cfg(out / "config_used.yaml");
-    cfg << runConfigToYaml(config);
-  }
-
   const bool tty = isatty(fileno(stderr));
-  RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
-  callbacks.progress_interval_s = tty ? 0.2 : 10.0;
+  std::function<void(const RunProgress&)> on_progress;
   if (!a.quiet) {
-    callbacks.on_progress = [&](const RunProgress& p) {
+    on_progress = [&](const RunProgress& p) {
       const double speed = p.wall_s > 0 ? p.data_elapsed_s / p.wall_s : 0.0;
       if (tty)
         std::fprintf(stderr, "\r  data %8.1f s   %6.1fx real time   %6ld keyframes", p.data_elapsed_s, speed,
@@ -89,14 +79,9 @@ int run(const RunArgs& a) {
         std::fprintf(stderr, "  data %.1f s, %.1fx real time, %ld keyframes\n", p.data_elapsed_s, speed, p.keyframes);
     };
   }
-  const RunSummary summary = runDataset(a.dataset, config, source, callbacks);
+  const VariantResult result = runIntoFolder(a.dataset, config, source, out, on_progress, tty ? 0.2 : 10.0);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
-  outputs.close();
-  const std::optional<RunAccuracy> accuracy = evaluateRun(outputs.records(), a.dataset);
-  const std::string report = runReportMarkdown(summary, outputs.records(), accuracy, peakResidentMegabytes());
-  std::ofstream(out / "report.md") << report;
-  if (accuracy) std::ofstream(out / "report.json") << evaluationReportJson(accuracy->report);
-  if (!a.quiet) std::cout << report;
+  if (!a.quiet) std::cout << result.report_markdown;
   std::cout << "outputs in " << out.string() << "/\n";
   return 0;
 }

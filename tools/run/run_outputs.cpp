@@ -16,6 +16,10 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir)
               "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
               "odometry_outcome,xi_degenerate") {}
 
+KeyframeRecord keyframeRecord(const KeyframeEstimate& e) {
+  return {e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms};
+}
+
 void RunOutputs::write(const KeyframeEstimate& e) {
   trajectory_.write({e.t_ns, e.T_G_O});
   xi_.write({e.t_ns, e.xi, e.xi_sigma});
@@ -30,7 +34,7 @@ void RunOutputs::write(const KeyframeEstimate& e) {
       .addInt(static_cast<int>(e.odometry.outcome))
       .addInt(e.xi_degenerate ? 1 : 0);
   timing_.endRow();
-  records_.push_back({e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms});
+  records_.push_back(keyframeRecord(e));
 }
 
 void RunOutputs::close() {

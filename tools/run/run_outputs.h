@@ -26,6 +26,9 @@ struct KeyframeRecord {
   double total_ms = 0.0;
 };
 
+/// The record of one keyframe estimate.
+KeyframeRecord keyframeRecord(const KeyframeEstimate& e);
+
 class RunOutputs {
  public:
   /// Creates `dir` and the files.

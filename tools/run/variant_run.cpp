@@ -30,24 +30,34 @@ Variant builtinVariant(const std::string& name) {
   return {name, it->second};
 }
 
-VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
-                         const std::filesystem::path& out_dir) {
-  RunConfig config =
-      loadRunConfig(config_path.empty() ? (dataset / "config.yaml").string() : config_path, variant.overrides);
+VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
+                            const std::filesystem::path& out_dir,
+                            const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s) {
   RunOutputs outputs(out_dir);
-  std::ofstream(out_dir / "config_used.yaml") << runConfigToYaml(config);
+  RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
+  std::ofstream(out_dir / "config_used.yaml") << runConfigToYaml(effective);
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
+  callbacks.on_progress = on_progress;
+  callbacks.progress_interval_s = progress_interval_s;
   VariantResult r;
   r.dataset = dataset.filename().string();
-  r.variant = variant.name;
   r.out_dir = out_dir;
-  r.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
+  r.summary = runDataset(dataset.string(), config, source, callbacks);
   outputs.close();
   r.accuracy = evaluateRun(outputs.records(), dataset.string());
-  std::ofstream(out_dir / "report.md") << runReportMarkdown(r.summary, outputs.records(), r.accuracy,
-                                                            peakResidentMegabytes());
+  r.report_markdown = runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes());
+  std::ofstream(out_dir / "report.md") << r.report_markdown;
   if (r.accuracy) std::ofstream(out_dir / "report.json") << evaluationReportJson(r.accuracy->report);
+  return r;
+}
+
+VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
+                         const std::filesystem::path& out_dir) {
+  const RunConfig config =
+      loadRunConfig(config_path.empty() ? (dataset / "config.yaml").string() : config_path, variant.overrides);
+  VariantResult r = runIntoFolder(dataset, config, CameraSource::kAuto, out_dir);
+  r.variant = variant.name;
   return r;
 }
 

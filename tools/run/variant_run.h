@@ -3,6 +3,7 @@
 /// config overrides) run over one dataset into its own output folder: what
 /// `skidvio demo` and `skidvio compare` are made of.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,11 +30,19 @@ struct VariantResult {
   std::filesystem::path out_dir;
   RunSummary summary;
   std::optional<RunAccuracy> accuracy;
+  std::string report_markdown;  ///< what report.md holds
 };
 
-/// Runs `variant` with `config_path` (empty: the dataset's config.yaml) over
-/// the dataset and writes trajectory.tum, xi.csv, pose_cov.csv, timing.csv,
-/// config_used.yaml, report.md and report.json into out_dir.
+/// Runs `config` over the dataset and writes trajectory.tum, xi.csv,
+/// pose_cov.csv, timing.csv, config_used.yaml, report.md and (with ground
+/// truth) report.json into out_dir: what `skidvio run` does.
+VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
+                            const std::filesystem::path& out_dir,
+                            const std::function<void(const RunProgress&)>& on_progress = {},
+                            double progress_interval_s = 1.0);
+
+/// runIntoFolder for `variant`, with `config_path` (empty: the dataset's
+/// config.yaml) and the variant's overrides.
 VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
                          const std::filesystem::path& out_dir);
 
