@@ -80,7 +80,7 @@ std::string driftTableMarkdown(const std::vector<VariantResult>& results, const 
     double length = 0.0;
     for (const std::string& v : variants) {
       const auto it = cell.find({d, v});
-      if (it != cell.end() && it->second->accuracy) length = it->second->accuracy->path_length_m;
+      if (length == 0.0 && it != cell.end() && it->second->accuracy) length = it->second->accuracy->path_length_m;
     }
     out << "| " << d << " | " << std::setprecision(1) << length << std::setprecision(3) << " |";
     for (const std::string& v : variants) {
