@@ -110,11 +110,11 @@ void Estimator::addWheel(const WheelSample& s) {
   }
   if (camera_live || pending_) return;
   // Wheel-inertial mode: the wheels' clock drives keyframes and still updates.
-  const KeyframeReason reason = decide(s.t_ns);
+  const bool still = isStill(s.t_ns);  // once: both decisions below need it
+  const KeyframeReason reason = decide(s.t_ns, still);
   if (reason != KeyframeReason::kNone) {
     pending_ = PendingKeyframe{s.t_ns, std::nullopt, reason, false};
-  } else if (options_.use_zupt && toSeconds(s.t_ns - last_still_update_ns_) >= options_.zupt_interval_s &&
-             isStill(s.t_ns)) {
+  } else if (options_.use_zupt && toSeconds(s.t_ns - last_still_update_ns_) >= options_.zupt_interval_s && still) {
     pending_ = PendingKeyframe{s.t_ns, std::nullopt, KeyframeReason::kNone, true};
   }
   processPending();
@@ -137,20 +137,20 @@ void Estimator::addFrame(const FeatureFrame& frame) {
     pending_.reset();
     p.zupt ? processStill(p.t_ns) : processKeyframe(p);
   }
-  const KeyframeReason reason = decide(frame.t_ns);
+  const bool still = isStill(frame.t_ns);  // once: both decisions below need it
+  const KeyframeReason reason = decide(frame.t_ns, still);
   if (reason != KeyframeReason::kNone) {
     pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
   } else {
     ++counters_.frames_skipped;
-    if (options_.use_zupt && toSeconds(frame.t_ns - last_still_update_ns_) >= options_.zupt_interval_s &&
-        isStill(frame.t_ns))
+    if (options_.use_zupt && toSeconds(frame.t_ns - last_still_update_ns_) >= options_.zupt_interval_s && still)
       pending_ = PendingKeyframe{frame.t_ns, std::nullopt, KeyframeReason::kNone, true};
   }
   processPending();
 }
 
 bool Estimator::wantsFrame(TimeNs t_ns) const {
-  return options_.use_camera && initialized() && decide(t_ns) != KeyframeReason::kNone;
+  return options_.use_camera && initialized() && decide(t_ns, isStill(t_ns)) != KeyframeReason::kNone;
 }
 
 void Estimator::finish() {
@@ -224,10 +224,10 @@ StateInit Estimator::makeStateInit(const InitialState& init) {
 
 // --- decisions ----------------------------------------------------------------
 
-MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns) const {
+MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns, bool still) const {
   MotionSinceKeyframe m;
   m.elapsed_s = toSeconds(t_ns - last_keyframe_ns_);
-  m.still = isStill(t_ns);
+  m.still = still;
   if (!wheels_.empty() && t_ns > last_keyframe_ns_) {
     const TimeNs t_end = std::min(t_ns, wheels_.back().t_ns);
     if (t_end > last_keyframe_ns_) {
@@ -246,10 +246,10 @@ bool Estimator::isStill(TimeNs t_ns) const {
   return detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), options_.initialization.still).still;
 }
 
-KeyframeReason Estimator::decide(TimeNs t_ns) const {
+KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
   if (!initialized() || t_ns <= state_->timeNs()) return KeyframeReason::kNone;
   if (state_->clones().empty()) return KeyframeReason::kMaxInterval;  // the first keyframe
-  const MotionSinceKeyframe motion = motionSinceKeyframe(t_ns);
+  const MotionSinceKeyframe motion = motionSinceKeyframe(t_ns, still);
   const KeyframeReason reason = keyframeDecision(motion, options_.keyframes);
   if (reason == KeyframeReason::kNone && motion.still && motion.elapsed_s >= options_.max_still_interval_s)
     return KeyframeReason::kMaxInterval;

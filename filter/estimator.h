@@ -126,9 +126,10 @@ class Estimator {
 
   void tryInitialize();
   StateInit makeStateInit(const InitialState& init);
-  MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns) const;
+  /// still: isStill(t_ns), computed once by the caller.
+  MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;
   bool isStill(TimeNs t_ns) const;
-  KeyframeReason decide(TimeNs t_ns) const;
+  KeyframeReason decide(TimeNs t_ns, bool still) const;
   void processPending();
   void processKeyframe(const PendingKeyframe& pending);
   void processStill(TimeNs t_ns);
