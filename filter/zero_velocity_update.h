@@ -2,9 +2,6 @@
 /// Zero-velocity update while the robot stands still (DESIGN.md section 5):
 /// v_G_I = 0 and the gyro reads only its bias (w_m = b_g), so parking neither
 /// drifts nor costs clones.
-#include <vector>
-
-#include "core/sensor_data.h"
 #include "filter/state.h"
 
 namespace skidvio {
