@@ -44,6 +44,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.readPositive("max_sample_gap_s", o.odometry.max_sample_gap_s);
     w.readInRange("release_xi_after_rejections", o.odometry.release_xi_after_rejections, 0, 1000);
     w.readNonNegative("xi_release_sigma", o.odometry.xi_release_sigma);
+    w.read("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian);
   }
   {
     ConfigReader z = in.child("zupt");
@@ -110,6 +111,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("release_xi_after_rejections", o.odometry.release_xi_after_rejections,
             "consecutive rejections before xi is released (terrain change); 0 = never");
   out.write("xi_release_sigma", o.odometry.xi_release_sigma, "added to xi's sigma on a terrain change");
+  out.write("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian,
+            "d/dxi at constant speeds turning by the clones' yaw, not at the noisy ones");
   out.endSection();
   out.beginSection("zupt");
   out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");

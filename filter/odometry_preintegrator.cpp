@@ -132,23 +132,26 @@ OdometryIncrement OdometryPreintegrator::result() const {
   return inc;
 }
 
-OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, TimeNs t_begin_ns,
-                                     TimeNs t_end_ns, const Xi& xi_lin, const OdometryNoise& noise) {
+namespace {
+
+// preintegrateWheels with every left/right speed shifted by speed_offset.
+OdometryIncrement integrateShifted(const std::vector<WheelSample>& samples, TimeNs t_begin_ns, TimeNs t_end_ns,
+                                   const Xi& xi_lin, const OdometryNoise& noise, const Vec2& speed_offset) {
   if (samples.empty()) throw std::invalid_argument("preintegrateWheels: no wheel samples");
   if (t_end_ns < t_begin_ns) throw std::invalid_argument("preintegrateWheels: t_end before t_begin");
 
   OdometryPreintegrator integrator(xi_lin, noise);
   TimeNs t_a = t_begin_ns;
-  Vec2 o_a = speedsAt(samples, t_a);
+  Vec2 o_a = speedsAt(samples, t_a) + speed_offset;
   auto it = std::upper_bound(samples.begin(), samples.end(), t_begin_ns,
                              [](TimeNs t, const WheelSample& w) { return t < w.t_ns; });
   for (; it != samples.end() && it->t_ns < t_end_ns; ++it) {
-    const Vec2 o_b(it->v_left, it->v_right);
+    const Vec2 o_b = Vec2(it->v_left, it->v_right) + speed_offset;
     integrator.integrate(toSeconds(it->t_ns - t_a), 0.5 * (o_a(0) + o_b(0)), 0.5 * (o_a(1) + o_b(1)));
     t_a = it->t_ns;
     o_a = o_b;
   }
-  const Vec2 o_end = speedsAt(samples, t_end_ns);
+  const Vec2 o_end = speedsAt(samples, t_end_ns) + speed_offset;
   integrator.integrate(toSeconds(t_end_ns - t_a), 0.5 * (o_a(0) + o_end(0)), 0.5 * (o_a(1) + o_end(1)));
 
   OdometryIncrement inc = integrator.result();
@@ -156,6 +159,50 @@ OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, Ti
   inc.t_end_ns = t_end_ns;
   inc.max_gap_s = maxUnbracketedGap(samples, t_begin_ns, t_end_ns);
   return inc;
+}
+
+}  // namespace
+
+OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, TimeNs t_begin_ns,
+                                     TimeNs t_end_ns, const Xi& xi_lin, const OdometryNoise& noise) {
+  return integrateShifted(samples, t_begin_ns, t_end_ns, xi_lin, noise, Vec2::Zero());
+}
+
+Vec2 yawMatchingSpeedOffset(const OdometryIncrement& increment, double target_yaw_rad) {
+  const Xi& xi = increment.xi_lin;
+  const double duration_s = toSeconds(increment.t_end_ns - increment.t_begin_ns);
+  // w_z = (alpha_r o_r - alpha_l o_l) / dY is linear in the speeds: shifting
+  // o_l by -d and o_r by +d adds (alpha_l + alpha_r) d / dY over the interval.
+  const double turn_per_offset =
+      duration_s * (xi(XiIndex::alpha_l) + xi(XiIndex::alpha_r)) / (xi(XiIndex::Y_l) - xi(XiIndex::Y_r));
+  if (!(duration_s > 0.0) || !std::isfinite(turn_per_offset) || turn_per_offset <= 0.0) return Vec2::Zero();
+  const double d = (target_yaw_rad - increment.yaw_rad) / turn_per_offset;
+  return Vec2(-d, d);
+}
+
+Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
+                      double target_yaw_rad) {
+  const double duration_s = toSeconds(increment.t_end_ns - increment.t_begin_ns);
+  if (!(duration_s > 0.0)) return increment.d_pose_d_xi;
+  // The interval's mean speeds: the same trapezoid steps as preintegrateWheels.
+  Vec2 integral = Vec2::Zero();
+  TimeNs t_a = increment.t_begin_ns;
+  Vec2 o_a = speedsAt(samples, t_a);
+  auto it = std::upper_bound(samples.begin(), samples.end(), increment.t_begin_ns,
+                             [](TimeNs t, const WheelSample& w) { return t < w.t_ns; });
+  for (; it != samples.end() && it->t_ns < increment.t_end_ns; ++it) {
+    const Vec2 o_b(it->v_left, it->v_right);
+    integral += 0.5 * (o_a + o_b) * toSeconds(it->t_ns - t_a);
+    t_a = it->t_ns;
+    o_a = o_b;
+  }
+  integral += 0.5 * (o_a + speedsAt(samples, increment.t_end_ns)) * toSeconds(increment.t_end_ns - t_a);
+  // Yaw is linear in the speeds, so the mean speeds turn by increment.yaw_rad
+  // and the yaw-matching offset applies to them unchanged.
+  const Vec2 o = integral / duration_s + yawMatchingSpeedOffset(increment, target_yaw_rad);
+  OdometryPreintegrator integrator(increment.xi_lin, OdometryNoise{});
+  integrator.integrate(duration_s, o(0), o(1));
+  return integrator.result().d_pose_d_xi;
 }
 
 }  // namespace skidvio

@@ -81,6 +81,20 @@ class OdometryPreintegrator {
 OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, TimeNs t_begin_ns,
                                      TimeNs t_end_ns, const Xi& xi_lin, const OdometryNoise& noise);
 
+/// The speed shift (left, right) = (-d, +d) that makes the increment's wheel
+/// speeds turn by target_yaw_rad over its interval with its xi_lin.
+Vec2 yawMatchingSpeedOffset(const OdometryIncrement& increment, double target_yaw_rad);
+
+/// d [dtheta; dp] / d xi of `increment`, evaluated not at its noisy samples
+/// but at constant speeds over its interval: the mean speeds shifted by
+/// yawMatchingSpeedOffset(increment, target_yaw_rad). With target_yaw_rad the
+/// clones' yaw, the Jacobian no longer carries the wheel noise that the
+/// increment's yaw and lateral position share (errors in variables, see
+/// docs/odometry_constraint.md "Denoised xi Jacobian"). Returns the
+/// increment's own Jacobian for an empty interval.
+Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
+                      double target_yaw_rad);
+
 /// Planar arc integration of a constant body velocity over one step: the
 /// displacement in the step's start frame is V(theta) [v_x, v_y] dt with
 /// theta = w_z dt and V = [a -b; b a], a = sin(theta)/theta,

@@ -21,18 +21,6 @@ OdometryResidual odometryResidual(const Pose& T_G_I0, const Pose& T_G_I1, const 
   const Vec3 r_theta = Log(E);
   out.r.segment<3>(kPoseRotOffset) = r_theta;
   out.r.segment<3>(kPosePosOffset) = dp_h - dp_pred;
-  // Yaw in wheel units (docs/odometry_constraint.md, "Yaw row in wheel
-  // units"): the wheel yaw is (integral of alpha_r o_r - alpha_l o_l) / dY, so
-  // its noise scales with 1/dY and the dY column of the plain yaw row is
-  // yaw~/dY, proportional to the noisy wheel yaw. Regressing on it shrinks
-  // 1/dY toward zero on gentle arcs (errors in variables). Scaling the yaw row
-  // by s = dY(xi) / dY(xi_lin) makes the wheel noise independent of xi and the
-  // dY column proportional to the clones' yaw. s = 1 at xi = xi_lin.
-  const int yaw = kPoseRotOffset + 2;
-  const double dY_lin = inc.xi_lin(XiIndex::Y_l) - inc.xi_lin(XiIndex::Y_r);
-  const double s = (xi(XiIndex::Y_l) - xi(XiIndex::Y_r)) / dY_lin;
-  const double r_yaw = out.r(yaw);  // unscaled, for the Jacobian below
-  out.r(yaw) *= s;
   if (!with_jacobians) return out;
 
   const Mat3 R_O_I = T_I_O.R.transpose();
@@ -53,13 +41,6 @@ OdometryResidual odometryResidual(const Pose& T_G_I0, const Pose& T_G_I1, const 
   out.H_xi.middleRows<3>(rot) = -Jr_inv * E0.transpose() * rightJacobian(-(J_theta * dxi)) * J_theta;
   out.H_xi.middleRows<3>(pos) = -J_p;
 
-  // The yaw row scaled by s (product rule for xi).
-  Vec5 d_s_d_xi = Vec5::Zero();
-  d_s_d_xi(XiIndex::Y_l) = 1.0 / dY_lin;
-  d_s_d_xi(XiIndex::Y_r) = -1.0 / dY_lin;
-  out.H_xi.row(yaw) = s * out.H_xi.row(yaw) + r_yaw * d_s_d_xi.transpose();
-  out.H_clone0.row(yaw) *= s;
-  out.H_clone1.row(yaw) *= s;
   return out;
 }
 

@@ -10,12 +10,8 @@
 /// its linearization point xi_lin to xi through its 6x5 Jacobian:
 ///   dR~(xi) = dR~ Exp(J_theta (xi - xi_lin)),  dp~(xi) = dp~ + J_p (xi - xi_lin).
 ///
-/// The yaw component (r_theta_z) is then multiplied by dY(xi) / dY(xi_lin),
-/// dY = Y_l - Y_r ("yaw in wheel units": the wheel noise does not scale with
-/// xi and the dY Jacobian follows the clones' yaw, not the noisy wheel yaw;
-/// without it dY grows without bound on long gentle paths). The factor is 1
-/// at xi = xi_lin, where the filter evaluates it, so the covariance of the
-/// increment applies unchanged.
+/// The increment's Jacobian is evaluated by the updater at denoised speeds
+/// (odometry_preintegrator.h denoisedXiJacobian), not at the noisy samples.
 ///
 /// Clones are IMU poses with the error [dtheta; dp] of core/pose.h.
 #include "core/pose.h"

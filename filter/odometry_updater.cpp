@@ -1,5 +1,6 @@
 #include "filter/odometry_updater.h"
 
+#include "core/so3.h"
 #include "filter/odometry_residual.h"
 
 namespace skidvio {
@@ -11,7 +12,7 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
                                             TimeNs t1) {
   OdometryUpdateStats stats;
   if (wheels.empty()) return stats;
-  const OdometryIncrement inc = preintegrateWheels(wheels, t0, t1, state.xi(), options_.noise);
+  OdometryIncrement inc = preintegrateWheels(wheels, t0, t1, state.xi(), options_.noise);
   stats.distance_m = inc.distance_m;
   if (inc.max_gap_s > options_.max_sample_gap_s) {
     stats.outcome = OdometryUpdateOutcome::kSampleGap;
@@ -19,6 +20,12 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   }
   const Clone& c0 = state.clone(t0);
   const Clone& c1 = state.clone(t1);
+  if (options_.denoised_xi_jacobian) {
+    // The clones' yaw (gyro-integrated, far less noisy than the wheel yaw)
+    // replaces the wheel yaw in d/dxi (docs/odometry_constraint.md).
+    const Mat3 R_O0_O1 = (c0.T_G_I.R * T_I_O_.R).transpose() * (c1.T_G_I.R * T_I_O_.R);
+    inc.d_pose_d_xi = denoisedXiJacobian(wheels, inc, Log(R_O0_O1)(2));
+  }
   OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi(), !options_.use_fej);
   if (options_.use_fej) {
     // Jacobians at the first estimates, residual at the current ones. Mixing

@@ -28,6 +28,11 @@ struct OdometryUpdateOptions {
   /// linearize, so that no update gains information along the unobservable
   /// yaw and position directions; the residual stays at the current estimates.
   bool use_fej = true;
+  /// Evaluate the increment's d/dxi at the interval's mean wheel speeds,
+  /// shifted to turn by the clones' yaw, rather than at the noisy samples
+  /// (odometry_preintegrator.h denoisedXiJacobian): without it wheel noise
+  /// biases xi (errors in variables; docs/odometry_constraint.md).
+  bool denoised_xi_jacobian = true;
 };
 
 enum class OdometryUpdateOutcome {

@@ -244,3 +244,61 @@ TEST_CASE("odometry residual is zero for consistent clones and its Jacobians mat
                       numericalJacobian([&](const VecX& d) { return r_at(T_G_I0, T_G_I1_off, xi_off + d); }, 5), 1e-7,
                       1e-6, "H_xi");
 }
+
+TEST_CASE("yaw-matching speed offset turns the increment by the target yaw", "[odometry]") {
+  const auto samples = makeSamples([](double t) { return Vec2(0.8 + 0.1 * t, 1.0 - 0.05 * t); }, 1.0);
+  const OdometryIncrement inc = preintegrateWheels(samples, fromSeconds(0.1), fromSeconds(0.7), testXi(), testNoise());
+  for (double target : {inc.yaw_rad, 0.0, -0.05, 0.3}) {
+    INFO("target yaw " << target);
+    const Vec2 offset = yawMatchingSpeedOffset(inc, target);
+    CHECK(offset(0) == Approx(-offset(1)));
+    auto shifted = samples;
+    for (WheelSample& w : shifted) {
+      w.v_left += offset(0);
+      w.v_right += offset(1);
+    }
+    const OdometryIncrement moved =
+        preintegrateWheels(shifted, fromSeconds(0.1), fromSeconds(0.7), testXi(), testNoise());
+    CHECK(moved.yaw_rad == Approx(target).margin(1e-12));
+  }
+}
+
+TEST_CASE("denoised xi Jacobian: constant speeds at the target yaw, blind to the sample noise", "[odometry]") {
+  const Xi xi = testXi();
+  const double o_l = 0.9, o_r = 1.1, T = 0.4;
+  const auto clean = makeSamples([&](double) { return Vec2(o_l, o_r); }, 1.0);
+  const OdometryIncrement clean_inc = preintegrateWheels(clean, fromSeconds(0.2), fromSeconds(0.2 + T), xi, testNoise());
+
+  // At constant speeds and the wheels' own yaw it is the increment's Jacobian.
+  requireJacobianNear(denoisedXiJacobian(clean, clean_inc, clean_inc.yaw_rad), clean_inc.d_pose_d_xi, 1e-12, 1e-10,
+                      "constant speeds");
+
+  // Noisy samples with the clean increment's yaw as target: the clean Jacobian
+  // up to the common-mode noise of the mean (the noisy one is far off).
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  auto noisy = clean;
+  for (WheelSample& w : noisy) {
+    w.v_left += noise(rng);
+    w.v_right += noise(rng);
+  }
+  const OdometryIncrement noisy_inc = preintegrateWheels(noisy, fromSeconds(0.2), fromSeconds(0.2 + T), xi, testNoise());
+  const Mat65 denoised = denoisedXiJacobian(noisy, noisy_inc, clean_inc.yaw_rad);
+  const Mat65 error_denoised = denoised - clean_inc.d_pose_d_xi;
+  const Mat65 error_noisy = noisy_inc.d_pose_d_xi - clean_inc.d_pose_d_xi;
+  INFO("denoised - clean\n" << error_denoised << "\nnoisy - clean\n" << error_noisy);
+  // What the differential noise drives (yaw row: X_v, Y_l, Y_r; lateral row:
+  // X_v, Y_l, Y_r) is clean; the alpha columns keep the common-mode noise of
+  // the mean speeds (relative 1e-2 here, harmless).
+  const int yaw_row = kPoseRotOffset + 2, lateral_row = kPosePosOffset + 1;
+  CHECK(error_denoised.block<1, 3>(yaw_row, 0).norm() < 1e-12);
+  CHECK(error_denoised.block<1, 3>(lateral_row, 0).norm() < 0.1 * error_noisy.block<1, 3>(lateral_row, 0).norm());
+  // The yaw row is exactly the clean one in the dY direction: turning by the
+  // same yaw, d yaw / d Y_l = yaw / dY for both.
+  const double dY = xi(XiIndex::Y_l) - xi(XiIndex::Y_r);
+  CHECK(denoised(kPoseRotOffset + 2, XiIndex::Y_l) == Approx(-clean_inc.yaw_rad / dY).epsilon(1e-9));
+
+  // Empty interval: the increment's own Jacobian.
+  const OdometryIncrement empty = preintegrateWheels(clean, fromSeconds(0.3), fromSeconds(0.3), xi, testNoise());
+  CHECK(denoisedXiJacobian(clean, empty, 0.1) == empty.d_pose_d_xi);
+}

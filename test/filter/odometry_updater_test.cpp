@@ -122,8 +122,8 @@ TEST_CASE("odometry update: wheel noise on a straight line does not inflate dY",
   // Straight driving carries no information on dY = Y_l - Y_r (no yaw). The
   // wheel yaw is noise / dY; a dY column proportional to it regresses the
   // noise and shrinks 1/dY (errors in variables: on the 630 m paper loop dY
-  // grew from 0.6 m to 1.3 m in 10 s of driving). With the yaw row in wheel
-  // units the dY column follows the clones' yaw (zero here) and dY stays.
+  // grew from 0.6 m to 1.3 m in 10 s of driving). With the denoised Jacobian
+  // the dY column follows the clones' yaw (zero here) and dY stays.
   const int n = 60;
   State s = straightLineState(n, 1.0);
   const PlanarVelocity v = icrVelocity(kXi, 1.0, 1.0);
@@ -143,4 +143,71 @@ TEST_CASE("odometry update: wheel noise on a straight line does not inflate dY",
   const double dY = s.xi()(XiIndex::Y_l) - s.xi()(XiIndex::Y_r);
   // Prior sigma of dY 0.014 m. Before the fix dY grew by 0.024 m here, with it 0.002 m.
   CHECK(std::abs(dY - dY_true) < 0.01);
+}
+
+namespace {
+
+// xi error after driving a gentle constant arc for n intervals of 0.2 s with
+// noisy wheels (0.05 m/s per sample at 100 Hz), clones exactly on the true
+// arc and nearly certain, a window of two clones (older ones marginalized).
+Vec5 xiErrorAfterGentleArc(bool denoised_jacobian, int n) {
+  const double o_l = 1.0, o_r = 1.02;  // ~0.03 rad/s: noise-dominated wheel yaw per interval
+  const PlanarVelocity vel = icrVelocity(kXi, o_l, o_r);
+  auto T_G_O = [&](double t) {
+    const double yaw = vel(2) * t;
+    const Vec2 p = arcMatrix(yaw) * vel.head<2>() * t;
+    return Pose(Mat3(Eigen::AngleAxisd(yaw, Vec3::UnitZ())), Vec3(p.x(), p.y(), 0.0));
+  };
+  const Pose T_O_I = kT_I_O.inverse();
+  StateInit init;
+  init.imu.R_G_I = (T_G_O(0.0) * T_O_I).R;
+  init.imu.p_G_I = (T_G_O(0.0) * T_O_I).p;
+  init.P_imu = Mat15::Identity() * 1e-10;
+  init.xi = differentialDriveXi(0.6);
+  init.P_xi = (Vec5() << 0.05, 0.1, 0.1, 0.1, 0.1).finished().array().square().matrix().asDiagonal();
+  State s(init);
+  s.augmentClone();
+
+  OdometryUpdateOptions o;
+  o.noise.speed_density = 0.005;
+  o.chi2_multiplier = 1e6;  // about the Jacobian, not the gate
+  o.release_xi_after_rejections = 0;
+  o.denoised_xi_jacobian = denoised_jacobian;
+  OdometryUpdater updater(o, kT_I_O);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, o.noise.speed_density * std::sqrt(100.0));
+  std::vector<WheelSample> wheels = constantWheels(0.2 * n, o_l, o_r);
+  for (WheelSample& w : wheels) {
+    w.v_left += noise(rng);
+    w.v_right += noise(rng);
+  }
+  for (int k = 1; k <= n; ++k) {
+    ImuState x = s.imu();
+    const Pose T_G_I = T_G_O(0.2 * k) * T_O_I;
+    x.R_G_I = T_G_I.R;
+    x.p_G_I = T_G_I.p;
+    s.applyImuPropagation(fromSeconds(0.2 * k), x, Mat15::Identity(), Mat15::Identity() * 1e-12, Vec5::Zero(),
+                          Vec6::Zero());
+    s.augmentClone();
+    updater.update(s, wheels, fromSeconds(0.2 * (k - 1)), fromSeconds(0.2 * k));
+    s.marginalizeClone(fromSeconds(0.2 * (k - 1)));
+  }
+  return s.xi() - kXi;
+}
+
+}  // namespace
+
+TEST_CASE("odometry update: wheel noise on a gentle arc does not bias xi (denoised Jacobian)", "[odometry]") {
+  // 300 intervals = 60 s of driving at 0.03 rad/s. The wheel yaw of an
+  // interval (~6e-3 rad) is about its noise (~5e-3 rad): with the Jacobian at
+  // the noisy samples the filter takes the noise for excitation and dY
+  // grows without bound (measured: dY +1.85 m here; denoised: +0.002 m).
+  const Vec5 err = xiErrorAfterGentleArc(true, 300);
+  const Vec5 err_noisy = xiErrorAfterGentleArc(false, 300);
+  INFO("denoised error " << err.transpose() << "\nnoisy-Jacobian error " << err_noisy.transpose());
+  const double dY_err = err(XiIndex::Y_l) - err(XiIndex::Y_r);
+  const double dY_err_noisy = err_noisy(XiIndex::Y_l) - err_noisy(XiIndex::Y_r);
+  CHECK(std::abs(dY_err) < 0.05);
+  CHECK(std::abs(err(XiIndex::X_v)) < 0.03);
+  CHECK(std::abs(dY_err_noisy) > 3.0 * std::abs(dY_err));
 }
