@@ -60,7 +60,9 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
-    msckf_ = std::make_unique<MsckfUpdater>(options_.msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
+    MsckfOptions msckf = options_.msckf;
+    msckf.use_fej = options_.propagation.use_fej;  // linearize as the propagation does
+    msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
   }
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
   const XiOptions& k = options_.kinematics;

@@ -11,11 +11,20 @@
 
 namespace skidvio {
 
-/// Compresses in place with Givens rotations (skipping entries that are already
-/// zero, so sparse stacked Jacobians are cheap). When H has more rows than
-/// columns, on return H is the d x d upper-triangular factor and r its d
-/// transformed entries; otherwise H and r are left unchanged.
+/// Compresses in place with one Householder QR of [H r] (Eigen's blocked
+/// HouseholderQR: for the 11-clone, 40-feature stack, about 760 x 67, it is
+/// 2-3x faster than row-by-row Givens rotations, docs/msckf_update.md). When H
+/// has more rows than columns, on return H is the d x d upper-triangular factor
+/// (exact zeros below the diagonal) and r its d transformed entries; otherwise
+/// H and r are left unchanged.
 /// Throws std::invalid_argument when r.size() != H.rows().
 void compressMeasurementInPlace(MatX& H, VecX& r);
+
+/// The same compression of a stacked [H r] (m x (d + 1), m > d; e.g. a block of
+/// a preallocated workspace, so that the caller's hot loop does not allocate):
+/// on return T is d x d upper triangular and r_c has d entries, with
+/// T^T T = H^T H and T^T r_c = H^T r. H_r is overwritten (by the factorization).
+/// Throws std::invalid_argument when H_r has no more rows than H has columns.
+void compressStackedInPlace(Eigen::Ref<MatX> H_r, MatX* T, VecX* r_c);
 
 }  // namespace skidvio

@@ -18,6 +18,11 @@ struct MsckfOptions {
   int max_features = 40;          ///< per update; the longest tracks first
   int min_observations = 3;       ///< shorter tracks are dropped
   double chi2_multiplier = 1.0;   ///< scales the 95% threshold
+  /// Evaluate H_x and H_f at the clones' first estimates (FEJ) when true, at
+  /// their current estimates when false; the residual always uses the current
+  /// ones. The estimator sets it from PropagatorParams::use_fej (config key
+  /// `filter.use_fej`), as for the propagation and the odometry update.
+  bool use_fej = true;
   TriangulationOptions triangulation;
 };
 
@@ -45,6 +50,10 @@ class MsckfUpdater {
   Pose T_I_C_;
   double sigma_normalized_;
   ChiSquareTable chi2_;
+  /// Workspace for the stacked [H r] of update(): not part of the updater's
+  /// observable state (update() stays const), kept to avoid a large allocation
+  /// per keyframe. One updater must not be used from two threads at once.
+  mutable MatX stacked_;
 };
 
 }  // namespace skidvio

@@ -4,6 +4,9 @@
 //   build/bin/bench_estimator --benchmark_repetitions=10
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <ctime>
 #include <random>
 
 #include "core/config_file.h"
@@ -15,6 +18,28 @@
 using namespace skidvio;
 
 namespace {
+
+// Quantile q in [0, 1] of `v` (nearest rank; v is reordered).
+double quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return 0.0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// CPU time of this thread, ms: on a machine shared with other jobs the wall
+// time of one iteration includes waiting for a core; this does not.
+double threadCpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
+}
+
+// Median and 99th percentile counters (ms) of per-call samples.
+void quantileCounters(benchmark::State& st, const std::string& name, std::vector<double> samples_ms) {
+  st.counters[name + "_p50_ms"] = quantile(samples_ms, 0.5);
+  st.counters[name + "_p99_ms"] = quantile(samples_ms, 0.99);
+}
 
 // A state with `clones` clones along a robot-like path, and `features`
 // tracks seen in every clone with 1 px noise at f = 400 px.
@@ -62,15 +87,23 @@ void BM_MsckfUpdate(benchmark::State& st) {
   options.max_features = static_cast<int>(st.range(1));
   const MsckfUpdater updater(options, scene.T_I_C, 400.0);
   int used = 0;
+  std::vector<double> wall_ms, cpu_ms;
   for (auto _ : st) {
     st.PauseTiming();
     State state = *scene.state;
     std::vector<FeatureTrack> tracks = scene.tracks;
     st.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = threadCpuMs();
     used = updater.update(state, std::move(tracks)).used;
+    cpu_ms.push_back(threadCpuMs() - c0);
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     benchmark::DoNotOptimize(state);
   }
   st.counters["features_used"] = used;
+  // Per call (= per keyframe): median and 99th percentile, wall and CPU.
+  quantileCounters(st, "wall", std::move(wall_ms));
+  quantileCounters(st, "cpu", std::move(cpu_ms));
 }
 BENCHMARK(BM_MsckfUpdate)->Args({11, 40})->Args({11, 20})->Args({15, 40})->Unit(benchmark::kMillisecond);
 
@@ -84,6 +117,7 @@ void BM_EstimatorShortRun(benchmark::State& st) {
   applyRobotConfig(robot.robot, options);
   const Calibration calib = calibrationFromRobot(robot.robot);
   long keyframes = 0;
+  std::vector<double> total_ms, msckf_ms;
   for (auto _ : st) {
     Estimator estimator(options, calib);
     std::size_t i = 0, w = 0, f = 0;
@@ -94,9 +128,16 @@ void BM_EstimatorShortRun(benchmark::State& st) {
       if (ti <= tw && ti <= tf) estimator.addImu(data.imu[i++]);
       else if (tw <= tf) estimator.addWheel(data.wheels[w++]);
       else estimator.addFrame(data.frames[f++]);
-      estimator.takeEstimates();
+      for (const KeyframeEstimate& e : estimator.takeEstimates()) {
+        total_ms.push_back(e.timing.total_ms);
+        msckf_ms.push_back(e.timing.msckf_ms);
+      }
     }
     estimator.finish();
+    for (const KeyframeEstimate& e : estimator.takeEstimates()) {
+      total_ms.push_back(e.timing.total_ms);
+      msckf_ms.push_back(e.timing.msckf_ms);
+    }
     keyframes = estimator.counters().keyframes;
   }
   st.counters["keyframes"] = static_cast<double>(keyframes);
@@ -104,6 +145,9 @@ void BM_EstimatorShortRun(benchmark::State& st) {
   st.counters["s_per_keyframe"] = benchmark::Counter(
       static_cast<double>(keyframes), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   st.counters["realtime_factor"] = benchmark::Counter(60.0, benchmark::Counter::kIsIterationInvariantRate);
+  // Filter time of one keyframe as the estimator measures it (wall clock).
+  quantileCounters(st, "keyframe", std::move(total_ms));
+  quantileCounters(st, "msckf", std::move(msckf_ms));
 }
 BENCHMARK(BM_EstimatorShortRun)->Unit(benchmark::kMillisecond);
 

@@ -1,0 +1,185 @@
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <random>
+
+#include "filter/msckf_feature_jacobian.h"
+#include "filter/msckf_updater.h"
+#include "filter/nullspace_projection.h"
+#include "msckf_test_scene.h"
+
+using namespace skidvio;
+
+namespace {
+
+constexpr double kFocalPx = 400.0;
+
+struct Scene {
+  std::unique_ptr<State> state;
+  std::vector<FeatureTrack> tracks;
+  Pose T_I_C = test::forwardCameraExtrinsics();
+};
+
+// A state with `clones` clones on a robot-like path and `features` tracks
+// (1 px noise), each seen by a random contiguous run of at least 3 clones.
+// The clones are made at poses perturbed by `fej_offset` and then moved back
+// to the true path, so their first estimates differ from the current ones.
+Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.3);
+  Scene scene;
+  StateInit init;
+  init.imu.R_G_I = T_G_I.front().R;
+  init.imu.p_G_I = T_G_I.front().p;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.xi << 0.0, 0.3, -0.3, 1.0, 1.0;
+  init.P_xi = Mat5::Identity() * 1e-2;
+  scene.state = std::make_unique<State>(init);
+  std::vector<TimeNs> times;
+  std::vector<Vec6> offsets;
+  for (int k = 0; k < clones; ++k) {
+    const Vec6 d = fej_offset * Vec6(n(rng), n(rng), n(rng), n(rng), n(rng), n(rng));
+    const Pose T_perturbed = boxplus(T_G_I[static_cast<std::size_t>(k)], d);
+    ImuState x = scene.state->imu();
+    x.R_G_I = T_perturbed.R;
+    x.p_G_I = T_perturbed.p;
+    scene.state->applyImuPropagation(fromSeconds(0.2 * (k + 1)), x, Mat15::Identity(), Mat15::Identity() * 1e-6,
+                                     Vec5::Zero(), Vec6::Zero());
+    times.push_back(scene.state->augmentClone());
+    offsets.push_back(d);
+  }
+  // Current clone estimates back on the true path; first estimates stay perturbed.
+  VecX dx = VecX::Zero(scene.state->dim());
+  for (int k = 0; k < clones; ++k) {
+    const Clone& c = scene.state->clone(times[static_cast<std::size_t>(k)]);
+    dx.segment<6>(c.offset) = boxminus(T_G_I[static_cast<std::size_t>(k)], c.T_G_I);
+  }
+  scene.state->boxplusInPlace(dx);
+  std::uniform_int_distribution<int> first(0, clones - 3);
+  for (int i = 0; i < features; ++i) {
+    const int k0 = first(rng);
+    std::uniform_int_distribution<int> last(k0 + 2, clones - 1);
+    const int k1 = last(rng);
+    const std::vector<Pose> seen(T_G_I.begin() + k0, T_G_I.begin() + k1 + 1);
+    const Vec3 p_G_f = test::visiblePoint(rng, seen, scene.T_I_C, 2.0, 15.0);
+    FeatureTrack track;
+    track.id = i;
+    for (const CloneObservation& o : test::observe(seen, scene.T_I_C, p_G_f, &rng, 1.0 / kFocalPx)) {
+      track.xy.push_back(o.xy);
+    }
+    track.clone_times.assign(times.begin() + k0, times.begin() + k1 + 1);
+    scene.tracks.push_back(track);
+  }
+  return scene;
+}
+
+// The update by definition: every track that triangulates (no gate), its nullspace-projected
+// rows stacked over all clones, no compression, one dense-S EKF update.
+// Jacobians at the first estimates when use_fej, else at the current ones.
+// Returns the number of tracks used.
+int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const Pose& T_I_C,
+                    const MsckfOptions& options, bool use_fej) {
+  std::vector<StateBlock> blocks;
+  std::map<TimeNs, int> column_of;
+  int cols = 0;
+  for (const auto& [t, clone] : state.clones()) {
+    blocks.push_back(clone.block());
+    column_of[t] = cols;
+    cols += 6;
+  }
+  std::vector<MatX> H_rows;
+  std::vector<VecX> r_rows;
+  int rows = 0;
+  for (const FeatureTrack& track : tracks) {
+    std::vector<CloneObservation> obs;
+    std::vector<Pose> fej;
+    for (std::size_t i = 0; i < track.clone_times.size(); ++i) {
+      const Clone& c = state.clone(track.clone_times[i]);
+      obs.push_back({c.T_G_I, track.xy[i]});
+      fej.push_back(c.T_G_I_fej);
+    }
+    const TriangulationResult tri = triangulateFeature(obs, T_I_C, options.triangulation);
+    if (!tri.ok()) continue;
+    FeatureJacobian fj;
+    REQUIRE(computeFeatureJacobian(obs, T_I_C, tri.p_G_f, &fj, use_fej ? &fej : nullptr));
+    nullspaceProjectInPlace(fj.H_f, fj.H_x, fj.r);
+    MatX H = MatX::Zero(fj.H_x.rows(), cols);
+    for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
+      H.middleCols(column_of[track.clone_times[k]], 6) = fj.H_x.middleCols(6 * static_cast<long>(k), 6);
+    }
+    rows += static_cast<int>(H.rows());
+    H_rows.push_back(H);
+    r_rows.push_back(fj.r);
+  }
+  MatX H(rows, cols);
+  VecX r(rows);
+  int row = 0;
+  for (std::size_t i = 0; i < H_rows.size(); ++i) {
+    H.middleRows(row, H_rows[i].rows()) = H_rows[i];
+    r.segment(row, r_rows[i].size()) = r_rows[i];
+    row += static_cast<int>(H_rows[i].rows());
+  }
+  const double sigma = options.pixel_sigma / kFocalPx;
+  REQUIRE(state.update(H, blocks, r, MatX::Identity(rows, rows) * sigma * sigma).ok());
+  return static_cast<int>(H_rows.size());
+}
+
+double maxAbs(const MatX& A) { return A.cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+TEST_CASE("MSCKF update with the compressed stack equals the uncompressed update", "[msckf]") {
+  for (const std::uint32_t seed : {61u, 62u, 63u}) {
+    std::mt19937 rng(seed);
+    const Scene scene = makeScene(rng, 11, 30, 0.0);
+    MsckfOptions options;
+    options.max_features = 40;
+    options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
+    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+    State fast = *scene.state;
+    const MsckfStats stats = updater.update(fast, scene.tracks);
+    REQUIRE(stats.update_ok);
+    REQUIRE(stats.gated_out == 0);
+    REQUIRE(stats.rows > 66);  // the compression ran
+    State reference = *scene.state;
+    REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true) == stats.used);
+    REQUIRE(stats.used >= 25);
+
+    const VecX moved = boxminus(reference, *scene.state);
+    REQUIRE(moved.norm() > 1e-6);  // the update did something
+    CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+    // The update must have reduced the clones' uncertainty by much more than the tolerance.
+    CHECK(maxAbs(scene.state->covariance() - reference.covariance()) > 1e-3 * maxAbs(scene.state->covariance()));
+  }
+}
+
+TEST_CASE("MSCKF update honours use_fej: Jacobians at the first or at the current estimates", "[msckf]") {
+  std::mt19937 rng(64);
+  // First estimates 2 cm / 0.02 rad off the current clone poses.
+  const Scene scene = makeScene(rng, 8, 15, 0.02);
+  for (const bool use_fej : {true, false}) {
+    MsckfOptions options;
+    options.use_fej = use_fej;
+    options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
+    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+    State fast = *scene.state;
+    const MsckfStats stats = updater.update(fast, scene.tracks);
+    REQUIRE(stats.update_ok);
+    REQUIRE(stats.gated_out == 0);
+    REQUIRE(stats.used >= 12);
+    State same = *scene.state;
+    REQUIRE(referenceUpdate(same, scene.tracks, scene.T_I_C, options, use_fej) == stats.used);
+    State other = *scene.state;
+    referenceUpdate(other, scene.tracks, scene.T_I_C, options, !use_fej);
+    const double scale = maxAbs(scene.state->covariance());
+    CHECK(boxminus(fast, same).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(maxAbs(fast.covariance() - same.covariance()) < 1e-9 * scale);
+    // Linearizing at the other poses gives a clearly different update.
+    CHECK(maxAbs(fast.covariance() - other.covariance()) > 1e-6 * scale);
+    // First estimates are never changed by the update.
+    for (const auto& [t, c] : fast.clones()) {
+      CHECK(boxminus(c.T_G_I_fej, scene.state->clone(t).T_G_I_fej).norm() == 0.0);
+    }
+  }
+}
