@@ -9,6 +9,7 @@ void addCompareCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
 void addEvalCommand(CLI::App& app, Commands& commands);
 void addImportBagCommand(CLI::App& app, Commands& commands);
+void addMonteCarloCommand(CLI::App& app, Commands& commands);
 void addObservabilityCommand(CLI::App& app, Commands& commands);
 void addRunCommand(CLI::App& app, Commands& commands);
 void addSimulateCommand(CLI::App& app, Commands& commands);
@@ -21,6 +22,7 @@ Commands registerCommands(CLI::App& app) {
   addDemoCommand(app, commands);
   addEvalCommand(app, commands);
   addImportBagCommand(app, commands);
+  addMonteCarloCommand(app, commands);
   addObservabilityCommand(app, commands);
   addRunCommand(app, commands);
   addSimulateCommand(app, commands);

@@ -2,15 +2,14 @@
 // [--out DIR] [--jobs N]: runs each variant on each dataset (in parallel on
 // the available cores) and prints and writes the paper-style tables
 // (Markdown and CSV).
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "tools/cli/commands.h"
+#include "tools/run/parallel_jobs.h"
 #include "tools/run/variant_run.h"
 
 namespace skidvio::cli {
@@ -39,33 +38,22 @@ int runCompare(const CompareArgs& a) {
     for (const Variant& v : variants) jobs.push_back({d, v});
 
   std::vector<VariantResult> results(jobs.size());
-  std::vector<std::string> errors(jobs.size());
-  std::atomic<std::size_t> next{0};
   std::mutex print;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < jobs.size(); i = next++) {
-      const Job& j = jobs[i];
-      const std::filesystem::path out = std::filesystem::path(a.out) / j.dataset.filename() / j.variant.name;
-      try {
+  const std::vector<std::string> job_errors =
+      runParallel(jobs.size(), parallelThreads(a.jobs), [&](std::size_t i) {
+        const Job& j = jobs[i];
+        const std::filesystem::path out = std::filesystem::path(a.out) / j.dataset.filename() / j.variant.name;
         results[i] = runVariant(j.dataset, a.config, j.variant, out);
         std::lock_guard<std::mutex> lock(print);
         std::cerr << "compare: " << j.dataset.filename().string() << " / " << j.variant.name << " done\n";
-      } catch (const std::exception& e) {
-        errors[i] = j.dataset.string() + " / " + j.variant.name + ": " + e.what();
-      }
-    }
-  };
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned n_threads = a.jobs > 0 ? static_cast<unsigned>(a.jobs) : cores;
-  std::vector<std::thread> threads;
-  for (unsigned t = 0; t < std::min<std::size_t>(n_threads, jobs.size()); ++t) threads.emplace_back(worker);
-  for (std::thread& t : threads) t.join();
+      });
 
   int failed = 0;
   std::vector<VariantResult> done;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (!errors[i].empty()) {
-      std::cerr << "compare: error: " << errors[i] << "\n";
+    if (!job_errors[i].empty()) {
+      std::cerr << "compare: error: " << jobs[i].dataset.string() << " / " << jobs[i].variant.name << ": "
+                << job_errors[i] << "\n";
       ++failed;
     } else {
       done.push_back(results[i]);

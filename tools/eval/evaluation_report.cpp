@@ -75,6 +75,7 @@ EvaluationReport evaluate(const EvaluationInputs& in, const EvaluationOptions& o
     t.ate = absoluteTrajectoryError(pairs, options.alignment);
     t.final_drift = finalDrift(pairs);
     t.rpe = relativePoseError(pairs, options.segment_lengths_m);
+    t.roll_pitch = rollPitchError(pairs);
     if (t.associated < r.estimate_poses) {
       r.notes.push_back(std::to_string(r.estimate_poses - t.associated) +
                         " estimate poses have no ground-truth pose within max_diff and are not in ATE/RPE");

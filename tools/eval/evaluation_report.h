@@ -11,6 +11,7 @@
 #include "core/xi_file.h"
 #include "tools/eval/gps_error.h"
 #include "tools/eval/relative_pose_error.h"
+#include "tools/eval/roll_pitch_error.h"
 #include "tools/eval/trajectory_metrics.h"
 #include "tools/eval/trajectory_nees.h"
 #include "tools/eval/xi_error.h"
@@ -48,6 +49,7 @@ struct TrajectoryEvaluation {
   AbsoluteTrajectoryError ate;
   Vec3 final_drift = Vec3::Zero();  ///< finalDrift(): no alignment
   RelativePoseError rpe;
+  RollPitchError roll_pitch;       ///< no alignment needed (invariant to yaw)
 };
 
 struct EvaluationReport {

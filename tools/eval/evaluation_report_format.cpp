@@ -111,10 +111,14 @@ std::string evaluationReportJson(const EvaluationReport& r) {
     drift["percent_of_length"] = driftPercent(t);
     j["final_drift_m"] = drift;
     j["rpe"] = rpeJson(t.rpe);
+    j["roll_pitch_deg"] = {{"roll", stats(t.roll_pitch.roll_deg)},
+                           {"pitch", stats(t.roll_pitch.pitch_deg)},
+                           {"tilt", stats(t.roll_pitch.tilt_deg)}};
   } else {
     j["ate"] = nullptr;
     j["final_drift_m"] = nullptr;
     j["rpe"] = nullptr;
+    j["roll_pitch_deg"] = nullptr;
   }
   if (r.gps) {
     const GpsError& g = *r.gps;
@@ -178,6 +182,14 @@ std::string evaluationReportMarkdown(const EvaluationReport& r) {
        << " |\n";
     md << "| rotation (deg) | " << num(b.rmse) << " | " << num(b.mean) << " | " << num(b.median) << " | " << num(b.max)
        << " |\n";
+    const auto stats_row = [&md](const char* label, const ErrorStatistics& e) {
+      md << "| " << label << " | " << num(e.rmse) << " | " << num(e.mean) << " | " << num(e.median) << " | "
+         << num(e.max) << " |\n";
+    };
+    stats_row("roll (deg)", t.roll_pitch.roll_deg);
+    stats_row("pitch (deg)", t.roll_pitch.pitch_deg);
+    stats_row("tilt (deg)", t.roll_pitch.tilt_deg);
+    md << "\nRoll, pitch and tilt (the angle between the true and estimated up direction) need no alignment.\n";
     md << "\n## Final drift (no alignment)\n\n| norm (m) | x (m) | y (m) | z (m) | % of length "
           "|\n|---|---|---|---|---|\n";
     md << "| " << num(t.final_drift.norm()) << " | " << num(t.final_drift.x()) << " | " << num(t.final_drift.y())
@@ -247,6 +259,8 @@ std::string evaluationReportSummary(const EvaluationReport& r) {
         << " m (mean " << num(t.ate.translation_m.mean) << ", median " << num(t.ate.translation_m.median) << ", max "
         << num(t.ate.translation_m.max) << "), rotation RMSE " << num(t.ate.rotation_deg.rmse, 3) << " deg (max "
         << num(t.ate.rotation_deg.max, 3) << ")\n";
+    out << "  roll/pitch RMSE " << num(t.roll_pitch.roll_deg.rmse, 3) << " / " << num(t.roll_pitch.pitch_deg.rmse, 3)
+        << " deg, tilt RMSE " << num(t.roll_pitch.tilt_deg.rmse, 3) << " deg (no alignment)\n";
     out << "  final drift: " << num(t.final_drift.norm()) << " m (x " << num(t.final_drift.x()) << ", y "
         << num(t.final_drift.y()) << ", z " << num(t.final_drift.z()) << "), " << num(driftPercent(t), 3)
         << " % of length\n";

@@ -1,0 +1,92 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "support/temp_dir.h"
+#include "tools/run/montecarlo_study.h"
+
+using namespace skidvio;
+
+namespace {
+
+MonteCarloOptions shortStudy(const test::TempDir& dir) {
+  MonteCarloOptions o;
+  o.scenario = "short";
+  o.seeds = 2;
+  o.first_seed = 7;
+  o.variants = {"xi"};
+  o.robot_config = std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml";
+  o.out = dir.path() / "study";
+  o.jobs = 2;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a tiny Monte-Carlo study: 2 seeds of short, 1 variant, a CSV row each with finite numbers",
+          "[study][montecarlo]") {
+  const test::TempDir dir;
+  const MonteCarloOptions o = shortStudy(dir);
+  int progress_calls = 0;
+  const MonteCarloStudy study = runMonteCarloStudy(o, [&](const MonteCarloProgress& p) {
+    ++progress_calls;
+    CHECK(p.seeds == 2);
+    CHECK(p.error.empty());
+  });
+  CHECK(progress_calls == 4);  // simulate + run, per seed
+  REQUIRE(study.failed() == 0);
+  REQUIRE(study.runs.size() == 2);
+  CHECK(study.runs[0].seed == 7);
+  CHECK(study.runs[1].seed == 8);
+
+  std::stringstream csv(dir.read("study/montecarlo.csv"));
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(csv, line);) {
+    std::vector<std::string> fields;
+    std::stringstream l(line);
+    for (std::string f; std::getline(l, f, ',');) fields.push_back(f);
+    rows.push_back(fields);
+  }
+  REQUIRE(rows.size() == 3);  // header + 2 runs
+  for (const char* column : {"drift_norm_m", "ate_se3_rmse_m", "ate_posyaw_rmse_m", "roll_rmse_deg",
+                             "pitch_rmse_deg", "nees_position", "nees_orientation", "xi_rmse_X_v_m", "cpu_s"}) {
+    const std::size_t c = 4 + studyMetricIndex(column);
+    CAPTURE(column);
+    REQUIRE(rows[0][c] == column);
+    for (int r = 1; r <= 2; ++r) {
+      const double v = std::stod(rows[r][c]);
+      CHECK(std::isfinite(v));
+      CHECK(v >= 0.0);
+    }
+  }
+  CHECK(rows[1][3] == "ok");
+  // Different seeds, different data: the two drifts differ.
+  CHECK(rows[1][4 + studyMetricIndex("drift_norm_m")] != rows[2][4 + studyMetricIndex("drift_norm_m")]);
+
+  // The datasets are gone, the runs and the summary stay.
+  CHECK_FALSE(std::filesystem::exists(o.out / "data" / "short-7"));
+  CHECK(std::filesystem::exists(o.out / "runs" / "short-8" / "xi" / "trajectory.tum"));
+  REQUIRE(study.summaries.size() == 1);
+  CHECK(study.summaries[0].runs == 2);
+  CHECK(study.summaries[0].metrics[studyMetricIndex("drift_norm_m")].count == 2);
+  CHECK_THAT(dir.read("study/montecarlo.md"), Catch::Contains("| xi | 2 |"));
+}
+
+TEST_CASE("a study checks its options before simulating anything", "[study][montecarlo]") {
+  const test::TempDir dir;
+  MonteCarloOptions o = shortStudy(dir);
+  o.overrides = {"filter.no_such_key=1"};
+  CHECK_THROWS_AS(runMonteCarloStudy(o), InputError);
+  o.overrides.clear();
+  o.variants = {"xi", "nope"};
+  CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--variants"));
+  o.variants = {"xi"};
+  o.scenario = "nowhere";
+  CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--scenario"));
+  o.scenario = "short";
+  o.seeds = 0;
+  CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--seeds"));
+  CHECK_FALSE(std::filesystem::exists(o.out));
+}

@@ -1,0 +1,78 @@
+// skidvio montecarlo --scenario NAME --seeds N [--first-seed S]
+// [--variants xi,ordinary,...] [--config FILE] [--set key=value]... [--out DIR]
+// [--jobs N] [--keep-datasets]: a seeded multi-run study (docs/studies.md).
+// Simulates each seed, runs every variant on it, writes montecarlo.csv (one
+// row per run) and montecarlo.md (per-variant statistics over the seeds).
+// Progress on stderr; exit 2 when a run failed, naming it.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "tools/cli/commands.h"
+#include "tools/cli/default_paths.h"
+#include "tools/run/montecarlo_study.h"
+#include "tools/sim/simulator.h"
+
+namespace skidvio::cli {
+namespace {
+
+struct MonteCarloArgs {
+  MonteCarloOptions options;
+  std::string variants = "xi,ordinary", out;
+  std::string robot_config;
+};
+
+int runMonteCarlo(MonteCarloArgs a) {
+  MonteCarloOptions& o = a.options;
+  o.variants.clear();
+  std::stringstream list(a.variants);
+  for (std::string name; std::getline(list, name, ',');)
+    if (!name.empty()) o.variants.push_back(name);
+  o.robot_config = a.robot_config.empty() ? shippedConfigPath("sim_robot.yaml") : a.robot_config;
+  o.out = a.out.empty() ? std::filesystem::path("runs") / ("montecarlo-" + o.scenario) : std::filesystem::path(a.out);
+
+  const MonteCarloStudy study = runMonteCarloStudy(o, [](const MonteCarloProgress& p) {
+    if (p.variant.empty()) {
+      std::fprintf(stderr, "montecarlo: seed %d/%d (%llu): simulating   [%.0f s]\n", p.seed_index, p.seeds,
+                   static_cast<unsigned long long>(p.seed), p.elapsed_s);
+    } else {
+      std::fprintf(stderr, "montecarlo: seed %d/%d (%llu): %s %s   [%.0f s]\n", p.seed_index, p.seeds,
+                   static_cast<unsigned long long>(p.seed), p.variant.c_str(),
+                   p.error.empty() ? "done" : ("FAILED: " + p.error).c_str(), p.elapsed_s);
+    }
+  });
+  std::cout << study.markdown << "\ntables: " << study.markdown_path.string() << ", " << study.csv_path.string()
+            << "; runs in " << (o.out / "runs").string() << "/<scenario>-<seed>/<variant>/\n";
+  if (study.failed() == 0) return 0;
+  std::cerr << "montecarlo: " << study.failed() << " of " << study.runs.size() << " runs failed:\n";
+  for (const StudyRun& r : study.runs)
+    if (r.failed()) std::cerr << "  seed " << r.seed << " / " << r.variant << ": " << r.error << "\n";
+  return 2;
+}
+
+}  // namespace
+
+void addMonteCarloCommand(CLI::App& app, Commands& commands) {
+  auto args = std::make_shared<MonteCarloArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "montecarlo", "Seeded multi-run study: simulate N seeds, run variants, one summary table (docs/studies.md)");
+  std::string names;
+  for (const std::string& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
+  sub->add_option("--scenario", args->options.scenario, "built-in scenario: " + names)->required();
+  sub->add_option("--seeds", args->options.seeds, "number of seeds")->required()->check(CLI::PositiveNumber);
+  sub->add_option("--first-seed", args->options.first_seed, "first seed (default 1)");
+  sub->add_option("--variants", args->variants,
+                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt (default "
+                  "xi,ordinary; the first is the reference of the drift ratio)");
+  sub->add_option("--robot", args->robot_config, "robot config the simulator uses (default config/sim_robot.yaml)");
+  sub->add_option("--config", args->options.run_config, "config of the runs (default: each dataset's config.yaml)");
+  sub->add_option("--set", args->options.overrides,
+                  "override a config key of every run, e.g. filter.max_clones=15 (repeatable)");
+  sub->add_option("--out", args->out, "study folder (default runs/montecarlo-<scenario>)");
+  sub->add_option("--jobs", args->options.jobs, "seeds in parallel (default: the number of cores)");
+  sub->add_flag("--keep-datasets", args->options.keep_datasets,
+                "keep DIR/data/<scenario>-<seed>/ (default: deleted after its runs)");
+  commands.push_back({sub, [args] { return runMonteCarlo(*args); }});
+}
+
+}  // namespace skidvio::cli
