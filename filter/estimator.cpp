@@ -162,6 +162,12 @@ void Estimator::finish() {
   p.zupt ? processStill(p.t_ns) : processKeyframe(p);
 }
 
+std::optional<StampedPose> Estimator::predictedPoseAtLatestImu() {
+  if (!initialized() || imu_.empty()) return std::nullopt;
+  const ImuState& x = imu_rate_.predict(state_->imu(), state_->timeNs(), imu_, propagator_);
+  return StampedPose{imu_rate_.timeNs(), odometerPose(x)};
+}
+
 std::vector<KeyframeEstimate> Estimator::takeEstimates() {
   std::vector<KeyframeEstimate> out;
   out.swap(estimates_);
@@ -403,7 +409,7 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
   KeyframeEstimate e;
   const ImuState& x = state_->imu();
   e.t_ns = state_->timeNs();
-  e.T_G_O = x.pose() * calib_.T_I_O;
+  e.T_G_O = odometerPose(x);
   // [dtheta_O; dp_G_O] = J [dtheta_I; dp_G_I]: dtheta_O = R_O_I dtheta_I,
   // dp_G_O = dp_G_I - R_G_I [p_I_O]x dtheta_I.
   Mat6 J = Mat6::Zero();

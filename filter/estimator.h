@@ -24,6 +24,7 @@
 #include "core/camera_model.h"
 #include "filter/estimator_options.h"
 #include "filter/feature_database.h"
+#include "filter/imu_rate_predictor.h"
 #include "filter/initializer.h"
 #include "filter/state.h"
 #include "filter/xi_observability.h"
@@ -115,6 +116,13 @@ class Estimator {
   static constexpr std::size_t kMaxEvents = 200;
   /// Null before initialization.
   const State* state() const { return state_.get(); }
+  /// T_G_O at the latest accepted IMU sample (stamped with its time; the
+  /// state time if that is later): the filter's mean of the last update
+  /// carried forward through the IMU samples since, mean only, without any
+  /// update (ImuRatePredictor), converted as the keyframe estimates are.
+  /// nullopt before initialization. Not const: it advances the predictor's
+  /// cache, a few IMU steps per call; costs nothing unless called.
+  std::optional<StampedPose> predictedPoseAtLatestImu();
 
  private:
   struct PendingKeyframe {
@@ -138,6 +146,8 @@ class Estimator {
   void trimBuffers();
   void event(TimeNs t_ns, const std::string& what);
   KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
+  /// T_G_O = T_G_I T_I_O of an IMU state (DESIGN.md section 6).
+  Pose odometerPose(const ImuState& x) const { return x.pose() * calib_.T_I_O; }
 
   EstimatorOptions options_;
   Calibration calib_;
@@ -148,6 +158,7 @@ class Estimator {
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;
   XiObservabilityWindow xi_observability_;
+  ImuRatePredictor imu_rate_;  ///< only used by predictedPoseAtLatestImu
 
   std::unique_ptr<State> state_;
   StateInit initial_;  ///< kept for covariance resets

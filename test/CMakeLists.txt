@@ -24,6 +24,11 @@ skidvio_test_suite(core skidvio::core)
 skidvio_test_suite(frontend skidvio::frontend)
 skidvio_test_suite(filter skidvio::filter)
 skidvio_test_suite(tools skidvio_tools)
+# test/tools/cli_test.cpp runs the built executable.
+if(TARGET test_tools)
+  target_compile_definitions(test_tools PRIVATE SKIDVIO_EXECUTABLE="$<TARGET_FILE:skidvio>")
+  add_dependencies(test_tools skidvio)
+endif()
 
 # skidvio eval against an independent pure-Python recomputation of every
 # metric (evo itself cannot be installed here; docs/evaluation.md).

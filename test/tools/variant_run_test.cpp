@@ -32,3 +32,9 @@ TEST_CASE("the drift table has a row per dataset and the drift of each variant",
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
   CHECK_THAT(csv, Catch::Contains("loop,ordinary,632.6,"));
 }
+
+TEST_CASE("a dataset's name is its folder's, with or without a trailing separator", "[compare]") {
+  CHECK(datasetName("runs/data") == "data");
+  CHECK(datasetName("runs/data/") == "data");
+  CHECK(datasetName("data") == "data");
+}

@@ -1,6 +1,6 @@
 // skidvio run --dataset DIR [--config FILE] [--out DIR] [--set key=value]...
 // [--mode xi|ordinary|ordinary-b] [--camera auto|tracks|images|none]
-// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--quiet]
+// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--imu-rate] [--quiet]
 // Runs the estimator over a dataset and writes the trajectory, xi, timing,
 // the effective config and a report into the output folder (docs/outputs.md).
 #include <unistd.h>
@@ -23,9 +23,13 @@ struct RunArgs {
   std::vector<std::string> overrides;
   bool quiet = false;
   bool no_manifold = false;
+  bool imu_rate = false;
 };
 
 std::string defaultConfig(const std::string& dataset) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dataset, ec))
+    throw InputError(dataset, "expected a dataset folder, got no such folder");
   const std::filesystem::path in_dataset = std::filesystem::path(dataset) / "config.yaml";
   if (std::filesystem::exists(in_dataset)) return in_dataset.string();
   throw InputError(dataset, "no --config given and the dataset has no config.yaml");
@@ -66,7 +70,7 @@ int run(const RunArgs& a) {
                               : a.camera == "none"   ? CameraSource::kNone
                                                      : CameraSource::kAuto;
   const std::filesystem::path out =
-      a.out.empty() ? std::filesystem::path("runs") / std::filesystem::path(a.dataset).filename() : std::filesystem::path(a.out);
+      a.out.empty() ? std::filesystem::path("runs") / datasetName(a.dataset) : std::filesystem::path(a.out);
   const bool tty = isatty(fileno(stderr));
   std::function<void(const RunProgress&)> on_progress;
   if (!a.quiet) {
@@ -79,7 +83,7 @@ int run(const RunArgs& a) {
         std::fprintf(stderr, "  data %.1f s, %.1fx real time, %ld keyframes\n", p.data_elapsed_s, speed, p.keyframes);
     };
   }
-  const VariantResult result = runIntoFolder(a.dataset, config, source, out, on_progress, tty ? 0.2 : 10.0);
+  const VariantResult result = runIntoFolder(a.dataset, config, source, out, on_progress, tty ? 0.2 : 10.0, a.imu_rate);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   if (!a.quiet) std::cout << result.report_markdown;
   std::cout << "outputs in " << out.string() << "/\n";
@@ -100,6 +104,9 @@ void addRunCommand(CLI::App& app, Commands& commands) {
       ->check(CLI::IsMember({"auto", "tracks", "images", "none"}));
   sub->add_option("--xi-init-offset", args->xi_offset, "add dXv,dYl,dYr,dal,dar to the xi prior mean");
   sub->add_flag("--no-manifold", args->no_manifold, "turn the ground-manifold constraint off");
+  sub->add_flag("--imu-rate", args->imu_rate,
+                "also write trajectory_imu.tum: T_G_O at every IMU sample (the filter's prediction between "
+                "keyframes, the updated pose at each keyframe); trajectory.tum and the report stay per keyframe");
   sub->add_flag("--quiet", args->quiet, "no progress and no report on the terminal");
   commands.push_back({sub, [args] { return run(*args); }});
 }

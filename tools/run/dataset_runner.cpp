@@ -132,6 +132,11 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
     if (imu.t() == t) {
       estimator.addImu(imu.next);
       imu.advance();
+      if (callbacks.on_imu_pose) {
+        drain();  // keyframes first: an IMU-rate pose never comes before an earlier keyframe
+        if (const std::optional<StampedPose> T_G_O = estimator.predictedPoseAtLatestImu())
+          callbacks.on_imu_pose(*T_G_O);
+      }
     } else if (wheels.t() == t) {
       estimator.addWheel(wheels.next);
       wheels.advance();

@@ -42,6 +42,10 @@ struct RunSummary {
 
 struct RunCallbacks {
   std::function<void(const KeyframeEstimate&)> on_keyframe;
+  /// When set: after every IMU sample (and the keyframes it completed, which
+  /// go to on_keyframe first) the pose T_G_O predicted at it
+  /// (Estimator::predictedPoseAtLatestImu). Unset, nothing is predicted.
+  std::function<void(const StampedPose&)> on_imu_pose;
   /// Called about every progress_interval_s of wall time.
   std::function<void(const RunProgress&)> on_progress;
   double progress_interval_s = 1.0;

@@ -8,13 +8,15 @@ std::filesystem::path created(const std::filesystem::path& dir) {
 }
 }  // namespace
 
-RunOutputs::RunOutputs(const std::filesystem::path& dir)
+RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate)
     : trajectory_(created(dir) / "trajectory.tum"),
       xi_(dir / "xi.csv", true),
       pose_cov_(dir / "pose_cov.csv"),
       timing_(dir / "timing.csv",
               "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
-              "odometry_outcome,xi_degenerate") {}
+              "odometry_outcome,xi_degenerate") {
+  if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum");
+}
 
 KeyframeRecord keyframeRecord(const KeyframeEstimate& e) {
   return {e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms};
@@ -35,6 +37,11 @@ void RunOutputs::write(const KeyframeEstimate& e) {
       .addInt(e.xi_degenerate ? 1 : 0);
   timing_.endRow();
   records_.push_back(keyframeRecord(e));
+  if (imu_rate_) imu_rate_->addKeyframePose({e.t_ns, e.T_G_O});
+}
+
+void RunOutputs::writeImuPose(const StampedPose& T_G_O) {
+  if (imu_rate_) imu_rate_->addImuPose(T_G_O);
 }
 
 void RunOutputs::close() {
@@ -42,6 +49,7 @@ void RunOutputs::close() {
   xi_.close();
   pose_cov_.close();
   timing_.close();
+  if (imu_rate_) imu_rate_->close();
 }
 
 }  // namespace skidvio

@@ -1,8 +1,10 @@
 #pragma once
 /// The files `skidvio run` writes per keyframe into its output folder
 /// (docs/outputs.md): trajectory.tum (T_G_O), xi.csv (xi and sigma),
-/// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage). Streams: nothing is kept in memory but a compact
-/// copy of the poses and covariances for the evaluation at the end.
+/// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage), and
+/// with imu_rate trajectory_imu.tum (T_G_O per IMU sample and keyframe,
+/// imu_rate_trajectory.h). Streams: nothing is kept in memory but a compact
+/// copy of the keyframe poses and covariances for the evaluation at the end.
 #include <filesystem>
 #include <optional>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "core/tum_file.h"
 #include "core/xi_file.h"
 #include "filter/estimator.h"
+#include "tools/run/imu_rate_trajectory.h"
 
 namespace skidvio {
 
@@ -31,9 +34,13 @@ KeyframeRecord keyframeRecord(const KeyframeEstimate& e);
 
 class RunOutputs {
  public:
-  /// Creates `dir` and the files.
-  explicit RunOutputs(const std::filesystem::path& dir);
+  /// Creates `dir` and the files (trajectory_imu.tum only with imu_rate).
+  explicit RunOutputs(const std::filesystem::path& dir, bool imu_rate = false);
   void write(const KeyframeEstimate& e);
+  /// The pose predicted at an IMU sample (Estimator::predictedPoseAtLatestImu)
+  /// into trajectory_imu.tum; ignored without imu_rate.
+  void writeImuPose(const StampedPose& T_G_O);
+  bool imuRate() const { return imu_rate_.has_value(); }
   /// Flushes and closes; std::runtime_error naming the file on failure.
   void close();
   const std::vector<KeyframeRecord>& records() const { return records_; }
@@ -43,6 +50,7 @@ class RunOutputs {
   XiWriter xi_;
   PoseCovWriter pose_cov_;
   CsvWriter timing_;
+  std::optional<ImuRateTrajectoryWriter> imu_rate_;
   std::vector<KeyframeRecord> records_;
 };
 

@@ -30,18 +30,25 @@ Variant builtinVariant(const std::string& name) {
   return {name, it->second};
 }
 
+std::string datasetName(const std::filesystem::path& dataset) {
+  return (dataset.has_filename() ? dataset : dataset.parent_path()).filename().string();
+}
+
 VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
                             const std::filesystem::path& out_dir,
-                            const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s) {
-  RunOutputs outputs(out_dir);
+                            const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s,
+                            bool imu_rate_trajectory) {
+  Dataset(dataset, config.base.dataset.timestamp_policy);  // a missing folder or file throws before any output exists
+  RunOutputs outputs(out_dir, imu_rate_trajectory);
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
   std::ofstream(out_dir / "config_used.yaml") << runConfigToYaml(effective);
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
+  if (imu_rate_trajectory) callbacks.on_imu_pose = [&](const StampedPose& T_G_O) { outputs.writeImuPose(T_G_O); };
   callbacks.on_progress = on_progress;
   callbacks.progress_interval_s = progress_interval_s;
   VariantResult r;
-  r.dataset = dataset.filename().string();
+  r.dataset = datasetName(dataset);
   r.out_dir = out_dir;
   r.summary = runDataset(dataset.string(), config, source, callbacks);
   outputs.close();

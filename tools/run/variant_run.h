@@ -24,6 +24,10 @@ struct Variant {
 /// InputError("--variants", ...) listing them for an unknown name.
 Variant builtinVariant(const std::string& name);
 
+/// The name of a dataset folder, also when given with a trailing separator
+/// ("runs/data/" -> "data"): output folders and tables are named after it.
+std::string datasetName(const std::filesystem::path& dataset);
+
 struct VariantResult {
   std::string dataset;  ///< folder name
   std::string variant;
@@ -35,11 +39,13 @@ struct VariantResult {
 
 /// Runs `config` over the dataset and writes trajectory.tum, xi.csv,
 /// pose_cov.csv, timing.csv, config_used.yaml, report.md and (with ground
-/// truth) report.json into out_dir: what `skidvio run` does.
+/// truth) report.json into out_dir: what `skidvio run` does. With
+/// imu_rate_trajectory also trajectory_imu.tum (`run --imu-rate`); the
+/// report evaluates the keyframe trajectory either way.
 VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
                             const std::filesystem::path& out_dir,
                             const std::function<void(const RunProgress&)>& on_progress = {},
-                            double progress_interval_s = 1.0);
+                            double progress_interval_s = 1.0, bool imu_rate_trajectory = false);
 
 /// runIntoFolder for `variant`, with `config_path` (empty: the dataset's
 /// config.yaml) and the variant's overrides.

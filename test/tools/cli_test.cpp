@@ -1,0 +1,267 @@
+// Tests of the skidvio executable itself (issue 8): every case runs the built
+// binary (SKIDVIO_EXECUTABLE, from CMake) through the shell in its own
+// temporary folder and checks the exit code, the files and the messages.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/temp_dir.h"
+
+namespace fs = std::filesystem;
+using skidvio::test::TempDir;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+};
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+/// Runs `skidvio ARGS` in `cwd` with no standard input; its exit code and output.
+Result runSkidvio(const std::string& args, const fs::path& cwd) {
+  const std::string command =
+      "cd " + quoted(cwd) + " && " + quoted(SKIDVIO_EXECUTABLE) + " " + args + " </dev/null 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) r.output.append(buffer, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// The lines of a text file.
+std::vector<std::string> readLines(const fs::path& file) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+void writeLines(const fs::path& file, const std::vector<std::string>& lines) {
+  std::ofstream out(file);
+  for (const std::string& line : lines) out << line << "\n";
+}
+
+/// `simulate --scenario short --seed 1 --out DIR/data`: 60 s of data, well under a second.
+fs::path simulateShort(const TempDir& dir) {
+  const Result sim = runSkidvio("simulate --scenario short --seed 1 --out data", dir.path());
+  INFO(sim.output);
+  REQUIRE(sim.exit_code == 0);
+  return dir.path() / "data";
+}
+
+}  // namespace
+
+TEST_CASE("cli: --help and --version exit 0", "[cli]") {
+  const TempDir dir;
+  const Result help = runSkidvio("--help", dir.path());
+  CHECK(help.exit_code == 0);
+  for (const char* command : {"simulate", "run", "eval", "check-dataset", "check-config", "compare"}) {
+    CHECK_THAT(help.output, Catch::Contains(command));
+  }
+  const Result version = runSkidvio("--version", dir.path());
+  CHECK(version.exit_code == 0);
+  CHECK_THAT(version.output, Catch::StartsWith("skidvio 0."));
+  const Result run_help = runSkidvio("run --help", dir.path());
+  CHECK(run_help.exit_code == 0);
+  CHECK_THAT(run_help.output, Catch::Contains("--imu-rate") && Catch::Contains("trajectory_imu.tum"));
+  // No subcommand is a usage error, not a crash.
+  CHECK(runSkidvio("", dir.path()).exit_code != 0);
+}
+
+TEST_CASE("cli: simulate, run and eval a short run", "[cli]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+  CHECK(fs::is_regular_file(data / "imu0" / "data.csv"));
+  CHECK(fs::is_regular_file(data / "config.yaml"));
+
+  const Result run = runSkidvio("run --dataset data --out R --quiet", dir.path());
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK_THAT(run.output, Catch::Contains("outputs in R/"));
+  CHECK_THAT(run.output, !Catch::Contains("# skidvio run report"));  // --quiet: no report on the terminal
+  for (const char* file :
+       {"trajectory.tum", "xi.csv", "pose_cov.csv", "timing.csv", "config_used.yaml", "report.json", "report.md"}) {
+    INFO(file);
+    CHECK(fs::file_size(dir.path() / "R" / file) > 0);
+  }
+  CHECK_FALSE(fs::exists(dir.path() / "R" / "trajectory_imu.tum"));  // only with --imu-rate
+  const std::string json = dir.read("R/report.json");
+  CHECK_THAT(json, Catch::Contains("\"ate\""));
+  CHECK_THAT(json, Catch::Contains("\"rmse\""));
+  const std::string report = dir.read("R/report.md");
+  CHECK_THAT(report, Catch::Contains("ATE (pos-yaw aligned)"));
+  const std::size_t keyframes = readLines(dir.path() / "R" / "trajectory.tum").size();
+  CHECK(keyframes > 50);
+
+  const Result eval = runSkidvio("eval --est R/trajectory.tum --dataset data", dir.path());
+  INFO(eval.output);
+  CHECK(eval.exit_code == 0);
+  CHECK_THAT(eval.output, Catch::Contains("ATE"));
+
+  SECTION("run --config config_used.yaml repeats the run") {
+    const Result again = runSkidvio("run --dataset data --config R/config_used.yaml --out R2 --quiet", dir.path());
+    INFO(again.output);
+    REQUIRE(again.exit_code == 0);
+    CHECK(dir.read("R2/trajectory.tum") == dir.read("R/trajectory.tum"));
+  }
+  SECTION("--imu-rate adds trajectory_imu.tum at IMU rate; eval reads it") {
+    const Result rated = runSkidvio("run --dataset data --out RI --quiet --imu-rate", dir.path());
+    INFO(rated.output);
+    REQUIRE(rated.exit_code == 0);
+    CHECK(dir.read("RI/trajectory.tum") == dir.read("R/trajectory.tum"));
+    const std::size_t lines = readLines(dir.path() / "RI" / "trajectory_imu.tum").size();
+    CHECK(lines > 10 * keyframes);
+    const Result eval_rated = runSkidvio("eval --est RI/trajectory_imu.tum --dataset data", dir.path());
+    INFO(eval_rated.output);
+    CHECK(eval_rated.exit_code == 0);
+    CHECK_THAT(eval_rated.output, Catch::Contains("ATE"));
+  }
+  SECTION("without --out the outputs go to runs/<dataset name>, also for 'data/'") {
+    const Result r = runSkidvio("run --dataset data/ --quiet", dir.path());
+    INFO(r.output);
+    REQUIRE(r.exit_code == 0);
+    CHECK(dir.read("runs/data/trajectory.tum") == dir.read("R/trajectory.tum"));
+  }
+  SECTION("without --quiet the report goes to the terminal too") {
+    const Result loud = runSkidvio("run --dataset data --out R3", dir.path());
+    REQUIRE(loud.exit_code == 0);
+    CHECK_THAT(loud.output, Catch::Contains("# skidvio run report"));
+  }
+}
+
+TEST_CASE("cli: time jumps and repeated or out-of-order samples are survived and reported", "[cli]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+  // imu0/data.csv: a header line, then 200 Hz rows. Remove 1 s of rows from
+  // 20 s on (a time jump of the IMU clock), repeat a row (a duplicated
+  // stamp) and put a row from 10 s back after 40 s (the clock jumping back).
+  std::vector<std::string> lines = readLines(data / "imu0" / "data.csv");
+  REQUIRE(lines.size() > 10000);
+  std::vector<std::string> edited(lines.begin(), lines.begin() + 1 + 20 * 200);
+  edited.insert(edited.end(), lines.begin() + 1 + 21 * 200, lines.begin() + 1 + 40 * 200);
+  edited.push_back(lines[1 + 40 * 200 - 1]);  // duplicated
+  edited.push_back(lines[1 + 30 * 200]);      // out of order
+  edited.insert(edited.end(), lines.begin() + 1 + 40 * 200, lines.end());
+  writeLines(data / "imu0" / "data.csv", edited);
+  // wheel0/data.csv (100 Hz): 1 s without wheel samples from 45 s on.
+  lines = readLines(data / "wheel0" / "data.csv");
+  edited.assign(lines.begin(), lines.begin() + 1 + 45 * 100);
+  edited.insert(edited.end(), lines.begin() + 1 + 46 * 100, lines.end());
+  writeLines(data / "wheel0" / "data.csv", edited);
+
+  const Result check = runSkidvio("check-dataset data", dir.path());
+  INFO(check.output);
+  CHECK(check.exit_code == 0);
+  CHECK_THAT(check.output, Catch::Contains("dropped 2 (duplicated 1, out of order 1"));
+
+  const Result run = runSkidvio("run --dataset data --out R --quiet", dir.path());
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const std::string report = dir.read("R/report.md");
+  INFO(report);
+  CHECK_THAT(report, Catch::Contains("| dropped by the readers (dup./out of order) | 2 IMU, 0 wheel"));
+  // The IMU gap is bridged (at each keyframe inside it) and counted; the
+  // odometry interval over the wheel gap is skipped.
+  CHECK_THAT(report, Catch::Contains("s: IMU gap of") && Catch::Contains("s bridged"));
+  CHECK_THAT(report, !Catch::Contains("| faults | 0 IMU gaps"));
+  CHECK_THAT(report, Catch::Contains("s: odometry constraint skipped: wheel-sample gap"));
+  CHECK_THAT(report, !Catch::Contains(" 0 skipped for wheel gaps"));
+  // It ran to the end of the data.
+  const std::vector<std::string> trajectory = readLines(dir.path() / "R" / "trajectory.tum");
+  REQUIRE_FALSE(trajectory.empty());
+  CHECK(std::stod(trajectory.back()) > 59.0);
+}
+
+TEST_CASE("cli: bad input exits non-zero with a message naming the file and line", "[cli]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+
+  SECTION("a config with an unknown key") {
+    std::vector<std::string> lines = readLines(data / "config.yaml");
+    lines.push_back("wheel_radius_typo: 0.1");
+    writeLines(dir.path() / "bad.yaml", lines);
+    const std::string line = std::to_string(lines.size());
+    for (const std::string& command : {std::string("run --dataset data --config bad.yaml --out R --quiet"),
+                                       std::string("check-config bad.yaml")}) {
+      const Result r = runSkidvio(command, dir.path());
+      INFO(command << "\n" << r.output);
+      CHECK(r.exit_code != 0);
+      CHECK_THAT(r.output, Catch::Contains("bad.yaml:" + line + ":") && Catch::Contains("wheel_radius_typo"));
+    }
+  }
+  SECTION("check-config accepts the dataset's config and prints the effective one") {
+    const Result r = runSkidvio("check-config data/config.yaml", dir.path());
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.output, Catch::Contains("filter:"));
+  }
+  SECTION("--set with an unknown key names the key") {
+    for (const std::string& command : {std::string("run --dataset data --out R --quiet --set filter.no_such_key=3"),
+                                       std::string("check-config data/config.yaml --set filter.no_such_key=3")}) {
+      const Result r = runSkidvio(command, dir.path());
+      INFO(command << "\n" << r.output);
+      CHECK(r.exit_code != 0);
+      CHECK_THAT(r.output, Catch::Contains("filter.no_such_key"));
+    }
+  }
+  SECTION("a dataset folder that does not exist") {
+    for (const std::string& command :
+         {std::string("run --dataset no_such_folder --out R --quiet"), std::string("check-dataset no_such_folder"),
+          std::string("run --dataset no_such_folder --config data/config.yaml --out R --quiet")}) {
+      const Result r = runSkidvio(command, dir.path());
+      INFO(command << "\n" << r.output);
+      CHECK(r.exit_code != 0);
+      CHECK_THAT(r.output, Catch::Contains("no_such_folder"));
+    }
+    CHECK_FALSE(fs::exists(dir.path() / "R"));
+  }
+  SECTION("text in a number on line 5 of imu0/data.csv") {
+    std::vector<std::string> lines = readLines(data / "imu0" / "data.csv");
+    REQUIRE(lines.size() > 5);
+    const std::size_t comma = lines[4].find(',');
+    REQUIRE(comma != std::string::npos);
+    lines[4] = lines[4].substr(0, comma) + ",0.0x1" + lines[4].substr(lines[4].find(',', comma + 1));
+    writeLines(data / "imu0" / "data.csv", lines);
+    for (const std::string& command :
+         {std::string("run --dataset data --out R --quiet"), std::string("check-dataset data")}) {
+      const Result r = runSkidvio(command, dir.path());
+      INFO(command << "\n" << r.output);
+      CHECK(r.exit_code != 0);
+      CHECK_THAT(r.output, Catch::Contains("imu0/data.csv:5:") && Catch::Contains("0.0x1"));
+    }
+  }
+  SECTION("NaN in imu0/data.csv is malformed input (docs/dataset_format.md), named by file and line") {
+    std::vector<std::string> lines = readLines(data / "imu0" / "data.csv");
+    const std::size_t comma = lines[100].find(',');
+    lines[100] = lines[100].substr(0, comma) + ",nan" + lines[100].substr(lines[100].find(',', comma + 1));
+    writeLines(data / "imu0" / "data.csv", lines);
+    const Result r = runSkidvio("run --dataset data --out R --quiet", dir.path());
+    INFO(r.output);
+    CHECK(r.exit_code != 0);
+    CHECK_THAT(r.output, Catch::Contains("imu0/data.csv:101:"));
+  }
+  SECTION("check-dataset on a good dataset") {
+    const Result r = runSkidvio("check-dataset data", dir.path());
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.output, Catch::Contains("usable"));
+  }
+  SECTION("an unknown option is a usage error") {
+    const Result r = runSkidvio("run --dataset data --no-such-option", dir.path());
+    CHECK(r.exit_code != 0);
+    CHECK_THAT(r.output, Catch::Contains("--no-such-option"));
+  }
+}
