@@ -11,6 +11,9 @@ if(tool_lib_sources)
   # Evaluation reports are written as JSON (tools/eval/evaluation_report_format.cpp).
   find_package(nlohmann_json 3 REQUIRED)
   target_link_libraries(skidvio_tools PUBLIC nlohmann_json::nlohmann_json)
+  # compare, montecarlo and the image renderer run worker threads.
+  find_package(Threads REQUIRED)
+  target_link_libraries(skidvio_tools PUBLIC Threads::Threads)
   skidvio_warnings(skidvio_tools)
 else()
   add_library(skidvio_tools INTERFACE)

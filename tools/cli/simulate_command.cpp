@@ -1,18 +1,26 @@
 // skidvio simulate --scenario NAME --seed N --out DIR [--config robot.yaml]
-// [--scenario-file scenario.yaml] [--force]: write a simulated dataset folder
-// with ground truth (docs/simulator.md). Progress on stderr, a summary on stdout.
+// [--scenario-file scenario.yaml] [--force] [--render [--render-every N]
+// [--render-threads N]]: write a simulated dataset folder with ground truth,
+// optionally with rendered camera images (docs/simulator.md). Progress on
+// stderr, a summary on stdout.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "core/config_file.h"
 #include "core/error.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
+#include "core/camera_model.h"
 #include "tools/sim/dataset_export.h"
+#include "tools/sim/image_export.h"
+#include "tools/sim/image_renderer.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio::cli {
@@ -26,6 +34,9 @@ struct SimulateArgs {
   std::string config;
   std::string scenario_file;
   bool force = false;
+  bool render = false;
+  int render_every = 1;
+  int render_threads = 2;
 };
 
 int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
@@ -77,6 +88,27 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   std::cerr << "simulate: writing " << out.string() << "\n";
   sim::writeSimulatedDataset(data, out);
   sim::writeSimulationConfig(config, options, seed, out);
+  std::optional<sim::ImageExportStats> rendered;
+  if (a.render) {
+    const std::unique_ptr<CameraModel> camera = makeCamera(config.robot.camera.intrinsics);
+    std::vector<Vec3> path_G;
+    std::vector<TimeNs> stamps;
+    for (const Pose& T_G_C : data.camera_poses) path_G.push_back(T_G_C.p);
+    for (const FeatureFrame& f : data.frames) stamps.push_back(f.t_ns);
+    const sim::ImageRenderer renderer(sim::RenderOptions{}, *camera, *data.terrain, *data.world, data.render_seed,
+                                      path_G);
+    sim::ImageExportOptions export_options;
+    export_options.every = a.render_every;
+    export_options.threads = a.render_threads;
+    std::cerr << "simulate: rendering " << (stamps.size() + a.render_every - 1) / a.render_every << " images with "
+              << a.render_threads << " thread(s)\n";
+    rendered = sim::writeRenderedImages(renderer, stamps, data.camera_poses, out, export_options,
+                                        [](std::size_t done, std::size_t total) {
+                                          std::cerr << "simulate: rendered " << done << "/" << total << "\r"
+                                                    << std::flush;
+                                        });
+    std::cerr << "\n";
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const sim::SimulationSummary& s = data.summary;
@@ -95,8 +127,17 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
             << "wheels       " << data.wheels.size() << " samples\n"
             << "camera       " << data.frames.size() << " frames, " << s.observations << " observations, "
             << s.tracks << " tracks, " << s.landmarks << " landmarks\n"
-            << "groundtruth  " << data.groundtruth.size() << " poses, gps " << data.gps.size() << "\n"
-            << "took         " << wall << " s\n";
+            << "groundtruth  " << data.groundtruth.size() << " poses, gps " << data.gps.size() << "\n";
+  if (rendered) {
+    const double n = static_cast<double>(std::max<std::size_t>(rendered->images, 1));
+    std::cout << "images       " << rendered->images << " PNG, " << std::setprecision(1)
+              << static_cast<double>(rendered->bytes) / 1e6 << " MB (" << std::setprecision(0)
+              << static_cast<double>(rendered->bytes) / n / 1e3 << " kB each), render " << std::setprecision(1)
+              << 1e3 * rendered->render_cpu_s / n << " ms + encode " << 1e3 * rendered->encode_cpu_s / n
+              << " ms per image (per worker)\n"
+              << std::setprecision(2);
+  }
+  std::cout << "took         " << wall << " s\n";
   return 0;
 }
 
@@ -115,6 +156,11 @@ void addSimulateCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--scenario-file", args->scenario_file,
                   "YAML with simulator options over the scenario (e.g. a dataset's simulator.yaml)");
   sub->add_flag("--force", args->force, "write into a non-empty output folder");
+  sub->add_flag("--render", args->render, "also render camera images: cam0/data.csv and cam0/data/<ns>.png");
+  sub->add_option("--render-every", args->render_every, "render every N-th camera frame (default 1)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--render-threads", args->render_threads, "rendering threads, 1 or 2 (default 2)")
+      ->check(CLI::Range(1, 2));
   commands.push_back({sub, [args, seed, scenario]() {
                         return runSimulate(*args, seed->count() > 0, scenario->count() > 0);
                       }});

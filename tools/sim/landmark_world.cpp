@@ -20,7 +20,7 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
       const double x = centre.x() + d * std::cos(bearing), y = centre.y() + d * std::sin(bearing);
       const double ground = terrain.height(x, y);
       const double up = unit(rng) < o.ground_fraction ? 0.0 : uniform(0.2, o.max_height_m);
-      add(Vec3(x, y, ground + up));
+      add(Vec3(x, y, ground + up), up == 0.0 ? terrain.normal(x, y) : Vec3::Zero());
     }
   };
   // Where the path starts and ends the robot looks beyond it: more points there.
@@ -50,9 +50,11 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
       const Vec2 along(std::cos(angle), std::sin(angle));
       const double length = uniform(6.0, 15.0), height = uniform(2.0, 4.0);
       const double base = terrain.height(centre.x(), centre.y());
+      walls_.push_back({centre, along, length, height, base});
+      const Vec3 normal(-along.y(), along.x(), 0.0);
       for (int k = 0; k < o.wall_points; ++k) {
         const Vec2 q = centre + uniform(-0.5, 0.5) * length * along;
-        add(Vec3(q.x(), q.y(), base + uniform(0.1, height)));
+        add(Vec3(q.x(), q.y(), base + uniform(0.1, height)), normal);
       }
     }
     if (since_object >= o.object_spacing_m) {
@@ -61,6 +63,7 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
       const Vec2 centre = b + side * uniform(2.5, 10.0) * left + uniform(0.0, 10.0) * heading;
       const double half = uniform(0.4, 1.0), height = uniform(0.5, 2.0);
       const double base = terrain.height(centre.x(), centre.y());
+      boxes_.push_back({centre, half, height, base});
       for (int k = 0; k < o.object_points; ++k) {
         // A point on one of the four vertical faces or the top.
         const int face = static_cast<int>(unit(rng) * 5.0);
@@ -70,17 +73,23 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
         if (face == 2) fy = half;
         if (face == 3) fy = -half;
         if (face >= 4) fz = height;
-        add(Vec3(centre.x() + fx, centre.y() + fy, base + fz));
+        const Vec3 normal = face == 0 ? Vec3::UnitX()
+                            : face == 1 ? Vec3(-Vec3::UnitX())
+                            : face == 2 ? Vec3::UnitY()
+                            : face == 3 ? Vec3(-Vec3::UnitY())
+                                        : Vec3::UnitZ();
+        add(Vec3(centre.x() + fx, centre.y() + fy, base + fz), normal);
       }
     }
   }
 }
 
-void LandmarkWorld::add(const Vec3& p) {
+void LandmarkWorld::add(const Vec3& p, const Vec3& normal_G) {
   const int cx = static_cast<int>(std::floor(p.x() / cell_m_));
   const int cy = static_cast<int>(std::floor(p.y() / cell_m_));
   grid_[cellKey(cx, cy)].push_back(static_cast<int>(points_.size()));
   points_.push_back(p);
+  normals_.push_back(normal_G);
 }
 
 std::vector<int> LandmarkWorld::near(const Vec3& p_G, double radius_m) const {

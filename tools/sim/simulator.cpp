@@ -42,6 +42,7 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   std::mt19937_64 master(seed);
   const std::uint64_t terrain_seed = master(), path_seed = master(), xi_seed = master(), imu_seed = master(),
                       wheel_seed = master(), gps_seed = master(), world_seed = master(), camera_seed = master();
+  const std::uint64_t render_seed = master();  // after the others: adding it changed none of them
 
   // Paths.
   Path loop_path, follow_path;
@@ -85,7 +86,8 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
     }
   }
   std::mt19937_64 terrain_rng(terrain_seed);
-  const Terrain terrain(o.terrain, terrain_rng);
+  const auto terrain_ptr = std::make_shared<const Terrain>(o.terrain, terrain_rng);
+  const Terrain& terrain = *terrain_ptr;
   std::vector<TerrainSeed> seeds = o.terrain_map.seeds;
   if (!o.terrain_map.along_loop.empty() && !loop_path.points.empty()) {
     std::istringstream words(o.terrain_map.along_loop);
@@ -99,7 +101,8 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
       seeds.push_back({p.x(), p.y(), types[i]});
     }
   }
-  const TerrainMap map(seeds, o.terrain_map.default_type);
+  const auto map_ptr = std::make_shared<const TerrainMap>(seeds, o.terrain_map.default_type);
+  const TerrainMap& map = *map_ptr;
 
   // Motion.
   TrueXi xi(o.xi, o.slip, map.typeAt(0.0, 0.0), xi_seed);
@@ -268,7 +271,8 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   std::vector<Vec3> path_G;
   for (const Pose& T_G_C : out.camera_poses) path_G.push_back(T_G_C.p);
   std::mt19937_64 world_rng(world_seed);
-  const LandmarkWorld world(o.world, terrain, path_G, world_rng);
+  const auto world_ptr = std::make_shared<const LandmarkWorld>(o.world, terrain, path_G, world_rng);
+  const LandmarkWorld& world = *world_ptr;
   const std::unique_ptr<CameraModel> camera = makeCamera(robot.camera.intrinsics);
   FeatureTrackSimulator tracker(o.camera, *camera, world, noise, robot.camera.pixel_noise_sigma, camera_seed);
   for (std::size_t i = 0; i < cam_times.size(); ++i) {
@@ -278,6 +282,10 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
     out.frame_truth.push_back(std::move(truth));
   }
   out.landmarks_G = world.landmarks();
+  out.terrain = terrain_ptr;
+  out.terrain_map = map_ptr;
+  out.world = world_ptr;
+  out.render_seed = render_seed;
   summary.landmarks = out.landmarks_G.size();
   summary.tracks = static_cast<std::size_t>(tracker.tracksStarted());
   return out;

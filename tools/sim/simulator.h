@@ -9,6 +9,7 @@
 /// changing one sensor's noise does not change the motion.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,9 @@
 #include "core/sensor_data.h"
 #include "core/xi_file.h"
 #include "tools/sim/feature_tracks.h"
+#include "tools/sim/landmark_world.h"
+#include "tools/sim/terrain.h"
+#include "tools/sim/terrain_map.h"
 #include "tools/sim/simulator_options.h"
 
 namespace skidvio::sim {
@@ -58,6 +62,13 @@ struct SimulatedData {
   std::vector<Pose> camera_poses;         ///< T_G_C, one per frame
   std::vector<std::vector<ObservationTruth>> frame_truth;  ///< one per frame, aligned with features
   std::vector<Vec3> landmarks_G;
+  // The world itself, for the image renderer (image_renderer.h).
+  std::shared_ptr<const Terrain> terrain;
+  std::shared_ptr<const TerrainMap> terrain_map;
+  std::shared_ptr<const LandmarkWorld> world;
+  /// Seed of the renderer's texture and image noise: drawn from the master
+  /// generator after every other stream's seed, so it changes none of them.
+  std::uint64_t render_seed = 0;
   SimulationSummary summary;
 };
 
