@@ -54,6 +54,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     z.readPositive("max_wheel_speed", o.initialization.still.max_wheel_speed);
     z.readPositive("max_gyro_deviation", o.initialization.still.max_gyro_norm);
     z.readPositive("max_accel_std", o.initialization.still.max_accel_std);
+    z.readNonNegative("recent_s", o.initialization.still.recent_s);
   }
   {
     ConfigReader g = in.child("manifold");
@@ -121,6 +122,7 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_wheel_speed", o.initialization.still.max_wheel_speed, "m/s");
   out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm, "rad/s");
   out.write("max_accel_std", o.initialization.still.max_accel_std, "m/s^2");
+  out.write("recent_s", o.initialization.still.recent_s, "s, trailing part of the window that must be still too; 0 = off");
   out.endSection();
   out.beginSection("manifold");
   out.write("enabled", o.manifold.enabled, "ground-manifold pseudo-measurements");

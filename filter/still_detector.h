@@ -12,6 +12,15 @@ struct StillDetectorOptions {
   double max_wheel_speed = 0.02;   ///< m/s, |mean speed| of each track over the window
   double max_gyro_norm = 0.02;     ///< rad/s, |w_m - mean(w_m)| of every sample (bias-free test)
   double max_accel_std = 0.1;      ///< m/s^2, std of |a_m| over the window
+  /// The trailing part of the window that must be still too (s): a window
+  /// mean lags the start of motion (the robot may already roll at 0.1 m/s
+  /// while the 0.5 s mean is under max_wheel_speed), and a zero-velocity
+  /// update then is wrong and overconfident. Over this part, each track's mean
+  /// speed must stay under max_wheel_speed * sqrt(window / recent) (the same
+  /// false-alarm rate for white encoder noise) and the mean accelerometer
+  /// vector within max_accel_std of the window's mean (a start of motion
+  /// barely changes |a_m|). 0 disables.
+  double recent_s = 0.1;
 };
 
 /// Statistics of a window, so callers can report why it was (not) still.
@@ -22,6 +31,8 @@ struct StillStats {
   double max_wheel_speed = 0.0;  ///< m/s, larger |mean speed| of the two tracks
   double max_gyro_dev = 0.0;     ///< rad/s from the window mean
   double accel_norm_std = 0.0;   ///< m/s^2
+  double recent_wheel_speed = 0.0;  ///< m/s, larger |mean speed| of the two tracks over the trailing part
+  double recent_accel_change = 0.0; ///< m/s^2, |mean a_m of the trailing part - mean a_m of the window|
   Vec3 mean_w_m = Vec3::Zero();
   Vec3 mean_a_m = Vec3::Zero();
 };

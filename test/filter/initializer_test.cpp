@@ -77,6 +77,48 @@ TEST_CASE("still detector separates still from moving windows", "[init]") {
   CHECK_FALSE(detectStill({}, wheelWindow(0.0, 0.0), options).still);
 }
 
+TEST_CASE("still detector catches a start of motion that the window means miss", "[init]") {
+  std::mt19937_64 rng(2);
+  const auto still_imu = imuWindow(Mat3::Identity(), Vec3::Zero(), 0.0, Vec3::Zero(), Vec3::Zero(), 1e-3, rng);
+  // Wheels: zero, then a ramp to 0.15 m/s over the last 0.12 s. Window mean
+  // ~0.009 m/s (under 0.02), trailing 0.1 s mean ~0.09 m/s.
+  auto starting = wheelWindow(0.0, 0.0);
+  for (WheelSample& w : starting) {
+    const double t = toSeconds(w.t_ns);
+    if (t > 0.88) w.v_left = w.v_right = 0.15 * (t - 0.88) / 0.12;
+  }
+  StillDetectorOptions window_only;
+  window_only.recent_s = 0.0;
+  REQUIRE(detectStill(still_imu, starting, window_only).still);  // what the window means alone say
+  StillDetectorOptions options;
+  const StillStats rolling = detectStill(still_imu, starting, options);
+  CHECK_FALSE(rolling.still);
+  CHECK(rolling.recent_wheel_speed > 0.08);
+
+  // IMU: 0.3 m/s^2 forward in the last 0.1 s (|a_m| changes by only 5 mm/s^2).
+  auto accelerating = still_imu;
+  for (ImuSample& m : accelerating)
+    if (toSeconds(m.t_ns) >= 0.9) m.a_m += testT_I_O().R * Vec3(0.3, 0.0, 0.0);
+  REQUIRE(detectStill(accelerating, wheelWindow(0.0, 0.0), window_only).still);
+  const StillStats pushing = detectStill(accelerating, wheelWindow(0.0, 0.0), options);
+  CHECK_FALSE(pushing.still);
+  CHECK(pushing.recent_accel_change == Approx(0.3 * 0.9).epsilon(0.05));
+
+  // Noise at rest (encoders 0.05 m/s per sample, as the simulator) stays still.
+  std::normal_distribution<double> encoder(0.0, 0.05);
+  int still_windows = 0;
+  for (int k = 0; k < 200; ++k) {
+    auto noisy = wheelWindow(0.0, 0.0);
+    for (WheelSample& w : noisy) {
+      w.v_left += encoder(rng);
+      w.v_right += encoder(rng);
+    }
+    options.max_wheel_speed = 0.02;
+    if (detectStill(still_imu, noisy, options).still) ++still_windows;
+  }
+  CHECK(still_windows >= 190);
+}
+
 TEST_CASE("static initialization: gravity-aligned, yaw zero, gyro bias, O at the origin", "[init]") {
   std::mt19937_64 rng(7);
   const Mat3 R_G_O_true = zeroYawAttitudeFromUp(Vec3(0.08, -0.12, 1.0));  // standing on a slope
