@@ -42,10 +42,10 @@ int runCompare(const CompareArgs& a) {
   const std::vector<std::string> job_errors =
       runParallel(jobs.size(), parallelThreads(a.jobs), [&](std::size_t i) {
         const Job& j = jobs[i];
-        const std::filesystem::path out = std::filesystem::path(a.out) / j.dataset.filename() / j.variant.name;
+        const std::filesystem::path out = std::filesystem::path(a.out) / datasetName(j.dataset) / j.variant.name;
         results[i] = runVariant(j.dataset, a.config, j.variant, out);
         std::lock_guard<std::mutex> lock(print);
-        std::cerr << "compare: " << j.dataset.filename().string() << " / " << j.variant.name << " done\n";
+        std::cerr << "compare: " << datasetName(j.dataset) << " / " << j.variant.name << " done\n";
       });
 
   int failed = 0;
