@@ -11,7 +11,8 @@ truth/xi.csv when it has them. Writes into --out (default: the first RUN_DIR):
 
     trajectory_top.png   top view (x-y) of every run with the ground truth
     xi.png               the five xi components over time with +-3 sigma
-                         envelopes and the truth (the paper's convergence figure)
+                         envelopes and the truth (the paper's convergence figure);
+                         grey where the first run's timing.csv flags xi degenerate
     position_error.png   |p_est - p_gt| over time (needs ground truth)
 
 Without matplotlib it prints a notice and exits 0: a run never fails for a plot.
@@ -91,6 +92,33 @@ def read_xi(path):
         sig = [float(x) for x in v[6:11]] if len(v) == 11 else None
         out.append((int(v[0]) * 1e-9, vals, sig))
     return out
+
+
+def read_degenerate(path):
+    """[(t_s, flag)] from the xi_degenerate column of a timing.csv; [] without that column."""
+    with open(path) as f:
+        header = f.readline().lstrip("#").strip().split(",")
+    if "xi_degenerate" not in header:
+        return []
+    col = header.index("xi_degenerate")
+    out = []
+    for number, v in data_rows(path, ","):
+        if len(v) != len(header):
+            raise ValueError("%s:%d: expected %d fields, got %d" % (path, number, len(header), len(v)))
+        out.append((int(v[0]) * 1e-9, v[col].strip() == "1"))
+    return out
+
+
+def flagged_spans(flags):
+    """[(t_begin, t_end)] of consecutive flagged keyframes (each span ends at the next keyframe)."""
+    spans, begin = [], None
+    for k, (t, flag) in enumerate(flags):
+        if flag and begin is None:
+            begin = t
+        if begin is not None and (not flag or k == len(flags) - 1):
+            spans.append((begin, t))
+            begin = None
+    return spans
 
 
 # ------------------------------------------------------------------ helpers
@@ -178,9 +206,12 @@ def plot_top_view(plt, runs, gt, out_path):
     plt.close(fig)
 
 
-def plot_xi(plt, runs, xi_truth, t0, out_path):
+def plot_xi(plt, runs, xi_truth, t0, out_path, degenerate=()):
     fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True)
     for i, ax in enumerate(axes):
+        for k, (begin, end) in enumerate(flagged_spans(degenerate)):
+            ax.axvspan(begin - t0, end - t0, color="tab:orange", alpha=0.12, lw=0, zorder=0,
+                       label="%s: xi degenerate" % runs[0][0] if i == 0 and k == 0 else None)
         for k, (label, _, xi) in enumerate(runs):
             if not xi:
                 continue
@@ -261,6 +292,8 @@ def main():
                 return 1
             xi_path = os.path.join(run_dir, "xi.csv")
             runs.append((label, read_tum(traj), read_xi(xi_path) if os.path.isfile(xi_path) else []))
+        timing_path = os.path.join(args.runs[0], "timing.csv")
+        degenerate = read_degenerate(timing_path) if os.path.isfile(timing_path) else []
         dataset = args.dataset or dataset_of(args.runs[0])
         gt, xi_truth = [], []
         if dataset:
@@ -282,7 +315,7 @@ def main():
     written.append(path)
     if any(xi for _, _, xi in runs) or xi_truth:
         path = os.path.join(out, "xi.png")
-        plot_xi(plt, runs, xi_truth, t0, path)
+        plot_xi(plt, runs, xi_truth, t0, path, degenerate)
         written.append(path)
     if gt:
         path = os.path.join(out, "position_error.png")
