@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "frontend/rotation_prediction.h"
+
 namespace skidvio {
 
 namespace {
@@ -49,7 +51,22 @@ void FeatureTracker::reset() {
   previous_pyramid_.clear();
 }
 
-FeatureFrame FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats) {
+FeatureFrame FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats,
+                                   const std::optional<Mat3>& R_Ccur_Cprev) {
+  if (R_Ccur_Cprev && options_.klt_predict_rotation && has_previous_ && !previous_uv_.empty()) {
+    const std::vector<cv::Point2f> predicted = predictRotatedPixels(*camera_, *R_Ccur_Cprev, previous_uv_);
+    return trackImpl(t_ns, grey, &predicted, stats);
+  }
+  return trackImpl(t_ns, grey, nullptr, stats);
+}
+
+FeatureFrame FeatureTracker::trackPredicted(TimeNs t_ns, const cv::Mat& grey,
+                                            const std::vector<cv::Point2f>& predicted_uv, TrackingStats* stats) {
+  return trackImpl(t_ns, grey, predicted_uv.size() == previous_uv_.size() ? &predicted_uv : nullptr, stats);
+}
+
+FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
+                                       TrackingStats* stats) {
   if (grey.type() != CV_8UC1 || grey.cols != camera_->width() || grey.rows != camera_->height()) {
     throw std::invalid_argument("FeatureTracker::track: image must be CV_8UC1 of " + std::to_string(camera_->width()) +
                                 " x " + std::to_string(camera_->height()) + " px (the camera's resolution)");
@@ -66,7 +83,7 @@ FeatureFrame FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, TrackingSta
   if (has_previous_ && !previous_uv_.empty()) {
     std::vector<cv::Point2f> next_uv;
     std::vector<KltStatus> klt_status;
-    klt_.track(previous_pyramid_, pyramid_, previous_uv_, next_uv, klt_status, usable_);
+    klt_.track(previous_pyramid_, pyramid_, previous_uv_, next_uv, klt_status, usable_, predicted_uv);
     kept_prev.reserve(previous_uv_.size());
     kept_uv.reserve(previous_uv_.size());
     kept_ids.reserve(previous_uv_.size());

@@ -5,7 +5,8 @@
 /// gives, so the filter cannot tell images from pre-tracked input.
 ///
 /// Per frame: KLT of the previous frame's features (KltTracker: flow,
-/// border/mask, forward-backward), RANSAC on the undistorted pairs
+/// border/mask, forward-backward; started at the rotation-predicted
+/// positions when the caller gives the camera rotation), RANSAC on the undistorted pairs
 /// (RansacOutlierRejector), then detection (GridDetector) tops the frame up
 /// to num_features. A feature keeps its id while it is tracked; new features
 /// get fresh ids, increasing from 0 and never reused.
@@ -13,6 +14,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/camera_model.h"
@@ -56,7 +58,19 @@ class FeatureTracker {
   /// ones (in the previous frame's order), then the new ones; uv are
   /// distorted pixels. Fills `stats` when given. Throws std::invalid_argument
   /// on a wrong image or a t_ns not after the previous frame's.
-  FeatureFrame track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats = nullptr);
+  ///
+  /// `R_Ccur_Cprev`, when given and klt_predict_rotation is on, is the camera
+  /// rotation from the previous frame to this one (rotates previous-frame
+  /// vectors into this frame, e.g. from the gyro: cameraRotationFromImu):
+  /// KLT starts at each feature's rotated position (predictRotatedPixels).
+  FeatureFrame track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats = nullptr,
+                     const std::optional<Mat3>& R_Ccur_Cprev = std::nullopt);
+
+  /// As track, with the caller's prediction of where each feature of the
+  /// previous output frame lies in this image (px, in that frame's order;
+  /// ignored unless it has one point per previous feature).
+  FeatureFrame trackPredicted(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>& predicted_uv,
+                              TrackingStats* stats = nullptr);
 
   /// Forgets every track: the next frame only detects (its ids stay fresh).
   void reset();
@@ -67,6 +81,9 @@ class FeatureTracker {
   const cv::Mat& usableRegion() const { return usable_; }
 
  private:
+  FeatureFrame trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
+                         TrackingStats* stats);
+
   FrontendOptions options_;
   std::shared_ptr<const CameraModel> camera_;
   cv::Mat usable_;

@@ -104,6 +104,7 @@ void readFrontendOptions(ConfigReader& in, FrontendOptions& o) {
   in.readInRange("klt_max_iterations", o.klt_max_iterations, 1, kMaxKltIterations);
   in.readPositive("klt_epsilon", o.klt_epsilon);
   in.readPositive("fb_threshold_px", o.fb_threshold_px);
+  in.read("klt_predict_rotation", o.klt_predict_rotation);
 
   in.readEnum("ransac_model", o.ransac_model, outlierRejectionModelNames());
   in.readPositive("ransac_threshold_px", o.ransac_threshold_px);
@@ -128,6 +129,7 @@ void writeFrontendOptions(ConfigWriter& out, const FrontendOptions& o) {
   out.write("klt_max_iterations", o.klt_max_iterations, "per level");
   out.write("klt_epsilon", o.klt_epsilon, "px");
   out.write("fb_threshold_px", o.fb_threshold_px, "px, forward-backward error");
+  out.write("klt_predict_rotation", o.klt_predict_rotation, "initial flow from the gyro rotation");
   out.writeEnum("ransac_model", o.ransac_model, outlierRejectionModelNames(), "essential | fundamental | none");
   out.write("ransac_threshold_px", o.ransac_threshold_px, "px");
   out.write("ransac_confidence", o.ransac_confidence);

@@ -40,6 +40,9 @@ struct FrontendOptions {
   int klt_max_iterations = 30;     ///< per pyramid level
   double klt_epsilon = 0.01;       ///< px, iteration stops when the update is smaller
   double fb_threshold_px = 0.5;    ///< px, largest forward-backward round-trip error
+  /// Start KLT at each feature's position predicted from the camera rotation
+  /// between the frames (gyro), when the caller gives one (rotation_prediction.h).
+  bool klt_predict_rotation = true;
 
   // --- outlier rejection (ransac_outlier_rejector.h) ---
   OutlierRejectionModel ransac_model = OutlierRejectionModel::kEssential;

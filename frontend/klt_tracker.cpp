@@ -36,7 +36,7 @@ bool KltTracker::inUsableRegion(const cv::Point2f& p, const cv::Size& size, cons
 
 void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
                        std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
-                       const cv::Mat& usable) const {
+                       const cv::Mat& usable, const std::vector<cv::Point2f>* predicted_uv) const {
   const std::size_t n = prev_uv.size();
   next_uv.assign(n, cv::Point2f(0.0f, 0.0f));
   status.assign(n, KltStatus::kLostFlow);
@@ -49,9 +49,18 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
   if (!usable.empty() && (usable.type() != CV_8UC1 || usable.size() != image_size))
     throw std::invalid_argument("KltTracker::track: usable mask must be CV_8UC1 of the image size");
 
+  if (predicted_uv && predicted_uv->size() != n)
+    throw std::invalid_argument("KltTracker::track: predicted_uv must have one point per prev_uv");
+
   std::vector<unsigned char> ok;
   std::vector<float> err;
-  cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_);
+  if (predicted_uv) {
+    next_uv = *predicted_uv;
+    cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_,
+                             cv::OPTFLOW_USE_INITIAL_FLOW);
+  } else {
+    cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_);
+  }
 
   // Backward flow only for the points that survived the forward checks.
   std::vector<std::size_t> alive;

@@ -39,9 +39,12 @@ class KltTracker {
   /// tracked position of point i (meaningful only when status[i] is
   /// kTracked). `usable` is empty or CV_8UC1 of the image size, non-zero
   /// where a tracked point may land; the image-edge margin border_px always applies.
+  /// `predicted_uv`, when given (same size as prev_uv), is where the search
+  /// for each point starts (cv::OPTFLOW_USE_INITIAL_FLOW); otherwise it
+  /// starts at prev_uv. The backward check always aims at prev_uv.
   void track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
              std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
-             const cv::Mat& usable = cv::Mat()) const;
+             const cv::Mat& usable = cv::Mat(), const std::vector<cv::Point2f>* predicted_uv = nullptr) const;
 
  private:
   bool inUsableRegion(const cv::Point2f& p, const cv::Size& size, const cv::Mat& usable) const;

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <vector>
 
+#include "core/so3.h"
 #include "frontend/feature_tracker.h"
 #include "frontend/grid_detector.h"
 #include "frontend/image_loader.h"
@@ -31,12 +32,24 @@ const AnalyticTexture& texture() {
 /// from the previous one; the sequence goes out and back (ping-pong), so
 /// consecutive frames are always one step apart and features keep leaving
 /// and entering the view.
+/// Roll (rad) of each frame of keyframes(), about the principal point.
+const std::vector<double>& keyframeRolls() {
+  static const std::vector<double> rolls = [] {
+    std::vector<double> out;
+    const int n = 24;
+    for (int k = 0; k < n; ++k) out.push_back(0.3 * kDeg * std::sin(0.4 * k));
+    for (int k = n - 2; k > 0; --k) out.push_back(out[static_cast<std::size_t>(k)]);
+    return out;
+  }();
+  return rolls;
+}
+
 const std::vector<cv::Mat>& keyframes() {
   static const std::vector<cv::Mat> frames = [] {
     std::vector<cv::Mat> out;
     const int n = 24;
     for (int k = 0; k < n; ++k) {
-      const double a = 0.3 * kDeg * std::sin(0.4 * k);
+      const double a = keyframeRolls()[static_cast<std::size_t>(k)];
       const cv::Point2d shift(380.0 + 9.0 * k, 300.0 + 4.0 * std::sin(0.3 * k) * k);
       out.push_back(texture().render(viewMap(a, shift, syntheticPrincipalPoint()), syntheticViewSize()));
     }
@@ -66,6 +79,33 @@ void BM_TrackKeyframe(benchmark::State& state) {
   state.counters["new"] = fresh / frames_done;
 }
 BENCHMARK(BM_TrackKeyframe)->Unit(benchmark::kMillisecond);
+
+/// As BM_TrackKeyframe, with the camera rotation between the frames given
+/// (as the runner does from the gyro): KLT starts at the rotated positions.
+void BM_TrackKeyframeRotationAided(benchmark::State& state) {
+  const std::vector<cv::Mat>& frames = keyframes();
+  const std::vector<double>& rolls = keyframeRolls();
+  FeatureTracker tracker(FrontendOptions{}, syntheticCamera());
+  TimeNs t = 0;
+  std::size_t i = 0;
+  tracker.track(t, frames[i]);
+  double tracked = 0.0, fresh = 0.0, frames_done = 0.0;
+  for (auto _ : state) {
+    const std::size_t previous = i;
+    i = (i + 1) % frames.size();
+    t += 100'000'000;
+    // A roll by a turns the camera frame by -a about its z axis (rotation_prediction_test.cpp).
+    const Mat3 R_Ccur_Cprev = Exp(Vec3(0.0, 0.0, -(rolls[i] - rolls[previous])));
+    TrackingStats s;
+    benchmark::DoNotOptimize(tracker.track(t, frames[i], &s, R_Ccur_Cprev));
+    tracked += s.tracked;
+    fresh += s.new_features;
+    frames_done += 1.0;
+  }
+  state.counters["tracked"] = tracked / frames_done;
+  state.counters["new"] = fresh / frames_done;
+}
+BENCHMARK(BM_TrackKeyframeRotationAided)->Unit(benchmark::kMillisecond);
 
 void BM_DetectOnly(benchmark::State& state) {
   const cv::Mat& frame = keyframes().front();

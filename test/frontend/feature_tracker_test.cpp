@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/so3.h"
 #include "frontend/feature_tracker.h"
 #include "support/synthetic_image.h"
 
@@ -277,4 +278,80 @@ TEST_CASE("FeatureTracker: bad images and timestamps are rejected", "[frontend]"
   CHECK_THROWS_AS(FeatureTracker(FrontendOptions{}, nullptr), std::invalid_argument);
   CHECK_THROWS_AS(FeatureTracker(FrontendOptions{}, syntheticCamera(), cv::Mat(10, 10, CV_8UC1)),
                   std::invalid_argument);
+}
+
+TEST_CASE("FeatureTracker: the gyro-predicted rotation keeps tracks the plain KLT loses", "[frontend][rotation]") {
+  // A roll about the optical axis (the camera frame turns by -a about z, see
+  // rotation_prediction_test.cpp) with a small shift the rotation does not
+  // explain. Two pyramid levels cannot bridge the ~30-80 px the outer
+  // features move; the predicted start leaves only the shift to find.
+  const double a = 10.0 * kDeg;
+  const cv::Point2d shift(2.5, -1.5);
+  FrontendOptions options;
+  options.klt_pyramid_levels = 1;
+  const Mat3 R_C1_C0 = Exp(Vec3(0.0, 0.0, -a));
+  const cv::Mat image0 = view(0.0, {0.0, 0.0}), image1 = view(a, shift);
+
+  FeatureTracker plain(options, syntheticCamera());
+  TrackingStats plain_stats;
+  plain.track(0, image0);
+  plain.track(100, image1, &plain_stats);
+
+  FeatureTracker aided(options, syntheticCamera());
+  TrackingStats aided_stats;
+  const FeatureFrame a0 = aided.track(0, image0);
+  const FeatureFrame a1 = aided.track(100, image1, &aided_stats, R_C1_C0);
+
+  // The option turns the prediction off.
+  FrontendOptions off = options;
+  off.klt_predict_rotation = false;
+  FeatureTracker ignored(off, syntheticCamera());
+  TrackingStats ignored_stats;
+  ignored.track(0, image0);
+  ignored.track(100, image1, &ignored_stats, R_C1_C0);
+
+  INFO("plain tracked " << plain_stats.tracked << ", aided " << aided_stats.tracked);
+  CHECK(plain_stats.tracked < 90);
+  CHECK(aided_stats.tracked >= 120);
+  CHECK(ignored_stats.tracked == plain_stats.tracked);
+  const std::vector<double> errors = trackErrors(a0, a1, mapOf(0.0, {0.0, 0.0}), mapOf(a, shift));
+  REQUIRE(static_cast<int>(errors.size()) == aided_stats.tracked);
+  // Translational KLT under a 10 deg roll: ~0.1 px per degree (docs/frontend.md).
+  CHECK(percentile(errors, 0.5) < 1.0);
+  CHECK(percentile(errors, 0.95) < 1.5);
+}
+
+TEST_CASE("FeatureTracker: caller-predicted positions start the search; a wrong-sized prediction is ignored",
+          "[frontend][rotation]") {
+  // The same 10 deg roll as above, with two pyramid levels: the exact
+  // predicted positions (from the true map between the views) keep the tracks.
+  const double a = 10.0 * kDeg;
+  FrontendOptions options;
+  options.klt_pyramid_levels = 1;
+  const cv::Mat image0 = view(0.0, {0.0, 0.0}), image1 = view(a, {0.0, 0.0});
+  const cv::Matx23d M0 = mapOf(0.0, {0.0, 0.0}), M1 = mapOf(a, {0.0, 0.0});
+
+  FeatureTracker predicted(options, syntheticCamera());
+  const FeatureFrame f0 = predicted.track(0, image0);
+  std::vector<cv::Point2f> uv1;
+  for (const FeatureObservation& f : f0.features)
+    uv1.emplace_back(mapBetweenViews(M0, M1, cv::Point2d(f.uv.x(), f.uv.y())));
+  TrackingStats s;
+  predicted.trackPredicted(100, image1, uv1, &s);
+
+  FeatureTracker wrong(options, syntheticCamera());
+  wrong.track(0, image0);
+  TrackingStats s_wrong;
+  uv1.pop_back();
+  wrong.trackPredicted(100, image1, uv1, &s_wrong);
+
+  FeatureTracker plain(options, syntheticCamera());
+  plain.track(0, image0);
+  TrackingStats s_plain;
+  plain.track(100, image1, &s_plain);
+
+  INFO("predicted " << s.tracked << ", wrong-sized " << s_wrong.tracked << ", plain " << s_plain.tracked);
+  CHECK(s.tracked >= 120);
+  CHECK(s_wrong.tracked == s_plain.tracked);
+  CHECK(s_plain.tracked < 90);
 }

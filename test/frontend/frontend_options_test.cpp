@@ -56,6 +56,7 @@ TEST_CASE("FrontendOptions: values are read and written back", "[frontend]") {
       "  klt_max_iterations: 20\n"
       "  klt_epsilon: 0.03\n"
       "  fb_threshold_px: 0.8\n"
+      "  klt_predict_rotation: false\n"
       "  ransac_model: fundamental\n"
       "  ransac_threshold_px: 1.5\n"
       "  ransac_confidence: 0.99\n"
@@ -75,6 +76,7 @@ TEST_CASE("FrontendOptions: values are read and written back", "[frontend]") {
   CHECK(o.klt_max_iterations == 20);
   CHECK(o.klt_epsilon == 0.03);
   CHECK(o.fb_threshold_px == 0.8);
+  CHECK(!o.klt_predict_rotation);
   CHECK(o.ransac_model == OutlierRejectionModel::kFundamental);
   CHECK(o.ransac_threshold_px == 1.5);
   CHECK(o.ransac_confidence == 0.99);

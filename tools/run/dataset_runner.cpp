@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "frontend/feature_tracker.h"
+#include "frontend/gyro_rotation_integrator.h"
 #include "frontend/image_loader.h"
 
 namespace skidvio {
@@ -43,11 +44,19 @@ class CameraInput {
       layout_ = dataset.layout();
       loader_.emplace(config.frontend, calib.camera->width(), calib.camera->height());
       tracker_.emplace(config.frontend, calib.camera);
+      R_I_C_ = calib.T_I_C.R;
       advance();
     }
   }
   CameraSource used() const { return used_; }
   TimeNs t() const { return has_next_ ? t_next_ : std::numeric_limits<TimeNs>::max(); }
+
+  /// The gyro between two tracked images, for the frontend's rotation-aided
+  /// KLT (bias from the filter once it has one).
+  void addImu(const ImuSample& sample, const Estimator& estimator) {
+    if (!images_) return;
+    gyro_.add(sample, estimator.state() ? estimator.state()->imu().b_g : Vec3::Zero());
+  }
 
   /// Feeds the next frame to the estimator (decoding only wanted images).
   void feed(Estimator& estimator, RunSummary& summary) {
@@ -57,7 +66,10 @@ class CameraInput {
       if (estimator.wantsFrame(image_.t_ns)) {
         const Clock::time_point t0 = Clock::now();
         const cv::Mat grey = loader_->load(layout_.imagePath(image_).string());
-        const FeatureFrame frame = tracker_->track(image_.t_ns, grey);
+        std::optional<Mat3> R_Ccur_Cprev;
+        if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(image_.t_ns), R_I_C_);
+        const FeatureFrame frame = tracker_->track(image_.t_ns, grey, nullptr, R_Ccur_Cprev);
+        gyro_.restart(image_.t_ns);
         summary.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
         ++summary.images_decoded;
         estimator.addFrame(frame);
@@ -90,6 +102,8 @@ class CameraInput {
   DatasetLayout layout_{""};
   std::optional<ImageLoader> loader_;
   std::optional<FeatureTracker> tracker_;
+  GyroRotationIntegrator gyro_;
+  Mat3 R_I_C_ = Mat3::Identity();
   FeatureFrame frame_;
   ImageEntry image_;
   bool has_next_ = false;
@@ -131,6 +145,7 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
     const TimeNs t = std::min({imu.t(), wheels.t(), camera.t()});
     if (imu.t() == t) {
       estimator.addImu(imu.next);
+      camera.addImu(imu.next, estimator);
       imu.advance();
       if (callbacks.on_imu_pose) {
         drain();  // keyframes first: an IMU-rate pose never comes before an earlier keyframe
