@@ -43,7 +43,6 @@ std::vector<Sample> window(const std::vector<Sample>& samples, TimeNs t0, TimeNs
 // Planar ICR direction of the track width b in xi: xi = [0, b/2, -b/2, 1, 1].
 Xi trackWidthDirection() { return (Xi() << 0.0, 0.5, -0.5, 0.0, 0.0).finished(); }
 
-constexpr double kImuGapS = 0.05;
 // Variance of a parameter that the mode keeps fixed: tiny but positive, so
 // the covariance stays positive definite.
 constexpr double kFixedVariance = 1e-14;
@@ -133,8 +132,16 @@ void Estimator::addFrame(const FeatureFrame& frame) {
   camera_silent_ = false;
   last_frame_ns_ = frame.t_ns;
   if (!options_.use_camera || !initialized()) return;
+  if (pending_ && imuSilentAt(frame.t_ns) &&
+      toSeconds(frame.t_ns - last_keyframe_ns_) <= options_.keyframes.max_interval_s) {
+    // An IMU gap (docs/filter_state.md "IMU gaps"): no keyframe from held
+    // readings. The newest keyframe waits for the samples after the gap, as
+    // long as the keyframe interval allows.
+    deferForImuGap(frame);
+    return;
+  }
   if (pending_) {
-    // The IMU has not reached the previous request (a gap): do it with what there is.
+    // The IMU is a little behind the previous request: do it with what there is.
     const PendingKeyframe p = *pending_;
     pending_.reset();
     p.zupt ? processStill(p.t_ns) : processKeyframe(p);
@@ -149,6 +156,26 @@ void Estimator::addFrame(const FeatureFrame& frame) {
       pending_ = PendingKeyframe{frame.t_ns, std::nullopt, KeyframeReason::kNone, true};
   }
   processPending();
+}
+
+bool Estimator::imuSilentAt(TimeNs t_ns) const {
+  return !imu_.empty() && toSeconds(t_ns - imu_.back().t_ns) > options_.propagation.gap.max_gap_s;
+}
+
+void Estimator::deferForImuGap(const FeatureFrame& frame) {
+  const TimeNs gap_begin_ns = imu_.back().t_ns;
+  if (gap_begin_ns != imu_gap_seen_ns_) {
+    imu_gap_seen_ns_ = gap_begin_ns;
+    ++counters_.imu_gaps;
+    std::ostringstream msg;
+    msg << "IMU silent since " << toSeconds(gap_begin_ns) << " s: keyframes wait for the IMU";
+    event(frame.t_ns, msg.str());
+  }
+  ++counters_.frames_skipped;
+  const KeyframeReason reason = decide(frame.t_ns, isStill(frame.t_ns));
+  if (reason == KeyframeReason::kNone) return;
+  ++counters_.keyframes_deferred;  // the request it replaces is dropped
+  pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
 }
 
 bool Estimator::wantsFrame(TimeNs t_ns) const {
@@ -277,10 +304,19 @@ void Estimator::propagateTo(TimeNs t_ns) {
   if (t_ns <= state_->timeNs()) return;
   const bool hold = options_.kinematics.hold_xi_when_degenerate && xi_degenerate_;
   const PropagationReport report = (hold ? propagator_xi_held_ : propagator_).propagate(*state_, imu_, t_ns);
-  if (report.max_step_s > kImuGapS) {
+  // A gap (docs/filter_state.md "IMU gaps") is propagated through with the
+  // gap process noise; it is counted once, reported when first seen while
+  // the IMU is still silent and again when the samples after it arrive.
+  if (report.max_gap_s <= options_.propagation.gap.max_gap_s) return;
+  if (report.gap_begin_ns != imu_gap_seen_ns_) {
+    imu_gap_seen_ns_ = report.gap_begin_ns;
     ++counters_.imu_gaps;
+    if (!report.gap_closed) event(t_ns, "IMU silent: propagating on the last sample with inflated process noise");
+  }
+  if (report.gap_closed && report.gap_begin_ns != imu_gap_closed_ns_) {
+    imu_gap_closed_ns_ = report.gap_begin_ns;
     std::ostringstream msg;
-    msg << "IMU gap of " << report.max_step_s << " s bridged";
+    msg << "IMU gap of " << report.max_gap_s << " s bridged with inflated process noise";
     event(t_ns, msg.str());
   }
 }

@@ -12,7 +12,9 @@
 /// at all; a robot standing still gets zero-velocity updates and no clones.
 ///
 /// Faults degrade, never kill: non-finite or out-of-order samples are
-/// dropped and counted, sample gaps skip the odometry update, a camera
+/// dropped and counted, wheel-sample gaps skip the odometry update, an IMU
+/// gap makes no keyframe inside it and is propagated through with inflated
+/// process noise (docs/filter_state.md "IMU gaps"), a camera
 /// blackout falls back to wheel-inertial keyframes, an unhealthy covariance
 /// is reset around the current mean; every such event is counted and
 /// recorded (the first ones with their time) for the report.
@@ -73,6 +75,7 @@ struct EstimatorCounters {
   long imu_samples = 0, wheel_samples = 0, frames = 0;
   long imu_dropped = 0, wheel_dropped = 0, frames_dropped = 0;  ///< non-finite or not after the previous
   long frames_skipped = 0;       ///< not keyframes: never processed
+  long keyframes_deferred = 0;   ///< keyframe requests replaced by a later frame while the IMU was silent
   long keyframes = 0, wheel_keyframes = 0;
   long zero_velocity_updates = 0;
   long odometry_applied = 0, odometry_gated_out = 0, odometry_gaps = 0;
@@ -81,7 +84,7 @@ struct EstimatorCounters {
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
   long undistort_failed = 0;
   long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
-  long imu_gaps = 0;             ///< propagations with a step longer than 50 ms
+  long imu_gaps = 0;             ///< IMU data gaps longer than propagation.gap.max_gap_s, each counted once
   long update_failures = 0, covariance_resets = 0;
 };
 
@@ -137,6 +140,12 @@ class Estimator {
   /// still: isStill(t_ns), computed once by the caller.
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;
   bool isStill(TimeNs t_ns) const;
+  /// The latest IMU sample is older than t_ns by more than propagation.gap.max_gap_s.
+  bool imuSilentAt(TimeNs t_ns) const;
+  /// A frame while the IMU is silent and a keyframe is pending: it replaces
+  /// the pending request if it is a keyframe itself, so the one keyframe
+  /// made across the gap comes as late in it as possible.
+  void deferForImuGap(const FeatureFrame& frame);
   KeyframeReason decide(TimeNs t_ns, bool still) const;
   void processPending();
   void processKeyframe(const PendingKeyframe& pending);
@@ -168,6 +177,8 @@ class Estimator {
   TimeNs last_keyframe_ns_ = 0;
   TimeNs last_frame_ns_ = -1;
   TimeNs last_still_update_ns_ = 0;
+  TimeNs imu_gap_seen_ns_ = -1;    ///< start of the last IMU gap counted
+  TimeNs imu_gap_closed_ns_ = -1;  ///< start of the last IMU gap reported as bridged
   bool camera_silent_ = false;
   bool xi_degenerate_ = true;
   double xi_observability_value_ = 0.0;

@@ -47,6 +47,12 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.read("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian);
   }
   {
+    ConfigReader g = in.child("imu_gap");
+    g.readPositive("max_gap_s", o.propagation.gap.max_gap_s);
+    g.readNonNegative("sigma_gyro", o.propagation.gap.sigma_gyro);
+    g.readNonNegative("sigma_accel", o.propagation.gap.sigma_accel);
+  }
+  {
     ConfigReader z = in.child("zupt");
     z.readPositive("sigma_velocity", o.zupt.sigma_velocity);
     z.readPositive("sigma_gyro", o.zupt.sigma_gyro);
@@ -114,6 +120,11 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("xi_release_sigma", o.odometry.xi_release_sigma, "added to xi's sigma on a terrain change");
   out.write("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian,
             "d/dxi at constant speeds turning by the clones' yaw, not at the noisy ones");
+  out.endSection();
+  out.beginSection("imu_gap");
+  out.write("max_gap_s", o.propagation.gap.max_gap_s, "s, IMU sample spacing above which readings count as missing");
+  out.write("sigma_gyro", o.propagation.gap.sigma_gyro, "rad/s, deviation of the rate from the bridged reading");
+  out.write("sigma_accel", o.propagation.gap.sigma_accel, "m/s^2, deviation of the specific force from the bridged reading");
   out.endSection();
   out.beginSection("zupt");
   out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");

@@ -117,8 +117,9 @@ ImuSample sampleAt(const std::vector<ImuSample>& samples, std::size_t upper, Tim
   return s;
 }
 
-/// Calls step(w_m, a_m, dt_s) for every step of [t0, t1]: the averaged raw
-/// readings of consecutive knots (t0, the samples strictly inside, t1).
+/// Calls step(w_m, a_m, dt_s, gap_s) for every step of [t0, t1]: the averaged
+/// raw readings of consecutive knots (t0, the samples strictly inside, t1),
+/// and the length of the data gap the step lies in (PropagationReport::max_gap_s).
 template <typename StepFn>
 PropagationReport forEachStep(const std::vector<ImuSample>& samples, TimeNs t0_ns, TimeNs t1_ns, StepFn&& step) {
   if (samples.empty()) throw std::invalid_argument("ImuPropagator: no IMU samples");
@@ -140,21 +141,43 @@ PropagationReport forEachStep(const std::vector<ImuSample>& samples, TimeNs t0_n
                          [](TimeNs tt, const ImuSample& s) { return tt < s.t_ns; }) -
         samples.begin());
   };
-  auto do_step = [&](const ImuSample& a, const ImuSample& b) {
+  // The step [a, b] lies between samples[upper - 1] and samples[upper]
+  // (upper = first sample after a): inside the data the gap is their
+  // spacing; outside it, the time the nearest sample is held for.
+  auto do_step = [&](const ImuSample& a, const ImuSample& b, std::size_t upper) {
     if (b.t_ns <= a.t_ns) return;
     const double dt = toSeconds(b.t_ns - a.t_ns);
-    step(Vec3(0.5 * (a.w_m + b.w_m)), Vec3(0.5 * (a.a_m + b.a_m)), dt);
+    TimeNs gap_ns = 0, gap_begin_ns = 0;
+    bool closed = true;
+    if (upper == 0) {
+      gap_ns = samples.front().t_ns - a.t_ns;
+      gap_begin_ns = a.t_ns;
+    } else if (upper == samples.size()) {
+      gap_ns = b.t_ns - samples.back().t_ns;
+      gap_begin_ns = samples.back().t_ns;
+      closed = false;
+    } else {
+      gap_ns = samples[upper].t_ns - samples[upper - 1].t_ns;
+      gap_begin_ns = samples[upper - 1].t_ns;
+    }
+    const double gap_s = toSeconds(gap_ns);
+    step(Vec3(0.5 * (a.w_m + b.w_m)), Vec3(0.5 * (a.a_m + b.a_m)), dt, gap_s);
     ++report.num_steps;
     report.max_step_s = std::max(report.max_step_s, dt);
+    if (gap_s > report.max_gap_s) {
+      report.max_gap_s = gap_s;
+      report.gap_begin_ns = gap_begin_ns;
+      report.gap_closed = closed;
+    }
   };
 
   std::size_t i = first_after(t0_ns);
   ImuSample prev = sampleAt(samples, i, t0_ns);
   for (; i < samples.size() && samples[i].t_ns < t1_ns; ++i) {
-    do_step(prev, samples[i]);
+    do_step(prev, samples[i], i);
     prev = samples[i];
   }
-  do_step(prev, sampleAt(samples, i, t1_ns));
+  do_step(prev, sampleAt(samples, i, t1_ns), i);
   return report;
 }
 
@@ -223,6 +246,11 @@ ImuPropagator::ImuPropagator(const PropagatorParams& params)
   requireNonNegative(params.noise.sigma_accel, "noise.sigma_accel");
   requireNonNegative(params.noise.sigma_gyro_bias, "noise.sigma_gyro_bias");
   requireNonNegative(params.noise.sigma_accel_bias, "noise.sigma_accel_bias");
+  requireNonNegative(params.gap.sigma_gyro, "gap.sigma_gyro");
+  requireNonNegative(params.gap.sigma_accel, "gap.sigma_accel");
+  if (!std::isfinite(params.gap.max_gap_s) || params.gap.max_gap_s <= 0.0) {
+    throw std::invalid_argument("ImuPropagator: gap.max_gap_s must be positive");
+  }
   for (int i = 0; i < 5; ++i) requireNonNegative(params.sigma_xi_rw(i), "sigma_xi_rw");
   for (int i = 0; i < 6; ++i) requireNonNegative(params.sigma_m_rw(i), "sigma_m_rw");
   if (!std::isfinite(params.gravity_magnitude) || params.gravity_magnitude <= 0.0) {
@@ -239,23 +267,37 @@ ImuPropagation ImuPropagator::propagateImu(const ImuState& x0, const ImuState& x
   // first step (FEJ), then the propagated mean, which is the next step's
   // first estimate as no update happens inside the interval.
   ImuState x_lin = params_.use_fej ? x0_fej : x0;
-  out.report = forEachStep(samples, t0_ns, t1_ns, [&](const Vec3& w_m, const Vec3& a_m, double dt) {
+  double gap_inflated_s = 0.0;
+  out.report = forEachStep(samples, t0_ns, t1_ns, [&](const Vec3& w_m, const Vec3& a_m, double dt, double gap_s) {
     const Vec3 w_hat = w_m - out.imu.b_g;
     const Vec3 a_hat = a_m - out.imu.b_a;
     const ImuState x1 = integrateImuStep(out.imu, w_hat, a_hat, dt, g_G_);
     const Mat15 Phi_k = imuStepTransition(x_lin, x1, w_hat, a_hat, dt, g_G_);
-    out.Qd = Phi_k * out.Qd * Phi_k.transpose() + imuStepNoise(Phi_k, dt, params_.noise);
+    Mat15 Qd_k = imuStepNoise(Phi_k, dt, params_.noise);
+    if (gap_s > params_.gap.max_gap_s) {
+      // Readings bridged, not measured: white noise of density sigma^2 L
+      // (ImuGapNoise), entering like the sensor noise.
+      ImuNoise bridged;
+      bridged.sigma_gyro = params_.gap.sigma_gyro * std::sqrt(gap_s);
+      bridged.sigma_accel = params_.gap.sigma_accel * std::sqrt(gap_s);
+      bridged.sigma_gyro_bias = 0.0;
+      bridged.sigma_accel_bias = 0.0;
+      Qd_k += imuStepNoise(Phi_k, dt, bridged);
+      gap_inflated_s += dt;
+    }
+    out.Qd = Phi_k * out.Qd * Phi_k.transpose() + Qd_k;
     out.Phi = Phi_k * out.Phi;
     out.imu = x1;
     x_lin = x1;
   });
+  out.report.gap_inflated_s = gap_inflated_s;
   return out;
 }
 
 ImuState ImuPropagator::predictMean(const ImuState& x0, const std::vector<ImuSample>& samples, TimeNs t0_ns,
                                     TimeNs t1_ns) const {
   ImuState x = x0;
-  forEachStep(samples, t0_ns, t1_ns, [&](const Vec3& w_m, const Vec3& a_m, double dt) {
+  forEachStep(samples, t0_ns, t1_ns, [&](const Vec3& w_m, const Vec3& a_m, double dt, double /*gap_s*/) {
     x = integrateImuStep(x, w_m - x.b_g, a_m - x.b_a, dt, g_G_);
   });
   return x;

@@ -38,9 +38,24 @@ struct ImuNoise {
   double sigma_accel_bias = 3.0e-3;     ///< accel bias random walk [accelerometer_random_walk], m/s^3/sqrt(Hz)
 };
 
+/// Honest process noise while the IMU data has a gap (docs/filter_state.md
+/// "IMU gaps"). Inside a gap of length L (spacing of the two samples around a
+/// step, or the time since the last sample when it is held) the readings used
+/// are interpolated or held, not measured: the true rate and specific force
+/// differ from them by an unknown amount, modelled as extra white noise of
+/// density sigma^2 L on w and a. Over the whole gap this adds the variance of
+/// a constant reading error of sigma: rotation ~ sigma_gyro L, velocity ~
+/// sigma_accel L, whatever the number of steps the gap is cut into.
+struct ImuGapNoise {
+  double max_gap_s = 0.025;   ///< sample spacing above which the readings count as missing, s
+  double sigma_gyro = 0.5;    ///< rad/s: unknown deviation of the angular rate from the bridged reading
+  double sigma_accel = 2.0;   ///< m/s^2: unknown deviation of the specific force from the bridged reading
+};
+
 /// Everything the propagator needs; a config loader maps its options here.
 struct PropagatorParams {
   ImuNoise noise;
+  ImuGapNoise gap;
   /// Random walk of xi: Qd_xi = diag(sigma^2) dt. Units of xi per sqrt(s):
   /// [X_v, Y_l, Y_r] in m/sqrt(s), [alpha_l, alpha_r] in 1/sqrt(s).
   Vec5 sigma_xi_rw = (Vec5() << 1e-3, 1e-3, 1e-3, 1e-3, 1e-3).finished();
@@ -55,6 +70,13 @@ struct PropagationReport {
   int num_steps = 0;        ///< integration steps (sample intervals) used
   TimeNs uncovered_ns = 0;  ///< part of [t0, t1] outside the samples (nearest sample held)
   double max_step_s = 0.0;  ///< longest step, s (a gap in the IMU data shows here)
+  /// The longest IMU data gap a step of [t0, t1] fell in: the spacing of the
+  /// samples around the step, or, outside the data, the time from the nearest
+  /// sample to the far end of the step (the reading is held). 0 without steps.
+  double max_gap_s = 0.0;
+  TimeNs gap_begin_ns = 0;  ///< time of the sample that starts that gap (the held one outside the data)
+  bool gap_closed = true;   ///< a sample after that gap exists (false: still extrapolating)
+  double gap_inflated_s = 0.0;  ///< time of [t0, t1] propagated with the gap noise (gap > gap.max_gap_s), s
 };
 
 /// The IMU part of a propagation over [t0, t1].

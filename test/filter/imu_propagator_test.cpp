@@ -434,3 +434,115 @@ TEST_CASE("propagating the state touches only the blocks that change", "[propaga
     CHECK(boxminus(kv.second.T_G_I, before.clone(kv.first).T_G_I).norm() == 0.0);
   }
 }
+
+namespace {
+
+/// A robot at rest (zero rate, gravity only) sampled every period_ns over
+/// [begin_ns, end_ns], appended to `out`.
+void appendRestSamples(std::vector<ImuSample>& out, TimeNs begin_ns, TimeNs end_ns, TimeNs period_ns = 5'000'000) {
+  for (TimeNs t = begin_ns; t <= end_ns; t += period_ns) out.push_back({t, Vec3::Zero(), Vec3(0.0, 0.0, 9.81)});
+}
+
+PropagatorParams withoutGapNoise() {
+  PropagatorParams p;
+  p.gap.sigma_gyro = 0.0;
+  p.gap.sigma_accel = 0.0;
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("an IMU gap adds the gap noise, sigma^2 L^2 over the gap however it is split", "[propagation][imu_gap]") {
+  PropagatorParams params;
+  params.gap.sigma_gyro = 0.5;
+  params.gap.sigma_accel = 2.0;
+  const ImuPropagator prop{params};
+  const ImuPropagator quiet{withoutGapNoise()};
+  // 200 Hz, then nothing from 1 s to 2 s (L = 1 s), then 200 Hz again.
+  std::vector<ImuSample> samples;
+  appendRestSamples(samples, 0, 1'000'000'000);
+  appendRestSamples(samples, 2'000'000'000, 3'000'000'000);
+  const ImuState x0;  // level, at rest, zero biases
+  const TimeNs t0 = 500'000'000, tm = 1'400'000'000, t1 = 2'500'000'000;
+
+  const ImuPropagation whole = prop.propagateImu(x0, x0, samples, t0, t1);
+  const ImuPropagation ordinary = quiet.propagateImu(x0, x0, samples, t0, t1);
+  CHECK(whole.report.max_gap_s == Approx(1.0));
+  CHECK(whole.report.gap_begin_ns == 1'000'000'000);
+  CHECK(whole.report.gap_closed);
+  CHECK(whole.report.gap_inflated_s == Approx(1.0));
+  CHECK(ordinary.report.max_gap_s == Approx(1.0));  // the report does not depend on the noise
+  // The mean does not depend on the noise either.
+  CHECK(boxminus(whole.imu, ordinary.imu).norm() == 0.0);
+  // Zero rate: the rotation error of the gap is carried unchanged, so the
+  // added rotation variance is sigma_gyro^2 L dt summed over the gap = sigma^2 L^2.
+  const Mat3 added_theta = (whole.Qd - ordinary.Qd).block<3, 3>(ImuErr::kTheta, ImuErr::kTheta);
+  CHECK((added_theta - 0.25 * Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9);
+  // Velocity: at least the specific-force part sigma_accel^2 L^2 (tilt adds more through gravity).
+  const Mat15 added = whole.Qd - ordinary.Qd;
+  for (int i = 0; i < 3; ++i) CHECK(added(ImuErr::kVel + i, ImuErr::kVel + i) >= 4.0 * (1.0 - 1e-9));
+  // Biases: the gap noise is on the readings, not on the biases.
+  CHECK(added.block<6, 6>(ImuErr::kBg, ImuErr::kBg).cwiseAbs().maxCoeff() < 1e-15);
+
+  // Split inside the gap: the same rotation covariance (density sigma^2 L, white).
+  const ImuPropagation first = prop.propagateImu(x0, x0, samples, t0, tm);
+  const ImuPropagation second = prop.propagateImu(first.imu, first.imu, samples, tm, t1);
+  const Mat15 composed = second.Phi * first.Qd * second.Phi.transpose() + second.Qd;
+  CHECK(first.report.max_gap_s == Approx(1.0));
+  CHECK(first.report.gap_inflated_s == Approx(0.4));
+  CHECK((composed - whole.Qd).block<3, 3>(ImuErr::kTheta, ImuErr::kTheta).cwiseAbs().maxCoeff() < 1e-9);
+  // (Velocity and position depend on the split a little, as with the sensor
+  // noise: within a step the noise is held constant, and a 1 s step is long.)
+}
+
+TEST_CASE("a held IMU sample gets the gap noise for the time it is held", "[propagation][imu_gap]") {
+  const ImuPropagator prop{PropagatorParams{}};
+  const ImuPropagator quiet{withoutGapNoise()};
+  std::vector<ImuSample> samples;
+  appendRestSamples(samples, 0, 1'000'000'000);
+  const ImuState x0;
+  // The data ends at 1 s: [1 s, 1.5 s] holds the last sample, L = 0.5 s.
+  const ImuPropagation held = prop.propagateImu(x0, x0, samples, 900'000'000, 1'500'000'000);
+  const ImuPropagation ordinary = quiet.propagateImu(x0, x0, samples, 900'000'000, 1'500'000'000);
+  CHECK(held.report.uncovered_ns == 500'000'000);
+  CHECK(held.report.max_gap_s == Approx(0.5));
+  CHECK(held.report.gap_begin_ns == 1'000'000'000);
+  CHECK_FALSE(held.report.gap_closed);
+  const double sigma = PropagatorParams().gap.sigma_gyro;
+  const Mat3 added_theta = (held.Qd - ordinary.Qd).block<3, 3>(ImuErr::kTheta, ImuErr::kTheta);
+  CHECK((added_theta - sigma * sigma * 0.5 * 0.5 * Mat3::Identity()).cwiseAbs().maxCoeff() < 1e-9);
+}
+
+TEST_CASE("sample spacings up to gap.max_gap_s are ordinary steps", "[propagation][imu_gap]") {
+  const ImuPropagator prop{PropagatorParams{}};
+  const ImuPropagator quiet{withoutGapNoise()};
+  const ImuState x0 = someState();
+  for (const TimeNs period : {TimeNs(5'000'000), TimeNs(25'000'000)}) {
+    INFO("sample period " << period << " ns");
+    const auto samples = wobblySamples(Vec3(0.5, -0.4, 0.9), Vec3(0.4, 0.2, 9.7), 1'000'000'000, period);
+    const ImuPropagation a = prop.propagateImu(x0, x0, samples, 2'000'000, 903'000'000);
+    const ImuPropagation b = quiet.propagateImu(x0, x0, samples, 2'000'000, 903'000'000);
+    CHECK(a.report.max_gap_s == Approx(toSeconds(period)));
+    CHECK(a.report.gap_inflated_s == 0.0);
+    CHECK(a.Qd == b.Qd);
+  }
+  // One spacing just over the threshold is a gap.
+  std::vector<ImuSample> samples;
+  appendRestSamples(samples, 0, 100'000'000);
+  appendRestSamples(samples, 126'000'000, 200'000'000);
+  const ImuPropagation c = prop.propagateImu(ImuState(), ImuState(), samples, 0, 200'000'000);
+  CHECK(c.report.max_gap_s == Approx(0.026));
+  CHECK(c.report.gap_inflated_s == Approx(0.026));
+}
+
+TEST_CASE("gap options are checked", "[propagation][imu_gap]") {
+  PropagatorParams p;
+  p.gap.max_gap_s = 0.0;
+  CHECK_THROWS_AS(ImuPropagator{p}, std::invalid_argument);
+  p = PropagatorParams();
+  p.gap.sigma_gyro = -1.0;
+  CHECK_THROWS_AS(ImuPropagator{p}, std::invalid_argument);
+  p = PropagatorParams();
+  p.gap.sigma_accel = std::nan("");
+  CHECK_THROWS_AS(ImuPropagator{p}, std::invalid_argument);
+}

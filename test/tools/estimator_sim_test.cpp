@@ -18,9 +18,11 @@ struct EndToEnd {
 };
 
 // Simulates `short` (60 s, 37 m, three terrains, slopes, slip) with seed 1,
-// optionally drops the camera frames in [blackout_begin_s, blackout_end_s),
-// and runs the default estimator over it.
-EndToEnd runShort(const test::TempDir& dir, double blackout_begin_s = -1.0, double blackout_end_s = -1.0) {
+// optionally drops the camera frames in [blackout_begin_s, blackout_end_s)
+// and the IMU samples in [imu_gap_begin_s, imu_gap_end_s), and runs the
+// default estimator over it.
+EndToEnd runShort(const test::TempDir& dir, double blackout_begin_s = -1.0, double blackout_end_s = -1.0,
+                  double imu_gap_begin_s = -1.0, double imu_gap_end_s = -1.0) {
   const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   const sim::SimulatorOptions options = sim::builtinScenario("short");
   sim::SimulatedData data = sim::simulate(robot.robot, options, 1);
@@ -29,6 +31,12 @@ EndToEnd runShort(const test::TempDir& dir, double blackout_begin_s = -1.0, doub
     for (const FeatureFrame& f : data.frames)
       if (f.t_ns < fromSeconds(blackout_begin_s) || f.t_ns >= fromSeconds(blackout_end_s)) kept.push_back(f);
     data.frames = kept;
+  }
+  if (imu_gap_begin_s >= 0.0) {
+    std::vector<ImuSample> kept;
+    for (const ImuSample& s : data.imu)
+      if (s.t_ns < fromSeconds(imu_gap_begin_s) || s.t_ns >= fromSeconds(imu_gap_end_s)) kept.push_back(s);
+    data.imu = kept;
   }
   const std::filesystem::path dataset = dir.path() / "data";
   sim::writeSimulatedDataset(data, dataset);
@@ -92,4 +100,42 @@ TEST_CASE("a 10 s camera blackout falls back to wheel-inertial keyframes and rec
   CHECK(toSeconds(largest_gap) <= 3.0);
   INFO("ATE " << r.accuracy->ate_se3.translation_m.rmse);
   CHECK(r.accuracy->ate_se3.translation_m.rmse < 0.3);
+}
+
+TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and recovers", "[estimator][imu_gap]") {
+  // 20..21 s of `short`: the end of a turn in place (-45 deg/s) and the stop.
+  // Before gaps were handled, keyframes inside the gap propagated on the held
+  // sample with ordinary noise, the odometry gate then rejected the wheels'
+  // yaw, and the run ended 9.3 m (25 %) off, orientation NEES ~1e4. Now
+  // (docs/filter_state.md "IMU gaps"): 0.129 m, NEES 5.6 / 4.3, as the clean run.
+  const test::TempDir clean_dir, gap_dir;
+  const EndToEnd clean = runShort(clean_dir);
+  const EndToEnd r = runShort(gap_dir, -1.0, -1.0, 20.0, 21.0);
+  REQUIRE(clean.accuracy);
+  REQUIRE(r.accuracy);
+  const RunAccuracy& a = *r.accuracy;
+  INFO("gap: drift " << a.final_drift.norm() << " m, ATE " << a.ate_se3.translation_m.rmse << " m, rotation "
+                     << a.ate_posyaw.rotation_deg.rmse << " deg, NEES " << a.nees_position << " / " << a.nees_orientation
+                     << "; clean: drift " << clean.accuracy->final_drift.norm() << " m");
+  CHECK(a.final_drift.norm() < 2.0 * clean.accuracy->final_drift.norm());
+  CHECK(a.ate_se3.translation_m.rmse < 0.15);
+  CHECK(a.ate_posyaw.rotation_deg.rmse < 1.0);
+  CHECK(a.nees_orientation < 10.0);
+  CHECK(a.nees_position < 15.0);
+  // Reported once, as silent and as bridged; nothing reset.
+  const EstimatorCounters& c = r.summary.counters;
+  CHECK(c.imu_gaps == 1);
+  CHECK(c.keyframes_deferred > 0);
+  CHECK(c.covariance_resets == 0);
+  bool silent = false, bridged = false;
+  for (const HealthEvent& e : r.summary.events) {
+    silent |= e.what.find("IMU silent") != std::string::npos;
+    bridged |= e.what.find("IMU gap of") != std::string::npos;
+  }
+  CHECK(silent);
+  CHECK(bridged);
+  // At most one keyframe inside the gap (the latest one the keyframe interval allows).
+  int inside = 0;
+  for (const KeyframeRecord& k : r.records) inside += k.t_ns > fromSeconds(20.0) && k.t_ns < fromSeconds(21.0);
+  CHECK(inside <= 1);
 }
