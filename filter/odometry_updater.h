@@ -21,7 +21,11 @@ struct OdometryUpdateOptions {
   /// disagree for longer than a slip burst lasts, so xi is let free again
   /// (its variance grows by (xi_release_sigma)^2) and the gate is retried.
   /// 0 disables it.
-  int release_xi_after_rejections = 3;
+  /// 2, not 3: a terrain step of alpha (8 % on short seed 2) makes the gate
+  /// reject only every other interval, so 3 in a row came 6 s late while the
+  /// wrong alpha was applied (20 seeds of short: position NEES 8.1 -> 5.2;
+  /// paper-loop 5 seeds: drift 1.21 -> 0.91 %).
+  int release_xi_after_rejections = 2;
   Vec5 xi_release_sigma = (Vec5() << 0.02, 0.05, 0.05, 0.05, 0.05).finished();
   /// First-estimate Jacobians: H at the clones' first estimates (the IMU
   /// poses when they were cloned), as the IMU propagation and the MSCKF
