@@ -23,6 +23,7 @@ void validate(const ManifoldOptions& o) {
   requirePositive(o.prior_sigma_slope, "prior_sigma_slope");
   requirePositive(o.prior_sigma_offset_m, "prior_sigma_offset_m");
   requirePositive(o.chi2_multiplier, "chi2_multiplier");
+  if (o.reset_after_gated < 0) throw std::invalid_argument("manifold options: reset_after_gated must be >= 0");
   if (!o.sigma_rw_per_sqrt_m.allFinite() || (o.sigma_rw_per_sqrt_m.array() < 0.0).any())
     throw std::invalid_argument("manifold options: sigma_rw_per_sqrt_m must be finite and >= 0");
 }
@@ -54,6 +55,17 @@ ManifoldPrior manifoldPrior(const Pose& T_G_O, const ManifoldOptions& options) {
   return prior;
 }
 
+Mat36 manifoldCloneJacobianWithoutGlobalXyYaw(const Mat36& H_clone, const Mat3& R_G_I) {
+  constexpr int rot = kPoseRotOffset, pos = kPosePosOffset;
+  Mat36 H = H_clone;
+  // A yaw d_psi about G's z: R_G_I -> Exp(e3 d_psi) R_G_I = R_G_I Exp(R_G_I^T e3 d_psi), p -> p + (e3 x p) d_psi;
+  // the position part is horizontal, so zeroing dp_x, dp_y leaves the rotation part R_G_I^T e3.
+  const Vec3 yaw_axis_I = R_G_I.transpose() * Vec3::UnitZ();
+  H.block<3, 3>(0, rot) = H_clone.block<3, 3>(0, rot) * (Mat3::Identity() - yaw_axis_I * yaw_axis_I.transpose());
+  H.block<3, 2>(0, pos).setZero();
+  return H;
+}
+
 ManifoldUpdater::ManifoldUpdater(const ManifoldOptions& options) : options_(options) { validate(options_); }
 
 ManifoldPrior ManifoldUpdater::initialize(const Pose& T_G_O) {
@@ -82,7 +94,10 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
   stats.residual = res.r;
 
   MatX H(ManifoldRow::kDim, StateLayout::kCloneDim + StateLayout::kManifoldDim);
-  H << res.H_clone, res.H_m;
+  if (options_.remove_global_xy_yaw)
+    H << manifoldCloneJacobianWithoutGlobalXyYaw(res.H_clone, clone.T_G_I.R), res.H_m;
+  else
+    H << res.H_clone, res.H_m;
   const std::vector<StateBlock> blocks = {clone.block(), state.manifoldBlock()};
   const double var_p = options_.sigma_position_m * options_.sigma_position_m;
   const double var_n = options_.sigma_normal_rad * options_.sigma_normal_rad;
@@ -93,8 +108,22 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
   stats.mahalanobis_sq = gate.mahalanobis_squared;
   if (!gate.passed) {
     stats.outcome = ManifoldUpdateOutcome::kGatedOut;
+    ++consecutive_gated_;
+    const Pose T_G_O = clone.T_G_I * T_I_O;
+    if (options_.reset_after_gated > 0 && consecutive_gated_ >= options_.reset_after_gated &&
+        T_G_O.R(2, 2) > kMinUpComponent) {
+      // Forget m (J = 0 zeroes its rows and columns), then the prior at this clone.
+      const ManifoldPrior prior = manifoldPrior(T_G_O, options_);
+      state.reparameterizeManifold(Mat6::Zero(), prior.m);
+      state.addProcessNoise(state.manifoldBlock(), prior.P_m.diagonal());
+      anchor_ = prior.anchor;
+      consecutive_gated_ = 0;
+      ++reset_count_;
+      stats.reset = true;
+    }
     return stats;
   }
+  consecutive_gated_ = 0;
   stats.outcome = state.update(H, blocks, r, R).ok() ? ManifoldUpdateOutcome::kApplied
                                                      : ManifoldUpdateOutcome::kUpdateFailed;
   return stats;

@@ -49,6 +49,20 @@ struct ManifoldOptions {
   /// clone used: the terrain changes with distance, not time. Adds to the
   /// propagator's per-time sigma_m_rw; zero = off.
   Vec6 sigma_rw_per_sqrt_m = Vec6::Zero();
+  /// Remove from the clone Jacobian its columns along the robot's global
+  /// horizontal position and yaw (manifoldCloneJacobianWithoutGlobalXyYaw):
+  /// the surface is estimated from the same trajectory and anchored at the
+  /// estimate, so it carries no information on them; with the full Jacobian,
+  /// evaluated at a moving m_hat, the filter gains spurious yaw and x, y
+  /// information (docs/ground_manifold.md "Consistency").
+  bool remove_global_xy_yaw = true;
+  /// After this many consecutive clones rejected by the gate, m is forgotten
+  /// and restarted from the prior at the current clone (manifoldPrior: anchor
+  /// at its odometer origin, cross covariances zero). Without it a wrong m
+  /// never recovers: rejected clones do not correct it and each re-anchoring
+  /// extrapolates its curvature further (B' = B + A d). 0 = never (default:
+  /// measured mixed on the simulator, docs/ground_manifold.md "Gate").
+  int reset_after_gated = 0;
 };
 
 /// The prior for StateInit (m, P_m) and the anchor it is expressed in.
@@ -63,6 +77,16 @@ struct ManifoldPrior {
 /// axis is not upward.
 ManifoldPrior manifoldPrior(const Pose& T_G_O, const ManifoldOptions& options);
 
+/// H_clone (3x6, columns [dtheta; dp] of a clone, right perturbation) with
+/// the directions of a global translation in x, y and a global rotation about
+/// G's z axis removed: the dp_x, dp_y columns are zeroed and the rotation
+/// columns are projected onto the complement of R_G_I^T e3 (the yaw axis in
+/// the clone's frame). Then H N = 0 for N = [0; e_x], [0; e_y] and
+/// [R_G_I^T e3; e3 x p] at every linearization point, the same directions
+/// as the other updates' (m not involved), so a moving m_hat cannot create
+/// information on x, y or yaw (an observability-constrained Jacobian).
+Mat36 manifoldCloneJacobianWithoutGlobalXyYaw(const Mat36& H_clone, const Mat3& R_G_I);
+
 enum class ManifoldUpdateOutcome {
   kApplied,
   kGatedOut,      ///< rejected by the chi-square gate (the clone counts as used)
@@ -73,6 +97,8 @@ enum class ManifoldUpdateOutcome {
 
 struct ManifoldUpdateStats {
   ManifoldUpdateOutcome outcome = ManifoldUpdateOutcome::kDisabled;
+  /// The gate's rejection was the reset_after_gated-th in a row: m restarted from its prior here.
+  bool reset = false;
   double mahalanobis_sq = 0.0;
   /// The constraint values before the update, [height (m); tilt (2, rad)].
   Vec3 residual = Vec3::Zero();
@@ -103,6 +129,8 @@ class ManifoldUpdater {
 
   const ManifoldAnchor& anchor() const { return anchor_; }
   long reanchorCount() const { return reanchor_count_; }
+  /// Restarts of m after reset_after_gated consecutive rejections.
+  long resetCount() const { return reset_count_; }
 
  private:
   ManifoldOptions options_;
@@ -112,6 +140,8 @@ class ManifoldUpdater {
   TimeNs last_used_ns_ = 0;
   Vec3 last_p_G_O_ = Vec3::Zero();  ///< odometer origin of the last clone used (its estimate then)
   long reanchor_count_ = 0;
+  int consecutive_gated_ = 0;
+  long reset_count_ = 0;
 };
 
 }  // namespace skidvio
