@@ -134,38 +134,38 @@ OdometryIncrement OdometryPreintegrator::result() const {
 
 namespace {
 
-// preintegrateWheels with every left/right speed shifted by speed_offset.
-OdometryIncrement integrateShifted(const std::vector<WheelSample>& samples, TimeNs t_begin_ns, TimeNs t_end_ns,
-                                   const Xi& xi_lin, const OdometryNoise& noise, const Vec2& speed_offset) {
-  if (samples.empty()) throw std::invalid_argument("preintegrateWheels: no wheel samples");
-  if (t_end_ns < t_begin_ns) throw std::invalid_argument("preintegrateWheels: t_end before t_begin");
-
-  OdometryPreintegrator integrator(xi_lin, noise);
+// Calls step(dt_s, speeds) for the constant-speed steps of [t_begin, t_end]
+// between consecutive sample times: each step at the mean of its two end
+// speeds (linearly interpolated at the interval ends).
+template <class Step>
+void forEachSpeedStep(const std::vector<WheelSample>& samples, TimeNs t_begin_ns, TimeNs t_end_ns, Step step) {
   TimeNs t_a = t_begin_ns;
-  Vec2 o_a = speedsAt(samples, t_a) + speed_offset;
+  Vec2 o_a = speedsAt(samples, t_a);
   auto it = std::upper_bound(samples.begin(), samples.end(), t_begin_ns,
                              [](TimeNs t, const WheelSample& w) { return t < w.t_ns; });
   for (; it != samples.end() && it->t_ns < t_end_ns; ++it) {
-    const Vec2 o_b = Vec2(it->v_left, it->v_right) + speed_offset;
-    integrator.integrate(toSeconds(it->t_ns - t_a), 0.5 * (o_a(0) + o_b(0)), 0.5 * (o_a(1) + o_b(1)));
+    const Vec2 o_b(it->v_left, it->v_right);
+    step(toSeconds(it->t_ns - t_a), Vec2(0.5 * (o_a + o_b)));
     t_a = it->t_ns;
     o_a = o_b;
   }
-  const Vec2 o_end = speedsAt(samples, t_end_ns) + speed_offset;
-  integrator.integrate(toSeconds(t_end_ns - t_a), 0.5 * (o_a(0) + o_end(0)), 0.5 * (o_a(1) + o_end(1)));
-
-  OdometryIncrement inc = integrator.result();
-  inc.t_begin_ns = t_begin_ns;
-  inc.t_end_ns = t_end_ns;
-  inc.max_gap_s = maxUnbracketedGap(samples, t_begin_ns, t_end_ns);
-  return inc;
+  step(toSeconds(t_end_ns - t_a), Vec2(0.5 * (o_a + speedsAt(samples, t_end_ns))));
 }
 
 }  // namespace
 
 OdometryIncrement preintegrateWheels(const std::vector<WheelSample>& samples, TimeNs t_begin_ns,
                                      TimeNs t_end_ns, const Xi& xi_lin, const OdometryNoise& noise) {
-  return integrateShifted(samples, t_begin_ns, t_end_ns, xi_lin, noise, Vec2::Zero());
+  if (samples.empty()) throw std::invalid_argument("preintegrateWheels: no wheel samples");
+  if (t_end_ns < t_begin_ns) throw std::invalid_argument("preintegrateWheels: t_end before t_begin");
+  OdometryPreintegrator integrator(xi_lin, noise);
+  forEachSpeedStep(samples, t_begin_ns, t_end_ns,
+                   [&](double dt_s, const Vec2& o) { integrator.integrate(dt_s, o(0), o(1)); });
+  OdometryIncrement inc = integrator.result();
+  inc.t_begin_ns = t_begin_ns;
+  inc.t_end_ns = t_end_ns;
+  inc.max_gap_s = maxUnbracketedGap(samples, t_begin_ns, t_end_ns);
+  return inc;
 }
 
 Vec2 yawMatchingSpeedOffset(const OdometryIncrement& increment, double target_yaw_rad) {
@@ -184,19 +184,10 @@ Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const Odometry
                       double target_yaw_rad) {
   const double duration_s = toSeconds(increment.t_end_ns - increment.t_begin_ns);
   if (!(duration_s > 0.0)) return increment.d_pose_d_xi;
-  // The interval's mean speeds: the same trapezoid steps as preintegrateWheels.
+  // The interval's mean speeds, over the same steps as preintegrateWheels.
   Vec2 integral = Vec2::Zero();
-  TimeNs t_a = increment.t_begin_ns;
-  Vec2 o_a = speedsAt(samples, t_a);
-  auto it = std::upper_bound(samples.begin(), samples.end(), increment.t_begin_ns,
-                             [](TimeNs t, const WheelSample& w) { return t < w.t_ns; });
-  for (; it != samples.end() && it->t_ns < increment.t_end_ns; ++it) {
-    const Vec2 o_b(it->v_left, it->v_right);
-    integral += 0.5 * (o_a + o_b) * toSeconds(it->t_ns - t_a);
-    t_a = it->t_ns;
-    o_a = o_b;
-  }
-  integral += 0.5 * (o_a + speedsAt(samples, increment.t_end_ns)) * toSeconds(increment.t_end_ns - t_a);
+  forEachSpeedStep(samples, increment.t_begin_ns, increment.t_end_ns,
+                   [&](double dt_s, const Vec2& o) { integral += o * dt_s; });
   // Yaw is linear in the speeds, so the mean speeds turn by increment.yaw_rad
   // and the yaw-matching offset applies to them unchanged.
   const Vec2 o = integral / duration_s + yawMatchingSpeedOffset(increment, target_yaw_rad);
