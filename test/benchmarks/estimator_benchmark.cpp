@@ -53,22 +53,8 @@ MsckfScene makeScene(int clones, int features) {
   std::mt19937 rng(7);
   const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.2);
   MsckfScene scene;
-  StateInit init;
-  init.imu.R_G_I = T_G_I.front().R;
-  init.imu.p_G_I = T_G_I.front().p;
-  init.P_imu = Mat15::Identity() * 1e-4;
-  init.xi << 0.0, 0.3, -0.3, 1.0, 1.0;
-  init.P_xi = Mat5::Identity() * 1e-2;
-  scene.state = std::make_unique<State>(init);
   std::vector<TimeNs> times;
-  for (int k = 0; k < clones; ++k) {
-    ImuState x = scene.state->imu();
-    x.R_G_I = T_G_I[static_cast<std::size_t>(k)].R;
-    x.p_G_I = T_G_I[static_cast<std::size_t>(k)].p;
-    const TimeNs t = fromSeconds(0.2 * (k + 1));
-    scene.state->applyImuPropagation(t, x, Mat15::Identity(), Mat15::Identity() * 1e-6, Vec5::Zero(), Vec6::Zero());
-    times.push_back(scene.state->augmentClone());
-  }
+  scene.state = std::make_unique<State>(test::stateWithClones(T_G_I, &times));
   for (int i = 0; i < features; ++i) {
     const Vec3 p_G_f = test::visiblePoint(rng, T_G_I, scene.T_I_C, 2.0, 20.0);
     const std::vector<CloneObservation> obs = test::observe(T_G_I, scene.T_I_C, p_G_f, &rng, 1.0 / 400.0);

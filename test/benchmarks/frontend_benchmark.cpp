@@ -59,30 +59,10 @@ const std::vector<cv::Mat>& keyframes() {
   return frames;
 }
 
-void BM_TrackKeyframe(benchmark::State& state) {
-  const std::vector<cv::Mat>& frames = keyframes();
-  FeatureTracker tracker(FrontendOptions{}, syntheticCamera());
-  TimeNs t = 0;
-  std::size_t i = 0;
-  tracker.track(t, frames[i]);
-  double tracked = 0.0, fresh = 0.0, frames_done = 0.0;
-  for (auto _ : state) {
-    i = (i + 1) % frames.size();
-    t += 100'000'000;
-    TrackingStats s;
-    benchmark::DoNotOptimize(tracker.track(t, frames[i], &s));
-    tracked += s.tracked;
-    fresh += s.new_features;
-    frames_done += 1.0;
-  }
-  state.counters["tracked"] = tracked / frames_done;
-  state.counters["new"] = fresh / frames_done;
-}
-BENCHMARK(BM_TrackKeyframe)->Unit(benchmark::kMillisecond);
-
-/// As BM_TrackKeyframe, with the camera rotation between the frames given
-/// (as the runner does from the gyro): KLT starts at the rotated positions.
-void BM_TrackKeyframeRotationAided(benchmark::State& state) {
+/// Tracking one keyframe to the next. With rotation_aided, the camera rotation
+/// between the frames is given (as the runner does from the gyro) and KLT
+/// starts at the rotated positions.
+void trackKeyframes(benchmark::State& state, bool rotation_aided) {
   const std::vector<cv::Mat>& frames = keyframes();
   const std::vector<double>& rolls = keyframeRolls();
   FeatureTracker tracker(FrontendOptions{}, syntheticCamera());
@@ -94,10 +74,14 @@ void BM_TrackKeyframeRotationAided(benchmark::State& state) {
     const std::size_t previous = i;
     i = (i + 1) % frames.size();
     t += 100'000'000;
-    // A roll by a turns the camera frame by -a about its z axis (rotation_prediction_test.cpp).
-    const Mat3 R_Ccur_Cprev = Exp(Vec3(0.0, 0.0, -(rolls[i] - rolls[previous])));
     TrackingStats s;
-    benchmark::DoNotOptimize(tracker.track(t, frames[i], &s, R_Ccur_Cprev));
+    if (rotation_aided) {
+      // A roll by a turns the camera frame by -a about its z axis (rotation_prediction_test.cpp).
+      const Mat3 R_Ccur_Cprev = Exp(Vec3(0.0, 0.0, -(rolls[i] - rolls[previous])));
+      benchmark::DoNotOptimize(tracker.track(t, frames[i], &s, R_Ccur_Cprev));
+    } else {
+      benchmark::DoNotOptimize(tracker.track(t, frames[i], &s));
+    }
     tracked += s.tracked;
     fresh += s.new_features;
     frames_done += 1.0;
@@ -105,6 +89,11 @@ void BM_TrackKeyframeRotationAided(benchmark::State& state) {
   state.counters["tracked"] = tracked / frames_done;
   state.counters["new"] = fresh / frames_done;
 }
+
+void BM_TrackKeyframe(benchmark::State& state) { trackKeyframes(state, false); }
+BENCHMARK(BM_TrackKeyframe)->Unit(benchmark::kMillisecond);
+
+void BM_TrackKeyframeRotationAided(benchmark::State& state) { trackKeyframes(state, true); }
 BENCHMARK(BM_TrackKeyframeRotationAided)->Unit(benchmark::kMillisecond);
 
 void BM_DetectOnly(benchmark::State& state) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/pose.h"
+#include "filter/state.h"
 #include "filter/triangulation.h"
 
 namespace skidvio::test {
@@ -73,6 +74,29 @@ inline std::vector<CloneObservation> observe(const std::vector<Pose>& T_G_I, con
     obs.push_back({T, xy});
   }
   return obs;
+}
+
+/// A state with one clone at each pose of T_G_I, 0.2 s apart (IMU prior
+/// variance 1e-4 per component, xi [0, 0.3, -0.3, 1, 1] with sigma 0.1).
+/// Returns the clone times through `times`.
+inline State stateWithClones(const std::vector<Pose>& T_G_I, std::vector<TimeNs>* times) {
+  StateInit init;
+  init.imu.R_G_I = T_G_I.front().R;
+  init.imu.p_G_I = T_G_I.front().p;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.xi << 0.0, 0.3, -0.3, 1.0, 1.0;
+  init.P_xi = Mat5::Identity() * 1e-2;
+  State state(init);
+  times->clear();
+  for (std::size_t k = 0; k < T_G_I.size(); ++k) {
+    ImuState x = state.imu();
+    x.R_G_I = T_G_I[k].R;
+    x.p_G_I = T_G_I[k].p;
+    state.applyImuPropagation(fromSeconds(0.2 * static_cast<double>(k + 1)), x, Mat15::Identity(),
+                              Mat15::Identity() * 1e-6, Vec5::Zero(), Vec6::Zero());
+    times->push_back(state.augmentClone());
+  }
+  return state;
 }
 
 }  // namespace skidvio::test

@@ -28,26 +28,12 @@ Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) 
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.3);
   Scene scene;
-  StateInit init;
-  init.imu.R_G_I = T_G_I.front().R;
-  init.imu.p_G_I = T_G_I.front().p;
-  init.P_imu = Mat15::Identity() * 1e-4;
-  init.xi << 0.0, 0.3, -0.3, 1.0, 1.0;
-  init.P_xi = Mat5::Identity() * 1e-2;
-  scene.state = std::make_unique<State>(init);
-  std::vector<TimeNs> times;
-  std::vector<Vec6> offsets;
-  for (int k = 0; k < clones; ++k) {
-    const Vec6 d = fej_offset * Vec6(n(rng), n(rng), n(rng), n(rng), n(rng), n(rng));
-    const Pose T_perturbed = boxplus(T_G_I[static_cast<std::size_t>(k)], d);
-    ImuState x = scene.state->imu();
-    x.R_G_I = T_perturbed.R;
-    x.p_G_I = T_perturbed.p;
-    scene.state->applyImuPropagation(fromSeconds(0.2 * (k + 1)), x, Mat15::Identity(), Mat15::Identity() * 1e-6,
-                                     Vec5::Zero(), Vec6::Zero());
-    times.push_back(scene.state->augmentClone());
-    offsets.push_back(d);
+  std::vector<Pose> T_G_I_perturbed;
+  for (const Pose& T : T_G_I) {
+    T_G_I_perturbed.push_back(boxplus(T, fej_offset * Vec6(n(rng), n(rng), n(rng), n(rng), n(rng), n(rng))));
   }
+  std::vector<TimeNs> times;
+  scene.state = std::make_unique<State>(test::stateWithClones(T_G_I_perturbed, &times));
   // Current clone estimates back on the true path; first estimates stay perturbed.
   VecX dx = VecX::Zero(scene.state->dim());
   for (int k = 0; k < clones; ++k) {
