@@ -1,19 +1,17 @@
 #include "tools/run/dataset_runner.h"
 
 #include <chrono>
-#include <ctime>
 #include <optional>
 
 #include "frontend/feature_tracker.h"
 #include "frontend/gyro_rotation_integrator.h"
 #include "frontend/image_loader.h"
+#include "tools/run/thread_cpu_clock.h"
 
 namespace skidvio {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double processCpuSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
 // One stream of samples with a look-ahead of one, so streams can be merged by time.
 template <class Reader, class Sample>
@@ -64,14 +62,15 @@ class CameraInput {
       estimator.addFrame(frame_);
     } else if (images_) {
       if (estimator.wantsFrame(image_.t_ns)) {
-        const Clock::time_point t0 = Clock::now();
+        const double t0 = threadCpuSeconds();
         const cv::Mat grey = loader_->load(layout_.imagePath(image_).string());
+        const double t1 = threadCpuSeconds();
         std::optional<Mat3> R_Ccur_Cprev;
         if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(image_.t_ns), R_I_C_);
         const FeatureFrame frame = tracker_->track(image_.t_ns, grey, nullptr, R_Ccur_Cprev);
         gyro_.restart(image_.t_ns);
-        summary.decode_s += std::chrono::duration<double>(Clock::now() - t0).count();
-        ++summary.images_decoded;
+        summary.decode_ms.add(1e3 * (t1 - t0));
+        summary.tracking_ms.add(1e3 * (threadCpuSeconds() - t1));
         estimator.addFrame(frame);
       } else {
         estimator.addFrame(FeatureFrame{image_.t_ns, {}});  // counted, skipped unseen
@@ -129,7 +128,7 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
   RunSummary summary;
   summary.camera_used = camera.used();
   const Clock::time_point wall0 = Clock::now();
-  const double cpu0 = processCpuSeconds();
+  const double cpu0 = threadCpuSeconds();
   Clock::time_point last_progress = wall0;
   TimeNs first_t = -1, last_t = 0;
 
@@ -175,7 +174,7 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
 
   summary.data_duration_s = first_t >= 0 ? toSeconds(last_t - first_t) : 0.0;
   summary.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
-  summary.cpu_s = processCpuSeconds() - cpu0;
+  summary.cpu_s = threadCpuSeconds() - cpu0;
   summary.counters = estimator.counters();
   summary.events = estimator.events();
   summary.imu_stats = imu.reader->stats();

@@ -9,6 +9,7 @@
 
 #include "core/dataset.h"
 #include "filter/estimator.h"
+#include "tools/run/latency_histogram.h"
 #include "tools/run/run_config.h"
 
 namespace skidvio {
@@ -31,10 +32,10 @@ struct RunSummary {
   CameraSource camera_used = CameraSource::kNone;
   double data_duration_s = 0.0;
   double wall_s = 0.0;
-  double cpu_s = 0.0;            ///< process CPU time of the run
+  double cpu_s = 0.0;            ///< CPU time of the run's thread (thread_cpu_clock.h)
   double estimator_cpu_s = 0.0;  ///< sum of the keyframe stage timings (s)
-  double decode_s = 0.0;         ///< image decoding and tracking (wall, s)
-  long images_decoded = 0;
+  LatencyHistogram decode_ms;    ///< per decoded image: reading and decoding (thread CPU, ms)
+  LatencyHistogram tracking_ms;  ///< per decoded image: the frontend's track() (thread CPU, ms)
   EstimatorCounters counters;
   std::vector<HealthEvent> events;
   ReadStats imu_stats, wheel_stats, camera_stats;

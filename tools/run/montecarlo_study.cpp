@@ -1,7 +1,5 @@
 #include "tools/run/montecarlo_study.h"
 
-#include <time.h>
-
 #include <chrono>
 #include <fstream>
 #include <mutex>
@@ -10,18 +8,12 @@
 #include "core/config_file.h"
 #include "core/error.h"
 #include "tools/run/parallel_jobs.h"
+#include "tools/run/thread_cpu_clock.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio {
 namespace {
-
-/// CPU time of the calling thread (s): the runs of a study share the process.
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 void writeFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);

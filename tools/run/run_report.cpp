@@ -49,11 +49,19 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
   out << "## Timing\n\n| | |\n| --- | --- |\n"
       << "| wall time | " << s.wall_s << " s (" << (s.wall_s > 0 ? s.data_duration_s / s.wall_s : 0.0)
       << "x real time) |\n"
-      << "| process CPU | " << s.cpu_s << " s, " << (s.data_duration_s > 0 ? s.cpu_s / s.data_duration_s : 0.0)
+      << "| CPU (the run's thread) | " << s.cpu_s << " s, " << (s.data_duration_s > 0 ? s.cpu_s / s.data_duration_s : 0.0)
       << " s per s of data |\n"
-      << "| estimator (keyframe stages) | " << s.estimator_cpu_s << " s |\n"
-      << "| image decode + tracking | " << s.decode_s << " s for " << s.images_decoded << " images |\n"
-      << "| per keyframe | median " << percentile(ms, 0.5) << " ms, p99 " << percentile(ms, 0.99) << " ms, max "
+      << "| estimator (keyframe stages) | " << s.estimator_cpu_s << " s |\n";
+  if (s.decode_ms.count() > 0) {
+    auto row = [&](const char* what, const LatencyHistogram& h) {
+      out << "| " << what << " | " << 1e-3 * h.totalMs() << " s for " << h.count() << " images; per image median "
+          << h.quantileMs(0.5) << " ms, p99 " << h.quantileMs(0.99) << " ms, max " << h.maxMs() << " ms |\n";
+    };
+    row("image read + decode (CPU)", s.decode_ms);
+    row("frontend tracking (CPU)", s.tracking_ms);
+  }
+  out
+      << "| estimator per keyframe | median " << percentile(ms, 0.5) << " ms, p99 " << percentile(ms, 0.99) << " ms, max "
       << percentile(ms, 1.0) << " ms |\n"
       << "| peak memory | " << peak_rss_mb << " MB |\n\n";
 
@@ -67,7 +75,8 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << " rejected by the gate, " << c.manifold_reanchors << " re-anchorings |\n"
       << "| MSCKF features | " << c.msckf_features_used << " used, " << c.msckf_gated_out << " gated out, "
       << c.msckf_triangulation_failed << " not triangulated |\n"
-      << "| faults | " << c.imu_gaps << " IMU gaps, " << c.camera_blackouts << " camera blackouts, "
+      << "| faults | " << c.imu_gaps << " IMU gaps (" << c.keyframes_deferred << " keyframes deferred), "
+      << c.camera_blackouts << " camera blackouts, "
       << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n\n";
   if (!s.events.empty()) {
     out << "## Events (first " << s.events.size() << ")\n\n";
