@@ -8,7 +8,7 @@ if(NOT benchmark_FOUND)
 endif()
 
 add_executable(bench_frontend ${PROJECT_SOURCE_DIR}/test/benchmarks/frontend_benchmark.cpp)
-target_link_libraries(bench_frontend PRIVATE skidvio::frontend benchmark::benchmark)
+target_link_libraries(bench_frontend PRIVATE skidvio_tools benchmark::benchmark)
 target_include_directories(bench_frontend PRIVATE ${PROJECT_SOURCE_DIR}/test)
 skidvio_warnings(bench_frontend)
 

@@ -12,7 +12,13 @@ namespace {
 /// min_distance_px does not create a bucket per pixel.
 constexpr double kMinBucketSizePx = 16.0;
 
-bool strongerFirst(const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; }
+/// Strongest first; FAST scores are integers, so ties are broken by position
+/// to make the order independent of the order FAST found the corners in.
+bool strongerFirst(const cv::KeyPoint& a, const cv::KeyPoint& b) {
+  if (a.response != b.response) return a.response > b.response;
+  if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+  return a.pt.x < b.pt.x;
+}
 
 }  // namespace
 
@@ -95,17 +101,52 @@ std::vector<cv::Point2f> GridDetector::detect(const cv::Mat& grey, const std::ve
   }
   out.reserve(static_cast<std::size_t>(wanted));
 
-  cv::FAST(grey, keypoints_, options_.fast_threshold, /*nonmaxSuppression=*/true);
+  cornersInOpenCells(grey, options_.fast_threshold);
   std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
   accept(keypoints_, usable, wanted, out);
 
   if (static_cast<int>(out.size()) < wanted && options_.fast_min_threshold < options_.fast_threshold) {
     // Corners already accepted are rejected again by the distance test.
-    cv::FAST(grey, keypoints_, options_.fast_min_threshold, /*nonmaxSuppression=*/true);
+    cornersInOpenCells(grey, options_.fast_min_threshold);
     std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
     accept(keypoints_, usable, wanted, out);
   }
   return out;
+}
+
+void GridDetector::cornersInOpenCells(const cv::Mat& grey, int threshold) {
+  keypoints_.clear();
+  const auto open = [&](int row, int col) {
+    return cell_count_[static_cast<std::size_t>(row * cols_ + col)] < cell_capacity_;
+  };
+  for (int row = 0; row < rows_; ++row) {
+    for (int col = 0; col < cols_;) {
+      if (!open(row, col)) {
+        ++col;
+        continue;
+      }
+      // One FAST call for each run of open cells in the row [col, end).
+      int end = col + 1;
+      while (end < cols_ && open(row, end)) ++end;
+      // The cells' pixels (cellOf's floor(x * cols / width)) plus a margin:
+      // FAST's circle has radius 3 and non-maximum suppression looks one
+      // pixel further, so with 4 px the corners inside the cells and their
+      // scores are exactly those of FAST over the whole image.
+      constexpr int kMarginPx = 4;
+      const int x0 = std::max(col * width_ / cols_ - kMarginPx, 0);
+      const int x1 = std::min((end * width_ + cols_ - 1) / cols_ + kMarginPx, width_);
+      const int y0 = std::max(row * height_ / rows_ - kMarginPx, 0);
+      const int y1 = std::min(((row + 1) * height_ + rows_ - 1) / rows_ + kMarginPx, height_);
+      cv::FAST(grey(cv::Rect(x0, y0, x1 - x0, y1 - y0)), cell_keypoints_, threshold, /*nonmaxSuppression=*/true);
+      for (cv::KeyPoint& kp : cell_keypoints_) {
+        kp.pt.x += static_cast<float>(x0);
+        kp.pt.y += static_cast<float>(y0);
+        const int cell = cellOf(kp.pt);
+        if (cell / cols_ == row && cell % cols_ >= col && cell % cols_ < end) keypoints_.push_back(kp);
+      }
+      col = end;
+    }
+  }
 }
 
 }  // namespace skidvio

@@ -9,6 +9,8 @@
 /// closer than border_px to the image edge, or closer than min_distance_px to
 /// an existing track or to an already accepted corner. When that leaves the
 /// frame short of num_features, FAST runs once more with fast_min_threshold.
+/// FAST scans only the cells that are not full yet (after the tracks, and
+/// after the first pass for the second).
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -44,6 +46,10 @@ class GridDetector {
   /// the exact minimum-distance test.
   bool farFromAll(const cv::Point2f& p) const;
   void insert(const cv::Point2f& p);
+  /// FAST corners (keypoints_, unsorted) of the cells that are not yet full:
+  /// the corners of a full cell would all be rejected, so only the open
+  /// cells are scanned. Same corners as FAST over the whole image.
+  void cornersInOpenCells(const cv::Mat& grey, int threshold);
   /// Takes candidates (sorted strongest first) into `out` until `wanted` are accepted.
   void accept(const std::vector<cv::KeyPoint>& candidates, const cv::Mat& usable, int wanted,
               std::vector<cv::Point2f>& out);
@@ -60,6 +66,7 @@ class GridDetector {
   std::vector<int> cell_count_;
   std::vector<std::vector<cv::Point2f>> buckets_;
   std::vector<cv::KeyPoint> keypoints_;
+  std::vector<cv::KeyPoint> cell_keypoints_;
 };
 
 }  // namespace skidvio

@@ -6,15 +6,20 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <vector>
 
+#include "core/dataset.h"
 #include "core/so3.h"
+#include "filter/estimator_config.h"
 #include "frontend/feature_tracker.h"
 #include "frontend/grid_detector.h"
 #include "frontend/image_loader.h"
 #include "support/synthetic_image.h"
 #include "support/temp_dir.h"
+#include "tools/run/run_config.h"
 
 using namespace skidvio;
 using namespace skidvio::test;
@@ -120,6 +125,67 @@ void BM_KltOnly(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_KltOnly)->Unit(benchmark::kMillisecond);
+
+/// The images of a real or rendered dataset (SKIDVIO_BENCH_DATASET=<folder>),
+/// decoded up front: every second camera frame (about the keyframe spacing
+/// of the simulator's runs), at most 400. The synthetic sequence above has
+/// gentle motion and few new corners; a real sequence also measures the
+/// re-detection after turns and the RANSAC on real outliers.
+struct DatasetImages {
+  std::vector<cv::Mat> frames;
+  std::vector<TimeNs> stamps;
+  std::shared_ptr<const CameraModel> camera;
+};
+
+const DatasetImages* datasetImages() {
+  static const std::unique_ptr<DatasetImages> images = []() -> std::unique_ptr<DatasetImages> {
+    const char* dir = std::getenv("SKIDVIO_BENCH_DATASET");
+    if (dir == nullptr) return nullptr;
+    auto out = std::make_unique<DatasetImages>();
+    const RunConfig config = loadRunConfig((std::filesystem::path(dir) / "config.yaml").string());
+    out->camera = calibrationFromRobot(config.base.robot).camera;
+    const Dataset dataset(dir, config.base.dataset.timestamp_policy);
+    ImageListReader reader = dataset.openImages();
+    ImageEntry entry;
+    for (int k = 0; reader.next(entry) && out->frames.size() < 400; ++k) {
+      if (k % 2 != 0) continue;
+      out->frames.push_back(loadGreyImage(dataset.layout().imagePath(entry).string()));
+      out->stamps.push_back(entry.t_ns);
+    }
+    return out;
+  }();
+  return images.get();
+}
+
+/// Tracking through a dataset's images in order (no gyro rotation given),
+/// starting over at the end of the preloaded frames.
+void BM_TrackDatasetImages(benchmark::State& state) {
+  const DatasetImages* images = datasetImages();
+  if (images == nullptr || images->frames.size() < 2) {
+    state.SkipWithError("set SKIDVIO_BENCH_DATASET to a dataset folder with cam0 images");
+    return;
+  }
+  const std::size_t n = images->frames.size();
+  auto tracker = std::make_unique<FeatureTracker>(FrontendOptions{}, images->camera);
+  std::size_t i = 0;
+  double fresh = 0.0, frames_done = 0.0;
+  for (auto _ : state) {
+    if (i == n) {  // back to the start: a new tracker, as after a camera blackout
+      state.PauseTiming();
+      tracker = std::make_unique<FeatureTracker>(FrontendOptions{}, images->camera);
+      i = 0;
+      state.ResumeTiming();
+    }
+    TrackingStats s;
+    benchmark::DoNotOptimize(tracker->track(images->stamps[i], images->frames[i], &s));
+    fresh += s.new_features;
+    frames_done += 1.0;
+    ++i;
+  }
+  state.counters["new"] = fresh / frames_done;
+  state.counters["frames"] = static_cast<double>(n);
+}
+BENCHMARK(BM_TrackDatasetImages)->Unit(benchmark::kMillisecond);
 
 std::vector<unsigned char> encoded(const char* extension) {
   std::vector<unsigned char> bytes;

@@ -123,3 +123,62 @@ TEST_CASE("GridDetector: bad arguments", "[frontend]") {
   // A blank image has no corners.
   CHECK(detector.detect(cv::Mat(400, 640, CV_8UC1, cv::Scalar(90)), {}).empty());
 }
+
+namespace {
+
+/// The detector's rule with FAST over the whole image: the reference the
+/// cell-by-cell scan must reproduce exactly.
+std::vector<cv::Point2f> wholeImageReference(const FrontendOptions& options, const GridDetector& grid,
+                                             const cv::Mat& image, const std::vector<cv::Point2f>& existing) {
+  std::vector<int> count = perCell(grid, existing);
+  std::vector<cv::Point2f> taken = existing, out;
+  const int wanted = options.num_features - static_cast<int>(existing.size());
+  for (const int threshold : {options.fast_threshold, options.fast_min_threshold}) {
+    if (static_cast<int>(out.size()) >= wanted) break;
+    std::vector<cv::KeyPoint> kps;
+    cv::FAST(image, kps, threshold, true);
+    std::sort(kps.begin(), kps.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+      if (a.response != b.response) return a.response > b.response;
+      return a.pt.y != b.pt.y ? a.pt.y < b.pt.y : a.pt.x < b.pt.x;
+    });
+    for (const cv::KeyPoint& kp : kps) {
+      if (static_cast<int>(out.size()) >= wanted) break;
+      const cv::Point2f p = kp.pt;
+      const double b = options.border_px;
+      if (p.x < b || p.y < b || p.x > image.cols - 1 - b || p.y > image.rows - 1 - b) continue;
+      int& c = count[static_cast<std::size_t>(grid.cellOf(p))];
+      if (c >= grid.cellCapacity() || closestPair({p}, taken, false) < options.min_distance_px) continue;
+      ++c;
+      taken.push_back(p);
+      out.push_back(p);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("GridDetector: scanning only the open cells finds what FAST over the whole image finds", "[frontend]") {
+  // A grid whose cell edges fall between pixels (640 / 9, 400 / 7), a
+  // low-contrast half for the second pass, and tracks filling some cells.
+  cv::Mat image = richImage().clone();
+  cv::Mat right = image(cv::Rect(320, 0, 320, 400));
+  right.convertTo(right, CV_8U, 0.25, 95.0);
+  FrontendOptions options;
+  options.grid_rows = 7;
+  options.grid_cols = 9;
+  options.num_features = 200;
+  options.min_distance_px = 9.0;
+  GridDetector detector(options, 640, 400);
+  std::vector<cv::Point2f> existing;
+  for (int i = 0; i < 30; ++i) existing.emplace_back(12.0f + 21.0f * i, 60.0f + 170.0f * (i % 2));
+
+  const std::vector<cv::Point2f> expected = wholeImageReference(options, detector, image, existing);
+  const std::vector<cv::Point2f> got = detector.detect(image, existing);
+  REQUIRE(expected.size() >= 150u);
+  REQUIRE(got.size() == expected.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    INFO("corner " << i);
+    CHECK(got[i] == expected[i]);
+  }
+}
