@@ -75,6 +75,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     g.readPositive("chi2_multiplier", o.manifold.chi2_multiplier);
     g.read("remove_global_xy_yaw", o.manifold.remove_global_xy_yaw);
     g.read("reset_after_gated", o.manifold.reset_after_gated);
+    g.read("release_on_terrain_change", o.manifold.release_on_terrain_change);
     g.readNonNegative("random_walk_per_sqrt_m", o.manifold.sigma_rw_per_sqrt_m);
     g.readNonNegative("random_walk_per_sqrt_s", o.propagation.sigma_m_rw);
   }
@@ -149,6 +150,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("chi2_multiplier", o.manifold.chi2_multiplier);
   out.write("remove_global_xy_yaw", o.manifold.remove_global_xy_yaw);
   out.write("reset_after_gated", o.manifold.reset_after_gated, "consecutive gated clones before m restarts, 0 = never");
+  out.write("release_on_terrain_change", o.manifold.release_on_terrain_change,
+            "a gated clone is retried with m's covariance inflated by its prior");
   out.write("random_walk_per_sqrt_m", o.manifold.sigma_rw_per_sqrt_m, "[a1 a2 a3 b1 b2 c] per sqrt(m) driven");
   out.write("random_walk_per_sqrt_s", o.propagation.sigma_m_rw, "[a1 a2 a3 b1 b2 c] per sqrt(s)");
   out.endSection();

@@ -31,6 +31,14 @@ void validate(const ManifoldOptions& o) {
 // A robot tilted more than this from level is not on ground the manifold describes.
 constexpr double kMinUpComponent = 0.5;  // cos(60 deg)
 
+// The prior variances of [a1 a2 a3 b1 b2 c] (also the release of a terrain change).
+Vec6 priorVariances(const ManifoldOptions& o) {
+  Vec6 sigma;
+  sigma << o.prior_sigma_curvature, o.prior_sigma_curvature, o.prior_sigma_curvature, o.prior_sigma_slope,
+      o.prior_sigma_slope, o.prior_sigma_offset_m;
+  return sigma.cwiseAbs2();
+}
+
 }  // namespace
 
 ManifoldPrior manifoldPrior(const Pose& T_G_O, const ManifoldOptions& options) {
@@ -48,10 +56,7 @@ ManifoldPrior manifoldPrior(const Pose& T_G_O, const ManifoldOptions& options) {
     prior.m(P::kB1) = n.x() / n.z();
     prior.m(P::kB2) = n.y() / n.z();
   }
-  Vec6 sigma;
-  sigma << options.prior_sigma_curvature, options.prior_sigma_curvature, options.prior_sigma_curvature,
-      options.prior_sigma_slope, options.prior_sigma_slope, options.prior_sigma_offset_m;
-  prior.P_m = sigma.cwiseAbs2().asDiagonal();
+  prior.P_m = priorVariances(options).asDiagonal();
   return prior;
 }
 
@@ -104,8 +109,21 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
   const MatX R = Vec3(var_p, var_n, var_n).asDiagonal();
   const VecX r = -res.r;  // z - h(x_hat), z = 0
   const MatX S = state.projectCovariance(H, blocks) + R;
-  const ChiSquareTest gate = chiSquareTest(r, S, chi2_, options_.chi2_multiplier);
+  ChiSquareTest gate = chiSquareTest(r, S, chi2_, options_.chi2_multiplier);
   stats.mahalanobis_sq = gate.mahalanobis_squared;
+  if (!gate.passed && options_.release_on_terrain_change) {
+    // Retry with m released by its prior variances; keep the release only if it explains the clone.
+    const Vec6 var_release = priorVariances(options_);
+    const Mat36 H_m = H.rightCols<StateLayout::kManifoldDim>();
+    const MatX S_released = S + H_m * var_release.asDiagonal() * H_m.transpose();
+    const ChiSquareTest retry = chiSquareTest(r, S_released, chi2_, options_.chi2_multiplier);
+    if (retry.passed) {
+      state.addProcessNoise(state.manifoldBlock(), var_release);
+      gate = retry;
+      stats.released = true;
+      ++release_count_;
+    }
+  }
   if (!gate.passed) {
     stats.outcome = ManifoldUpdateOutcome::kGatedOut;
     ++consecutive_gated_;

@@ -63,6 +63,16 @@ struct ManifoldOptions {
   /// extrapolates its curvature further (B' = B + A d). 0 = never (default:
   /// measured mixed on the simulator, docs/ground_manifold.md "Gate").
   int reset_after_gated = 0;
+  /// Terrain change: when the gate rejects a clone, retry it with m's
+  /// covariance inflated by the prior variances (prior_sigma_*: past a change
+  /// of slope the ground ahead is as unknown as at the start) and, if the
+  /// retry passes, keep the inflation and apply the update. Without it, a
+  /// slope change faster than the random walk locks the constraint out: the
+  /// rejected clones never correct m and each re-anchoring carries the wrong
+  /// surface on (hills: 51 of 971 clones gated, 47 of them the last 50 of the
+  /// run; terrain-tour: 98 %). A pose far off any plausible surface (a lifted
+  /// track, 1 m) still fails the retry and is rejected, m untouched.
+  bool release_on_terrain_change = true;
 };
 
 /// The prior for StateInit (m, P_m) and the anchor it is expressed in.
@@ -99,7 +109,10 @@ struct ManifoldUpdateStats {
   ManifoldUpdateOutcome outcome = ManifoldUpdateOutcome::kDisabled;
   /// The gate's rejection was the reset_after_gated-th in a row: m restarted from its prior here.
   bool reset = false;
-  double mahalanobis_sq = 0.0;
+  /// The gate rejected the clone, the retry with m released passed
+  /// (release_on_terrain_change): m's covariance was inflated, the update applied.
+  bool released = false;
+  double mahalanobis_sq = 0.0;  ///< of the first gate (before any release)
   /// The constraint values before the update, [height (m); tilt (2, rad)].
   Vec3 residual = Vec3::Zero();
 };
@@ -131,6 +144,8 @@ class ManifoldUpdater {
   long reanchorCount() const { return reanchor_count_; }
   /// Restarts of m after reset_after_gated consecutive rejections.
   long resetCount() const { return reset_count_; }
+  /// Terrain changes: clones applied after m was released (release_on_terrain_change).
+  long releaseCount() const { return release_count_; }
 
  private:
   ManifoldOptions options_;
@@ -142,6 +157,7 @@ class ManifoldUpdater {
   long reanchor_count_ = 0;
   int consecutive_gated_ = 0;
   long reset_count_ = 0;
+  long release_count_ = 0;
 };
 
 }  // namespace skidvio

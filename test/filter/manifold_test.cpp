@@ -487,3 +487,50 @@ TEST_CASE("manifold random walk per distance driven is added before each clone",
   bad.sigma_rw_per_sqrt_m(2) = -1e-3;
   CHECK_THROWS_AS(ManifoldUpdater(bad), std::invalid_argument);
 }
+
+TEST_CASE("manifold release: a change of slope is absorbed, not locked out; a lifted pose still is rejected",
+          "[manifold]") {
+  // Level ground learned tightly at the anchor, then the robot drives onto a
+  // 10 deg ramp: its clone, well known (tilt 2 mrad, 5 mm), is on the ramp
+  // 0.05 m above the old plane with its z axis 0.17 rad off the old normal.
+  const Pose T_I_O = someImuToOdometer();
+  const Vec6 ramp = (Vec6() << 0.0, 0.0, 0.0, -std::tan(10.0 * M_PI / 180.0), 0.0, 0.0).finished();
+  const auto run = [&](bool release, const Vec3& offset, ManifoldUpdateStats& stats, Vec6& var_m_added) {
+    ManifoldOptions options;
+    options.release_on_terrain_change = release;
+    ManifoldUpdater updater(options);
+    ManifoldPrior prior = updater.initialize(Pose());
+    prior.P_m = Vec6(1e-4, 1e-4, 1e-4, 1e-6, 1e-6, 1e-6).asDiagonal();  // m known from many clones
+    State state(manifoldStateInit(T_I_O.inverse(), prior));
+    cloneAt(state, 1'000, T_I_O.inverse(), 0.002, 0.005);
+    REQUIRE(updater.update(state, 1'000, T_I_O).outcome == ManifoldUpdateOutcome::kApplied);
+    ManifoldAnchor at_ramp;
+    at_ramp.p_G_A = Vec3(0.3, 0.0, 0.0);
+    const Pose on_ramp = poseOnSurface(ramp, at_ramp, Vec2::Zero(), 0.2);
+    const Pose T_G_O(on_ramp.R, on_ramp.p + offset);
+    cloneAt(state, 2'000, T_G_O * T_I_O.inverse(), 0.002, 0.005);
+    const Vec6 var_before = state.covarianceOf({state.manifoldBlock()}).diagonal();
+    stats = updater.update(state, 2'000, T_I_O);
+    var_m_added = state.covarianceOf({state.manifoldBlock()}).diagonal() - var_before;
+    CHECK(updater.releaseCount() == (stats.released ? 1 : 0));
+  };
+  ManifoldUpdateStats stats;
+  Vec6 added;
+  // Without the release the gate rejects the ramp (and would keep rejecting: m never learns it).
+  run(false, Vec3::Zero(), stats, added);
+  CHECK(stats.outcome == ManifoldUpdateOutcome::kGatedOut);
+  CHECK_FALSE(stats.released);
+  CHECK(stats.mahalanobis_sq > 20.0);
+  CHECK(added.norm() == 0.0);
+  // With it: m is released by its prior variances and the clone applied, which tilts m towards the ramp.
+  run(true, Vec3::Zero(), stats, added);
+  CHECK(stats.outcome == ManifoldUpdateOutcome::kApplied);
+  CHECK(stats.released);
+  const ManifoldOptions defaults;
+  CHECK(added(ManifoldParam::kB1) < defaults.prior_sigma_slope * defaults.prior_sigma_slope);  // released, then updated
+  // A pose 1 m above the ramp is not a terrain change: the retry fails, nothing changes.
+  run(true, Vec3(0.0, 0.0, 1.0), stats, added);
+  CHECK(stats.outcome == ManifoldUpdateOutcome::kGatedOut);
+  CHECK_FALSE(stats.released);
+  CHECK(added.norm() == 0.0);
+}
