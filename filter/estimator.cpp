@@ -56,7 +56,8 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
-      xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_rank_tolerance) {
+      xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
+                        XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}) {
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
@@ -425,7 +426,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
 
   const XiObservability obs = xi_observability_.evaluate();
   xi_degenerate_ = obs.degenerate;
-  xi_observability_value_ = obs.smallest_singular_value;
+  xi_observability_value_ = obs.excitation;
   checkHealthAndRecover(t);
 
   last_keyframe_ns_ = t;

@@ -60,7 +60,7 @@ struct KeyframeEstimate {
   Xi xi = Xi::Zero();
   Xi xi_sigma = Xi::Zero();
   bool xi_degenerate = true;         ///< recent motion does not identify xi (paper lemma)
-  double xi_observability = 0.0;     ///< smallest relative singular value of O_c
+  double xi_observability = 0.0;     ///< excitation of the least excited xi direction (xi_observability.h)
   KeyframeReason reason = KeyframeReason::kNone;
   bool from_camera = true;           ///< false in wheel-inertial mode
   int num_clones = 0;

@@ -82,7 +82,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
   {
     ConfigReader d = in.child("degeneracy");
     d.readPositive("window_s", o.kinematics.degeneracy_window_s);
-    d.readInRange("rank_tolerance", o.kinematics.degeneracy_rank_tolerance, 0.0, 1.0);
+    d.readInRange("min_excitation", o.kinematics.degeneracy_min_excitation, 1.0, 1e12);
     d.read("hold_xi", o.kinematics.hold_xi_when_degenerate);
   }
 }
@@ -157,7 +157,7 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.endSection();
   out.beginSection("degeneracy");
   out.write("window_s", o.kinematics.degeneracy_window_s, "s");
-  out.write("rank_tolerance", o.kinematics.degeneracy_rank_tolerance, "relative singular value");
+  out.write("min_excitation", o.kinematics.degeneracy_min_excitation, "signal-to-noise energy of the least excited xi direction, 1 = noise only");
   out.write("hold_xi", o.kinematics.hold_xi_when_degenerate, "hold xi's random walk while degenerate");
   out.endSection();
 }

@@ -31,7 +31,11 @@ struct XiOptions {
   /// Hold xi's random walk while the recent motion makes it unidentifiable.
   bool hold_xi_when_degenerate = false;
   double degeneracy_window_s = 10.0;
-  double degeneracy_rank_tolerance = 0.02;
+  /// Smallest signal-to-noise excitation (generalized eigenvalue of the
+  /// observability Gram matrix over its noise Gram matrix, ~1 for noise only)
+  /// of every direction of xi for the motion to count as identifying xi
+  /// (filter/xi_observability.h, docs/odometry_constraint.md "Degeneracy flag").
+  double degeneracy_min_excitation = 10.0;
 };
 
 struct EstimatorOptions {

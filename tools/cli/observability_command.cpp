@@ -1,7 +1,9 @@
 // skidvio observability --dataset DIR [--config FILE] [--window S] [--every S]
-// [--tolerance T]: the rank and the smallest singular value of the paper's
+// [--min-excitation E]: the rank and the excitation (signal-to-noise energy of
+// the least excited direction, filter/xi_observability.h) of the paper's
 // observability matrix of xi (Sec. Observability, lemma 2) over a sliding
-// window of the recorded motion, printed over time (DESIGN.md section 9).
+// window of the recorded motion, printed over time (DESIGN.md section 9). The
+// noise densities are the config's (wheels, gyro).
 // Wheel speeds come from wheel0; the yaw rate of O from the gyro (imu0,
 // rotated into O through T_I_O); xi from truth/xi.csv when the dataset has
 // it, else the config's prior.
@@ -18,7 +20,7 @@ namespace {
 
 struct ObservabilityArgs {
   std::string dataset, config;
-  double window_s = 10.0, every_s = 1.0, tolerance = 0.02;
+  double window_s = 10.0, every_s = 1.0, min_excitation = 10.0;
 };
 
 int runObservability(const ObservabilityArgs& a) {
@@ -35,14 +37,15 @@ int runObservability(const ObservabilityArgs& a) {
   StampedXi next_xi;
   bool has_next_xi = xi_truth && xi_truth->next(next_xi);
 
-  XiObservabilityWindow window(a.window_s, a.tolerance);
+  const XiObservabilityNoise noise{config.robot.wheels.speed_noise_density, config.robot.imu.gyroscope_noise_density};
+  XiObservabilityWindow window(a.window_s, a.min_excitation, noise);
   ImuSample s_imu;
   bool has_imu = imu.next(s_imu);
   double w_z = 0.0;
   TimeNs next_print = -1;
   std::cout << "# xi from " << (xi_truth ? "truth/xi.csv" : config_path) << ", window " << a.window_s
-            << " s, rank tolerance " << a.tolerance << "\n"
-            << "# t [s]   rank  smallest_sv  degenerate\n";
+            << " s, min excitation " << a.min_excitation << "\n"
+            << "# t [s]   rank  excitation  degenerate\n";
   WheelSample w;
   while (wheels.next(w)) {
     while (has_imu && s_imu.t_ns <= w.t_ns) {  // latest gyro at the wheel time
@@ -58,7 +61,7 @@ int runObservability(const ObservabilityArgs& a) {
     if (w.t_ns >= next_print) {
       const XiObservability o = window.evaluate();
       std::cout << std::fixed << std::setprecision(2) << std::setw(8) << toSeconds(w.t_ns) << "   " << o.rank
-                << "     " << std::scientific << std::setprecision(3) << o.smallest_singular_value << "   "
+                << "     " << std::scientific << std::setprecision(3) << o.excitation << "   "
                 << (o.degenerate ? "yes" : "no") << "\n";
       next_print += fromSeconds(a.every_s);
     }
@@ -76,7 +79,8 @@ void addObservabilityCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--config", args->config, "robot config (default: the dataset's config.yaml)");
   sub->add_option("--window", args->window_s, "sliding window, s (default 10)");
   sub->add_option("--every", args->every_s, "print interval, s (default 1)");
-  sub->add_option("--tolerance", args->tolerance, "relative singular value counted as zero (default 0.02)");
+  sub->add_option("--min-excitation", args->min_excitation,
+                  "signal-to-noise energy below which a direction counts as unobservable (default 10)");
   commands.push_back({sub, [args] { return runObservability(*args); }});
 }
 

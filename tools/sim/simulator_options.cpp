@@ -68,6 +68,11 @@ SimulatorOptions builtinScenario(const std::string& name) {
     o.terrain.half_extent_m = 50.0;
     o.terrain_map.default_type = TerrainType::kAsphalt;
     o.slip.enabled = false;
+    // The true xi stays the asphalt's: with its slow random walk the open-loop
+    // straights curved (yaw rate -0.006 .. -0.029 rad/s, as much as the
+    // general motion of paper-loop) and the arcs' rate varied by 5 %, so the
+    // stretches were not the degenerate motions of the lemma they stand for.
+    o.xi.random_walk = false;
   } else {
     std::string valid;
     for (const std::string& n : scenarioNames()) valid += (valid.empty() ? "" : ", ") + n;
