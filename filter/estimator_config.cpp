@@ -35,6 +35,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     m.readPositive("max_depth_m", o.msckf.triangulation.max_depth);
     m.readPositive("max_depth_to_baseline", o.msckf.triangulation.max_depth_to_baseline);
     m.readPositive("max_reprojection_error", o.msckf.triangulation.max_reprojection_error);
+    m.readNonNegative("fej_max_discrepancy_sigma", o.msckf.fej_max_discrepancy_sigma);
   }
   {
     ConfigReader w = in.child("odometry");
@@ -112,6 +113,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_depth_m", o.msckf.triangulation.max_depth, "m");
   out.write("max_depth_to_baseline", o.msckf.triangulation.max_depth_to_baseline, "depth / largest baseline");
   out.write("max_reprojection_error", o.msckf.triangulation.max_reprojection_error, "normalized units (px / f)");
+  out.write("fej_max_discrepancy_sigma", o.msckf.fej_max_discrepancy_sigma,
+            "pixel sigmas between first-estimate and current projections above which a track drops FEJ, 0 = no check");
   out.endSection();
   out.beginSection("odometry");
   out.write("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m, "m/sqrt(m), terrain roughness");

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <map>
 
-#include "filter/measurement_compression.h"
+#include "filter/fej_linearization_check.h"
+#include "filter/feature_elimination.h"
 #include "filter/msckf_feature_jacobian.h"
-#include "filter/nullspace_projection.h"
 
 namespace skidvio {
 
@@ -32,16 +32,23 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) 
   }
   const double var = sigma_normalized_ * sigma_normalized_;
   // The clones' covariance, taken out of the state once per update.
-  const MatX P_clones = state.covarianceOf(blocks);
+  MatX& P_clones = work_.P_clones;
+  P_clones.resize(cols, cols);
+  for (std::size_t i = 0; i < blocks.size(); ++i) {
+    for (std::size_t j = 0; j < blocks.size(); ++j) {
+      P_clones.block<kC, kC>(kC * static_cast<int>(i), kC * static_cast<int>(j)) =
+          state.covariance().block<kC, kC>(blocks[i].offset, blocks[j].offset);
+    }
+  }
 
-  // Per gated feature: its projected compact rows N^T H_x (columns: its own
-  // clones, 6 each) and where those clones sit in the stacked H.
-  struct Projected {
-    MatX H_o;
-    VecX r_o;
-    std::vector<int> columns;
-  };
-  std::vector<Projected> used;
+  // Normal equations of the stacked nullspace-projected measurement,
+  // Lambda = sum H_o^T H_o (lower block triangle) and g = sum H_o^T r_o over
+  // the gated features, accumulated feature by feature without forming H_o or
+  // the (sum of 2n - 3) x cols stack; docs/msckf_update.md "The updater".
+  MatX& Lambda = work_.Lambda;
+  VecX& g = work_.g;
+  Lambda.setZero(cols, cols);
+  g.setZero(cols);
   int total_rows = 0;
   std::vector<CloneObservation> obs;
   std::vector<Pose> fej;
@@ -70,76 +77,40 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) 
       continue;
     }
     FeatureJacobian fj;
-    if (!computeFeatureJacobian(obs, T_I_C_, tri.p_G_f, &fj, options_.use_fej ? &fej : nullptr)) {
+    // FEJ only where the first estimates still describe the track's geometry.
+    const bool fej_valid =
+        options_.use_fej && (options_.fej_max_discrepancy_sigma <= 0.0 ||
+                             fejProjectionDiscrepancy(obs, fej, T_I_C_, tri.p_G_f, tri.anchor_index) <=
+                                 options_.fej_max_discrepancy_sigma * sigma_normalized_);
+    if (!computeFeatureJacobian(obs, T_I_C_, tri.p_G_f, &fj, fej_valid ? &fej : nullptr)) {
       ++stats.triangulation_failed;
       continue;
     }
-    // Gate covariance before the projection, using that H_x is block diagonal
-    // (one 2x6 block H_k per observation): M = H_x P_f H_x^T with P_f the
-    // covariance of the feature's clones, about 10x fewer flops than the dense
-    // H_o P_f H_o^T after the projection. Then S = N^T M N + sigma^2 I, with N^T
-    // applied by the same rotations as to H_x (on the rows of M, then on the
-    // rows of (N^T M)^T); docs/msckf_update.md "The updater".
-    const int rows = 2 * n;
-    MatX HP(rows, kC * n);  // H_x P_f
-    for (int k = 0; k < n; ++k) {
-      const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
-      for (int l = 0; l < n; ++l) {
-        HP.block<2, kC>(2 * k, kC * l).noalias() =
-            H_k * P_clones.block<kC, kC>(columns[static_cast<std::size_t>(k)], columns[static_cast<std::size_t>(l)]);
-      }
-    }
-    // Carried through the projection together: [H_x | M].
-    MatX carried(rows, kC * n + rows);
-    carried.leftCols(kC * n) = fj.H_x;
-    for (int l = 0; l < n; ++l) {
-      carried.middleCols(kC * n + 2 * l, 2) =
-          HP.middleCols(kC * l, kC).lazyProduct(fj.H_x.block<2, kC>(2 * l, kC * l).transpose());
-    }
-    MatX H_f = fj.H_f;  // the projection overwrites it; the second pass needs the original
-    nullspaceProjectInPlace(H_f, carried, fj.r);
-    const int rows_o = rows - 3;
-    MatX NtMt = carried.rightCols(rows).transpose();  // (N^T M)^T = M N  (M symmetric)
-    VecX unused = VecX::Zero(rows);
-    nullspaceProjectInPlace(fj.H_f, NtMt, unused);  // N^T M N
-    MatX S = 0.5 * (NtMt + NtMt.transpose());
-    S.diagonal().array() += var;
-    if (!chiSquareTest(fj.r, S, chi2_, options_.chi2_multiplier).passed) {
+    // Gate on the projected measurement, computed from the unprojected one:
+    // C = H_x P_f H_x^T + sigma^2 I is cheap while H_x is block diagonal, and
+    // r_o^T (N^T C N)^-1 r_o is a 4-column least squares in the C^-1 metric.
+    const MatX C = featureResidualCovariance(fj, P_clones, columns, var);
+    double d2 = 0.0;
+    const int rows_o = 2 * n - 3;
+    if (!projectedMahalanobisSquared(C, fj.H_f, fj.r, &d2) ||
+        d2 > options_.chi2_multiplier * chi2_.threshold(rows_o)) {
       ++stats.gated_out;
       continue;
     }
+    addEliminatedFeature(fj, columns, &Lambda, &g);
     total_rows += rows_o;
-    used.push_back({carried.leftCols(kC * n), std::move(fj.r), columns});
     ++stats.used;
   }
   stats.rows = total_rows;
   if (total_rows == 0) return stats;
 
-  // [H r] in the updater's workspace: grown, never shrunk, so a steady run
-  // does not allocate (and page-fault) a ~0.4 MB matrix every keyframe.
-  if (stacked_.rows() < total_rows || stacked_.cols() < cols + 1) {
-    stacked_.resize(std::max<Eigen::Index>(total_rows, stacked_.rows()), std::max<Eigen::Index>(cols + 1, stacked_.cols()));
-  }
-  Eigen::Ref<MatX> H_r = stacked_.topLeftCorner(total_rows, cols + 1);
-  H_r.setZero();
-  int row = 0;
-  for (const Projected& f : used) {
-    const int rows_o = static_cast<int>(f.H_o.rows());
-    for (std::size_t k = 0; k < f.columns.size(); ++k)
-      H_r.block(row, f.columns[k], rows_o, kC) = f.H_o.middleCols(static_cast<long>(k) * kC, kC);
-    H_r.col(cols).segment(row, rows_o) = f.r_o;
-    row += rows_o;
-  }
-  MatX H;
-  VecX r;
-  if (total_rows > cols) {
-    compressStackedInPlace(H_r, &H, &r);
-  } else {
-    H = H_r.leftCols(cols);
-    r = H_r.col(cols);
-  }
-  const MatX R = MatX::Identity(r.size(), r.size()) * var;
-  stats.update_ok = state.update(H, blocks, r, R).ok();
+  // The noise is sigma^2 I for every projected row, so the information is
+  // Lambda / sigma^2 and g / sigma^2; one update of the clones from it equals
+  // the update with the stacked (or QR-compressed) H_o and r_o.
+  Lambda.triangularView<Eigen::StrictlyUpper>() = Lambda.transpose();
+  Lambda /= var;
+  g /= var;
+  stats.update_ok = state.updateInformation(Lambda, g, blocks, &work_.update).ok();
   return stats;
 }
 

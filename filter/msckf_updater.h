@@ -1,9 +1,10 @@
 #pragma once
 /// The MSCKF visual update of one keyframe (DESIGN.md section 8,
 /// docs/msckf_update.md): for each selected feature track, triangulate,
-/// build its residual and Jacobians, project onto the left nullspace of the
-/// feature Jacobian, chi-square gate; stack the survivors, compress by QR
-/// and apply one EKF update.
+/// build its residual and Jacobians, eliminate the feature (left-nullspace
+/// projection, in normal-equation form: feature_elimination.h), chi-square
+/// gate; sum the survivors' normal equations and apply one EKF update
+/// (State::updateInformation).
 #include <vector>
 
 #include "filter/chi_square.h"
@@ -23,6 +24,13 @@ struct MsckfOptions {
   /// ones. The estimator sets it from PropagatorParams::use_fej (config key
   /// `filter.use_fej`), as for the propagation and the odometry update.
   bool use_fej = true;
+  /// FEJ validity (docs/msckf_update.md): a track whose projections at the first
+  /// estimates differ from those at the current estimates by more than this many
+  /// pixel sigmas in some view gets its Jacobians at the current estimates.
+  /// 0 = no check, the default: 1 fixes VIO alone on `short` but made
+  /// `paper-loop` seed 1 worse (numbers in docs/msckf_update.md). Config key
+  /// `filter.msckf.fej_max_discrepancy_sigma`.
+  double fej_max_discrepancy_sigma = 0.0;
   TriangulationOptions triangulation;
 };
 
@@ -33,7 +41,7 @@ struct MsckfStats {
   int triangulation_failed = 0;
   int gated_out = 0;
   int used = 0;                   ///< features in the update
-  int rows = 0;                   ///< stacked rows before compression
+  int rows = 0;                   ///< projected rows of the used features (sum of 2n - 3)
   bool update_ok = true;          ///< false when the state rejected the update
 };
 
@@ -50,10 +58,18 @@ class MsckfUpdater {
   Pose T_I_C_;
   double sigma_normalized_;
   ChiSquareTable chi2_;
-  /// Workspace for the stacked [H r] of update(): not part of the updater's
-  /// observable state (update() stays const), kept to avoid a large allocation
-  /// per keyframe. One updater must not be used from two threads at once.
-  mutable MatX stacked_;
+  /// Work matrices of update(), not part of the updater's observable state
+  /// (update() stays const): reused from keyframe to keyframe, so that a
+  /// steady run does not allocate (and page-fault, once the allocator returned
+  /// them) about 0.3 MB every keyframe. One updater must not be used from two
+  /// threads at once.
+  struct Workspace {
+    MatX P_clones;  ///< covariance of all clones
+    MatX Lambda;    ///< normal equations of the stacked projected measurement
+    VecX g;
+    InformationUpdateScratch update;
+  };
+  mutable Workspace work_;
 };
 
 }  // namespace skidvio

@@ -1,6 +1,7 @@
 #include "filter/state.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -284,6 +285,59 @@ UpdateResult State::update(const MatX& H, const std::vector<StateBlock>& blocks,
 
 UpdateResult State::update(const MatX& H_full, const VecX& r, const MatX& R) {
   return update(H_full, {StateBlock{0, dim()}}, r, R);
+}
+
+UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const std::vector<StateBlock>& blocks,
+                                      InformationUpdateScratch* scratch) {
+  checkBlocks(blocks, static_cast<int>(Lambda.cols()));
+  const Eigen::Index d = Lambda.cols();
+  if (Lambda.rows() != d || g.size() != d) {
+    throw std::invalid_argument("State::updateInformation: Lambda is " + std::to_string(Lambda.rows()) + "x" +
+                                std::to_string(d) + ", g " + std::to_string(g.size()));
+  }
+  UpdateResult result;
+  if (d == 0) return result;
+  if (!Lambda.allFinite() || !g.allFinite()) {
+    result.status = UpdateStatus::kNonFiniteInput;
+    return result;
+  }
+  InformationUpdateScratch local;
+  InformationUpdateScratch& w = scratch != nullptr ? *scratch : local;
+  // P_xc = P(:, blocks): only the involved columns (a copy: P is overwritten below).
+  w.P_xc.resize(dim(), d);
+  int col = 0;
+  for (const StateBlock& b : blocks) {
+    w.P_xc.middleCols(col, b.size) = P_.middleCols(b.offset, b.size);
+    col += b.size;
+  }
+  // K H = P_xc A^-1 Lambda and K r = P_xc A^-1 g with A = I + Lambda P_cc,
+  // P_cc = P(blocks, blocks) read from the rows of P_xc. A is similar to
+  // I + P_cc^1/2 Lambda P_cc^1/2, so its eigenvalues are >= 1: it is invertible
+  // whatever the rank of Lambda or P_cc (no Cholesky of P_cc needed).
+  w.A.setIdentity(d, d);
+  col = 0;
+  for (const StateBlock& b : blocks) {
+    w.A.noalias() += Lambda.middleCols(col, b.size) * w.P_xc.middleRows(b.offset, b.size);
+    col += b.size;
+  }
+  const Eigen::PartialPivLU<Eigen::Ref<MatX>> lu(w.A);  // factorizes A in place
+  w.G = lu.solve(Lambda);
+  const VecX v = lu.solve(g);
+  if (!w.G.allFinite() || !v.allFinite()) {
+    result.status = UpdateStatus::kInnovationNotPositiveDefinite;
+    return result;
+  }
+  const VecX dx = w.P_xc * v;
+  w.X.resize(dim(), d);
+  w.X.noalias() = w.P_xc * w.G;
+  // P_xc A^-1 Lambda P_xc^T is symmetric in exact arithmetic: one triangle, mirrored.
+  P_.triangularView<Eigen::Lower>() -= w.X * w.P_xc.transpose();
+  mirrorLowerToUpper(P_);
+  boxplusInPlace(dx);
+
+  result.health = checkDiagonal(P_);
+  if (!result.health.ok()) result.status = UpdateStatus::kCovarianceUnhealthy;
+  return result;
 }
 
 void State::boxplusInPlace(const VecX& dx) {

@@ -101,6 +101,15 @@ enum class UpdateStatus {
   kCovarianceUnhealthy,            ///< applied, but the diagonal of P is now bad (see health)
 };
 
+/// Work matrices of State::updateInformation (their values mean nothing to the
+/// caller); reused when the sizes repeat, as they do once the window is full.
+struct InformationUpdateScratch {
+  MatX P_xc;  ///< P(:, blocks)
+  MatX A;     ///< I + Lambda P_cc, then its LU factors
+  MatX G;     ///< A^-1 Lambda
+  MatX X;     ///< P_xc A^-1 Lambda
+};
+
 /// What State::update did.
 struct UpdateResult {
   UpdateStatus status = UpdateStatus::kOk;
@@ -193,6 +202,24 @@ class State {
   UpdateResult update(const MatX& H, const std::vector<StateBlock>& blocks, const VecX& r, const MatX& R);
   /// Dense form: H has dim() columns.
   UpdateResult update(const MatX& H_full, const VecX& r, const MatX& R);
+
+  /// The same EKF update from the measurement's normal equations over
+  /// `blocks` (compact, as in update): Lambda = H^T R^-1 H (symmetric, d x d),
+  /// g = H^T R^-1 r. With P_xc = P(:, blocks) and P_cc its rows of the blocks,
+  /// by the push-through identity H^T S^-1 = (I + Lambda P_cc)^-1 H^T R^-1
+  /// (docs/filter_state.md "Update from the normal equations"):
+  ///   A = I + Lambda P_cc  (eigenvalues >= 1: invertible even for a singular P_cc),
+  ///   dx = P_xc A^-1 g,   P <- P - P_xc (A^-1 Lambda) P_xc^T  (lower half, mirrored).
+  /// For a tall H (many more rows than d, e.g. the stacked MSCKF features) it
+  /// skips forming or compressing H. The result has dof = 0 and
+  /// mahalanobis_sq = 0: r itself is not known here. kInnovationNotPositiveDefinite
+  /// when A is numerically singular (Lambda not positive semidefinite); nothing
+  /// changed then. `scratch` (optional): the intermediate matrices, kept by a
+  /// caller that updates every keyframe so that a steady run neither allocates
+  /// nor page-faults them (about 0.2 MB for 11 clones). Throws
+  /// std::invalid_argument on inconsistent sizes.
+  UpdateResult updateInformation(const MatX& Lambda, const VecX& g, const std::vector<StateBlock>& blocks,
+                                 InformationUpdateScratch* scratch = nullptr);
 
   /// x <- x [+] dx for the whole state (dx of size dim()): IMU and clones
   /// through their boxplus, xi and m additively. First estimates unchanged.

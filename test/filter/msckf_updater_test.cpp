@@ -3,6 +3,7 @@
 #include <map>
 #include <random>
 
+#include "filter/chi_square.h"
 #include "filter/msckf_feature_jacobian.h"
 #include "filter/msckf_updater.h"
 #include "filter/nullspace_projection.h"
@@ -59,12 +60,15 @@ Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) 
   return scene;
 }
 
-// The update by definition: every track that triangulates (no gate), its nullspace-projected
-// rows stacked over all clones, no compression, one dense-S EKF update.
+// The update by definition: every track that triangulates (and, with `gate`,
+// passes the chi-square test on its dense projected S = H_o P H_o^T + sigma^2 I;
+// the count of those that fail goes to `gated`), its nullspace-projected rows
+// stacked over all clones, no compression, one dense-S EKF update.
 // Jacobians at the first estimates when use_fej, else at the current ones.
 // Returns the number of tracks used.
 int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const Pose& T_I_C,
-                    const MsckfOptions& options, bool use_fej) {
+                    const MsckfOptions& options, bool use_fej, bool gate = false, int* gated = nullptr) {
+  const double sigma = options.pixel_sigma / kFocalPx;
   std::vector<StateBlock> blocks;
   std::map<TimeNs, int> column_of;
   int cols = 0;
@@ -93,6 +97,14 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
       H.middleCols(column_of[track.clone_times[k]], 6) = fj.H_x.middleCols(6 * static_cast<long>(k), 6);
     }
+    if (gate) {
+      const MatX S = state.projectCovariance(H, blocks) + sigma * sigma * MatX::Identity(H.rows(), H.rows());
+      const double d2 = fj.r.dot(S.ldlt().solve(fj.r));
+      if (d2 > options.chi2_multiplier * chiSquareQuantile(static_cast<int>(H.rows()), 0.95)) {
+        ++*gated;
+        continue;
+      }
+    }
     rows += static_cast<int>(H.rows());
     H_rows.push_back(H);
     r_rows.push_back(fj.r);
@@ -105,7 +117,6 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     r.segment(row, r_rows[i].size()) = r_rows[i];
     row += static_cast<int>(H_rows[i].rows());
   }
-  const double sigma = options.pixel_sigma / kFocalPx;
   REQUIRE(state.update(H, blocks, r, MatX::Identity(rows, rows) * sigma * sigma).ok());
   return static_cast<int>(H_rows.size());
 }
@@ -168,4 +179,53 @@ TEST_CASE("MSCKF update honours use_fej: Jacobians at the first or at the curren
       CHECK(boxminus(c.T_G_I_fej, scene.state->clone(t).T_G_I_fej).norm() == 0.0);
     }
   }
+}
+
+TEST_CASE("MSCKF update gates the same tracks as the dense projected gate", "[msckf]") {
+  std::mt19937 rng(65);
+  Scene scene = makeScene(rng, 11, 30, 0.0);
+  // Every third track gets one observation 2-6 px off: small enough to pass the
+  // coarse triangulation check (8 px), large enough for the gate to notice some.
+  std::uniform_real_distribution<double> px(2.0, 6.0);
+  for (std::size_t i = 0; i < scene.tracks.size(); i += 3) {
+    FeatureTrack& track = scene.tracks[i];
+    track.xy[track.xy.size() / 2] += Vec2(px(rng), -px(rng)) / kFocalPx;
+  }
+  MsckfOptions options;
+  options.max_features = 40;
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+  State fast = *scene.state;
+  const MsckfStats stats = updater.update(fast, scene.tracks);
+  REQUIRE(stats.update_ok);
+  State reference = *scene.state;
+  int gated = 0;
+  const int used = referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true, true, &gated);
+  CHECK(stats.gated_out == gated);
+  CHECK(stats.used == used);
+  CHECK(gated >= 3);  // the gate had something to do
+  CHECK(used >= 15);
+  CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+}
+
+TEST_CASE("MSCKF update falls back to current-estimate Jacobians where the first estimates no longer fit", "[msckf][fej]") {
+  std::mt19937 rng(64);
+  // First estimates 2 cm / 0.02 rad off the current poses: tens of pixels in every track.
+  const Scene scene = makeScene(rng, 8, 15, 0.02);
+  MsckfOptions options;
+  options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
+  options.fej_max_discrepancy_sigma = 1.0;
+  REQUIRE(options.use_fej);
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+  State fast = *scene.state;
+  const MsckfStats stats = updater.update(fast, scene.tracks);
+  REQUIRE(stats.used >= 12);
+  State current = *scene.state;
+  REQUIRE(referenceUpdate(current, scene.tracks, scene.T_I_C, options, false) == stats.used);
+  State first = *scene.state;
+  referenceUpdate(first, scene.tracks, scene.T_I_C, options, true);
+  const double scale = maxAbs(scene.state->covariance());
+  CHECK(maxAbs(fast.covariance() - current.covariance()) < 1e-9 * scale);
+  CHECK(boxminus(fast, current).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(maxAbs(fast.covariance() - first.covariance()) > 1e-6 * scale);
 }

@@ -1,0 +1,126 @@
+#include "filter/feature_elimination.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace skidvio {
+namespace {
+
+constexpr int kC = kPoseDim;  // columns of one clone in H_x: [dtheta; dp]
+using Mat63 = Eigen::Matrix<double, kC, 3>;
+using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+using MatX4 = Eigen::Matrix<double, Eigen::Dynamic, 4>;
+
+// Throws unless fj has n >= 2 observations with consistent sizes and every
+// clone column fits a dim x dim matrix.
+int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Index dim, const char* who) {
+  const Eigen::Index rows = fj.r.size();
+  const int n = static_cast<int>(columns.size());
+  if (rows != 2 * n || fj.H_x.rows() != rows || fj.H_x.cols() != kC * n || fj.H_f.rows() != rows ||
+      fj.H_f.cols() != 3) {
+    throw std::invalid_argument(std::string(who) + ": r has " + std::to_string(rows) + " rows, H_x " +
+                                std::to_string(fj.H_x.rows()) + "x" + std::to_string(fj.H_x.cols()) + ", H_f " +
+                                std::to_string(fj.H_f.rows()) + "x" + std::to_string(fj.H_f.cols()) + ", for " +
+                                std::to_string(n) + " clone columns");
+  }
+  if (rows < 4) throw std::invalid_argument(std::string(who) + ": needs at least 2 observations (4 rows)");
+  for (const int c : columns) {
+    if (c < 0 || c + kC > dim) {
+      throw std::invalid_argument(std::string(who) + ": clone column " + std::to_string(c) +
+                                  " outside the matrix of dimension " + std::to_string(dim));
+    }
+  }
+  return n;
+}
+
+}  // namespace
+
+void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g) {
+  if (Lambda->rows() != Lambda->cols() || g->size() != Lambda->rows()) {
+    throw std::invalid_argument("addEliminatedFeature: Lambda is " + std::to_string(Lambda->rows()) + "x" +
+                                std::to_string(Lambda->cols()) + ", g " + std::to_string(g->size()));
+  }
+  const int n = checkFeature(fj, columns, Lambda->rows(), "addEliminatedFeature");
+  const Eigen::Index rows = 2 * n;
+  // One Householder QR of [H_f r]: Q^T [H_f r] = [R_f  Q1^T r; 0  *], so the
+  // same factorization gives Q1 (the first 3 columns of Q) and Q1^T r.
+  MatX4 Hf_r(rows, 4);
+  Hf_r << fj.H_f, fj.r;
+  const Eigen::HouseholderQR<MatX4> qr(Hf_r);
+  const MatX3 Q1 = qr.householderQ() * MatX::Identity(rows, 3);
+  const Vec3 Q1t_r = qr.matrixQR().col(3).head<3>();
+
+  // U = H_x^T Q1, block k = H_k^T Q1(2k:2k+1, :) (H_x is block diagonal).
+  std::vector<Mat63, Eigen::aligned_allocator<Mat63>> U(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; ++k) {
+    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    U[static_cast<std::size_t>(k)].noalias() = H_k.transpose() * Q1.middleRows<2>(2 * k);
+  }
+  for (int k = 0; k < n; ++k) {
+    const std::size_t sk = static_cast<std::size_t>(k);
+    const int ck = columns[sk];
+    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    g->segment<kC>(ck).noalias() += H_k.transpose() * fj.r.segment<2>(2 * k) - U[sk] * Q1t_r;
+    // Block (k, l) of H_x^T H_x - U U^T, for the pairs that land in the lower
+    // block triangle. Over all ordered pairs, so that two observations of one
+    // clone (equal columns) add both of their cross terms.
+    for (int l = 0; l < n; ++l) {
+      const std::size_t sl = static_cast<std::size_t>(l);
+      const int cl = columns[sl];
+      if (ck < cl) continue;
+      auto block = Lambda->block<kC, kC>(ck, cl);
+      block.noalias() -= U[sk] * U[sl].transpose();
+      if (k == l) block.noalias() += H_k.transpose() * H_k;
+    }
+  }
+}
+
+MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+                               double variance) {
+  if (P_clones.rows() != P_clones.cols()) throw std::invalid_argument("featureResidualCovariance: P is not square");
+  const int n = checkFeature(fj, columns, P_clones.rows(), "featureResidualCovariance");
+  MatX C(2 * n, 2 * n);
+  for (int k = 0; k < n; ++k) {
+    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    for (int l = 0; l <= k; ++l) {
+      const auto H_l = fj.H_x.block<2, kC>(2 * l, kC * l);
+      const Eigen::Matrix<double, 2, kC> HP = H_k * P_clones.block<kC, kC>(columns[static_cast<std::size_t>(k)],
+                                                                         columns[static_cast<std::size_t>(l)]);
+      const Mat2 C_kl = HP * H_l.transpose();
+      C.block<2, 2>(2 * k, 2 * l) = C_kl;
+      C.block<2, 2>(2 * l, 2 * k) = C_kl.transpose();
+    }
+  }
+  // The diagonal blocks H_k P_kk H_k^T are symmetric up to rounding: make them exact.
+  C = (0.5 * (C + C.transpose())).eval();
+  C.diagonal().array() += variance;
+  return C;
+}
+
+bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2) {
+  const Eigen::Index rows = r.size();
+  if (C.rows() != rows || C.cols() != rows || H_f.rows() != rows || H_f.cols() != 3) {
+    throw std::invalid_argument("projectedMahalanobisSquared: C is " + std::to_string(C.rows()) + "x" +
+                                std::to_string(C.cols()) + ", H_f " + std::to_string(H_f.rows()) + "x" +
+                                std::to_string(H_f.cols()) + ", r " + std::to_string(rows));
+  }
+  if (rows < 4) throw std::invalid_argument("projectedMahalanobisSquared: needs at least 4 rows");
+  const Eigen::LLT<MatX> llt(C);
+  if (llt.info() != Eigen::Success) return false;
+  // Whitened [H_f r]; the least-squares residual of r on H_f in the C^-1 metric
+  // is |R(3, 3)| of its QR factor (Q^T [A b] = [R_A  Q1^T b; 0  |b - A y*|; 0  0]
+  // up to the sign of that entry), with no cancellation.
+  MatX4 w(rows, 4);
+  w << H_f, r;
+  llt.matrixL().solveInPlace(w);
+  const Eigen::HouseholderQR<MatX4> qr(w);
+  const double rho = qr.matrixQR()(3, 3);
+  if (!std::isfinite(rho)) return false;
+  *d2 = rho * rho;
+  return true;
+}
+
+}  // namespace skidvio

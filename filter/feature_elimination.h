@@ -1,0 +1,52 @@
+#pragma once
+/// Eliminating the feature from one track's measurement in normal-equation
+/// form: what the MSCKF updater needs of the left-nullspace projection
+/// (DESIGN.md section 8; docs/msckf_update.md "The updater"), without forming
+/// the projected rows.
+///
+/// For r ~= H_x dx + H_f dp_f + n (2n rows, n ~ N(0, sigma^2 I)) and N an
+/// orthonormal basis of the left nullspace of H_f, the projected measurement is
+/// H_o = N^T H_x, r_o = N^T r (nullspace_projection.h). With Q1 (2n x 3) an
+/// orthonormal basis of range(H_f), N N^T = I - Q1 Q1^T, so
+///
+///   H_o^T H_o = H_x^T H_x - U U^T,   H_o^T r_o = H_x^T r - U (Q1^T r),   U = H_x^T Q1,
+///
+/// where H_x^T H_x is block diagonal (one 2x6 block H_k per observation): a
+/// few 6x6 blocks and a rank-3 correction instead of rotating 2n x 6n rows.
+#include <vector>
+
+#include "core/types.h"
+#include "filter/msckf_feature_jacobian.h"
+
+namespace skidvio {
+
+/// Adds one feature's H_o^T H_o to `Lambda` and H_o^T r_o to `g` (the normal
+/// equations of the stacked projected measurement, noise not applied: divide
+/// by sigma^2 for the information). `columns[k]` is where the clone of
+/// observation k (the 6 columns of block k of fj.H_x, error [dtheta; dp]) sits in
+/// Lambda and g. Only the 6x6 blocks with row offset >= column offset are
+/// written (diagonal blocks in full): read Lambda as selfadjointView<Lower>().
+/// fj.H_x must be block diagonal as computeFeatureJacobian makes it (its other
+/// blocks are not read). Throws std::invalid_argument on inconsistent sizes, a
+/// column outside Lambda, or fewer than 4 rows (2 observations).
+void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g);
+
+/// The covariance of the feature's residual before elimination,
+/// C = H_x P_f H_x^T + sigma^2 I (2n x 2n), with P_f the covariance of its
+/// clones read from `P_clones` at `columns` (as in addEliminatedFeature) and
+/// `variance` = sigma^2 [normalized units^2]. Uses that H_x is block diagonal:
+/// C_kl = H_k P_kl H_l^T, lower blocks computed, upper mirrored.
+MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+                               double variance);
+
+/// The chi-square gate statistic of the projected measurement,
+/// r_o^T (N^T C N)^-1 r_o with r_o = N^T r (dof = rows - 3), from the
+/// unprojected r, C and H_f without forming N: it equals
+/// min_y (r - H_f y)^T C^-1 (r - H_f y) (docs/msckf_update.md "Chi-square
+/// gate"), computed stably as the last diagonal entry of the QR factor of
+/// L^-1 [H_f r] (C = L L^T). Returns false (d2 untouched) when C is not
+/// positive definite. Throws std::invalid_argument on inconsistent sizes or
+/// fewer than 4 rows.
+bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2);
+
+}  // namespace skidvio

@@ -1,0 +1,162 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <utility>
+
+#include "filter/feature_elimination.h"
+#include "filter/msckf_feature_jacobian.h"
+#include "filter/nullspace_projection.h"
+#include "msckf_test_scene.h"
+
+using namespace skidvio;
+
+namespace {
+
+/// A feature's Jacobians from a random window of n clones with noisy observations.
+FeatureJacobian randomFeature(std::mt19937& rng, int n, double min_depth, double max_depth) {
+  const Pose T_I_C = test::forwardCameraExtrinsics();
+  const auto T_G_I = test::cloneWindow(rng, n, 0.3);
+  // Far points have little parallax over a short window: ask only for what they can have.
+  const double min_parallax = max_depth > 10.0 ? 0.004 : 0.03;
+  const Vec3 p_G_f = test::visiblePoint(rng, T_G_I, T_I_C, min_depth, max_depth, min_parallax);
+  FeatureJacobian J;
+  REQUIRE(computeFeatureJacobian(test::observe(T_G_I, T_I_C, p_G_f, &rng, 0.0025), T_I_C, p_G_f, &J));
+  return J;
+}
+
+/// The feature's H_x spread over a dim-column state: block k at columns[k]
+/// (equal columns add up, as in a dense H).
+MatX scatter(const MatX& H_x, const std::vector<int>& columns, int dim) {
+  MatX H = MatX::Zero(H_x.rows(), dim);
+  for (std::size_t k = 0; k < columns.size(); ++k) H.middleCols(columns[k], 6) += H_x.middleCols(6 * static_cast<long>(k), 6);
+  return H;
+}
+
+MatX randomSpd(std::mt19937& rng, int n, double scale) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  MatX A(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = g(rng);
+  return scale * (A * A.transpose() / n + 0.1 * MatX::Identity(n, n));
+}
+
+}  // namespace
+
+TEST_CASE("feature elimination in normal-equation form equals the nullspace projection", "[msckf]") {
+  std::mt19937 rng(71);
+  // Near and far points (far: H_f close to rank 2), 2 to 11 observations.
+  for (const auto& [min_depth, max_depth] : {std::pair{1.0, 8.0}, std::pair{30.0, 50.0}}) {
+    for (const int n : {2, 3, 6, 11}) {
+      const FeatureJacobian J = randomFeature(rng, n, min_depth, max_depth);
+      // The clones at scattered, non-contiguous, out-of-order columns of a larger state.
+      const int dim = 6 * (n + 3);
+      std::vector<int> slots(static_cast<std::size_t>(n + 3));
+      for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = 6 * static_cast<int>(i);
+      std::shuffle(slots.begin(), slots.end(), rng);
+      const std::vector<int> columns(slots.begin(), slots.begin() + n);
+
+      // Reference: project with Givens rotations, then form the normal equations densely.
+      MatX H_f = J.H_f, H_o = scatter(J.H_x, columns, dim);
+      VecX r_o = J.r;
+      nullspaceProjectInPlace(H_f, H_o, r_o);
+      const MatX Lambda_ref = H_o.transpose() * H_o;
+      const VecX g_ref = H_o.transpose() * r_o;
+
+      // Accumulated on top of earlier content, which must stay.
+      const MatX prior = randomSpd(rng, dim, 1.0);
+      const VecX g0 = VecX::Constant(dim, 0.5);
+      MatX Lambda = prior;
+      VecX g = g0;
+      addEliminatedFeature(J, columns, &Lambda, &g);
+      const MatX Lambda_full = Lambda.selfadjointView<Eigen::Lower>();
+      const MatX prior_full = prior.selfadjointView<Eigen::Lower>();
+      const double scale = Lambda_ref.cwiseAbs().maxCoeff();
+      INFO("n = " << n << ", depth " << min_depth << ".." << max_depth);
+      CHECK((Lambda_full - prior_full - Lambda_ref).cwiseAbs().maxCoeff() < 1e-12 * scale);
+      CHECK((g - g0 - g_ref).cwiseAbs().maxCoeff() < 1e-12 * g_ref.cwiseAbs().maxCoeff() + 1e-15);
+      // A feature changes only its own clones' blocks.
+      for (int s = n; s < n + 3; ++s) {
+        const int c = slots[static_cast<std::size_t>(s)];
+        CHECK((Lambda_full.middleRows(c, 6) - prior_full.middleRows(c, 6)).cwiseAbs().maxCoeff() == 0.0);
+        CHECK((g.segment(c, 6) - g0.segment(c, 6)).cwiseAbs().maxCoeff() == 0.0);
+      }
+      // Eliminating the feature matters: H_o^T H_o is far from H_x^T H_x.
+      const MatX H = scatter(J.H_x, columns, dim);
+      CHECK((H.transpose() * H - Lambda_ref).cwiseAbs().maxCoeff() > 1e-2 * scale);
+    }
+  }
+}
+
+TEST_CASE("feature elimination adds both cross terms when two observations share a clone", "[msckf]") {
+  std::mt19937 rng(72);
+  const FeatureJacobian J = randomFeature(rng, 4, 1.0, 8.0);
+  const std::vector<int> columns = {6, 0, 6, 12};  // observations 0 and 2 on the same clone
+  const int dim = 18;
+  MatX H_f = J.H_f, H_o = scatter(J.H_x, columns, dim);
+  VecX r_o = J.r;
+  nullspaceProjectInPlace(H_f, H_o, r_o);
+  MatX Lambda = MatX::Zero(dim, dim);
+  VecX g = VecX::Zero(dim);
+  addEliminatedFeature(J, columns, &Lambda, &g);
+  const MatX Lambda_full = Lambda.selfadjointView<Eigen::Lower>();
+  const MatX Lambda_ref = H_o.transpose() * H_o;
+  CHECK((Lambda_full - Lambda_ref).cwiseAbs().maxCoeff() < 1e-12 * Lambda_ref.cwiseAbs().maxCoeff());
+  CHECK((g - H_o.transpose() * r_o).cwiseAbs().maxCoeff() < 1e-12 * g.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("feature residual covariance and the projected gate statistic", "[msckf]") {
+  std::mt19937 rng(73);
+  for (const auto& [min_depth, max_depth] : {std::pair{1.0, 8.0}, std::pair{30.0, 50.0}}) {
+    for (const int n : {2, 3, 11}) {
+      const FeatureJacobian J = randomFeature(rng, n, min_depth, max_depth);
+      const int dim = 6 * (n + 1);
+      std::vector<int> columns;
+      for (int k = n; k >= 1; --k) columns.push_back(6 * k);  // reversed, skipping slot 0
+      const MatX P = randomSpd(rng, dim, 1e-4);
+      const double var = 0.0025 * 0.0025;
+      const MatX H = scatter(J.H_x, columns, dim);
+      const MatX C_ref = H * P * H.transpose() + var * MatX::Identity(2 * n, 2 * n);
+      const MatX C = featureResidualCovariance(J, P, columns, var);
+      INFO("n = " << n << ", depth " << min_depth << ".." << max_depth);
+      CHECK((C - C_ref).cwiseAbs().maxCoeff() < 1e-13 * C_ref.cwiseAbs().maxCoeff());
+      CHECK(C == C.transpose());
+
+      // Reference: S = N^T C N and r_o = N^T r with the explicit N^T (the projected identity).
+      MatX H_f = J.H_f, Nt = MatX::Identity(2 * n, 2 * n);
+      VecX r_o = J.r;
+      nullspaceProjectInPlace(H_f, Nt, r_o);
+      const MatX S = Nt * C_ref * Nt.transpose();
+      const double d2_ref = r_o.dot(S.ldlt().solve(r_o));
+      double d2 = -1.0;
+      REQUIRE(projectedMahalanobisSquared(C, J.H_f, J.r, &d2));
+      CHECK(d2 == Approx(d2_ref).epsilon(1e-9));
+      CHECK(d2 > 0.0);
+      // Larger residuals give a larger statistic: a scaled r scales it quadratically.
+      double d2_scaled = 0.0;
+      REQUIRE(projectedMahalanobisSquared(C, J.H_f, VecX(3.0 * J.r), &d2_scaled));
+      CHECK(d2_scaled == Approx(9.0 * d2).epsilon(1e-12));
+      // A residual inside range(H_f) is all feature error: nothing left to gate.
+      double d2_feature = 1.0;
+      REQUIRE(projectedMahalanobisSquared(C, J.H_f, VecX(J.H_f * Vec3(0.1, -0.2, 0.3)), &d2_feature));
+      CHECK(d2_feature < 1e-20);  // d2 itself is of the order of the dof
+    }
+  }
+}
+
+TEST_CASE("feature elimination rejects bad input", "[msckf]") {
+  std::mt19937 rng(74);
+  const FeatureJacobian J = randomFeature(rng, 3, 1.0, 8.0);
+  double d2 = 7.0;
+  // A covariance that is not positive definite fails the gate and leaves d2 alone.
+  CHECK_FALSE(projectedMahalanobisSquared(-MatX::Identity(6, 6), J.H_f, J.r, &d2));
+  CHECK(d2 == 7.0);
+  CHECK_THROWS_AS(projectedMahalanobisSquared(MatX::Identity(5, 5), J.H_f, J.r, &d2), std::invalid_argument);
+  MatX Lambda = MatX::Zero(18, 18);
+  VecX g = VecX::Zero(18);
+  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6}, &Lambda, &g), std::invalid_argument);       // 2 columns, 3 clones
+  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6, 13}, &Lambda, &g), std::invalid_argument);   // outside Lambda
+  VecX g_short = VecX::Zero(17);
+  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6, 12}, &Lambda, &g_short), std::invalid_argument);
+  CHECK_THROWS_AS(featureResidualCovariance(J, MatX::Identity(12, 12), {0, 6, 12}, 1.0), std::invalid_argument);
+}
