@@ -309,6 +309,7 @@ void Estimator::propagateTo(TimeNs t_ns) {
   // gap process noise; it is counted once, reported when first seen while
   // the IMU is still silent and again when the samples after it arrive.
   if (report.max_gap_s <= options_.propagation.gap.max_gap_s) return;
+  imu_gap_since_clone_ = true;
   if (report.gap_begin_ns != imu_gap_seen_ns_) {
     imu_gap_seen_ns_ = report.gap_begin_ns;
     ++counters_.imu_gaps;
@@ -346,11 +347,16 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
 
   const TimeNs previous = state_->clones().empty() ? -1 : state_->clones().rbegin()->first;
   const TimeNs t = state_->augmentClone();
+  // Across an IMU gap the terrain constraints are the only tilt information:
+  // weaker odometry roll/pitch, no manifold (ImuGapConstraintOptions).
+  const bool over_imu_gap = imu_gap_since_clone_;
+  imu_gap_since_clone_ = false;
 
   Clock::time_point t_stage = Clock::now();
   OdometryUpdateStats odo;
   if (options_.use_wheels && previous >= 0) {
-    odo = odometry_.update(*state_, wheels_, previous, t);
+    odo = odometry_.update(*state_, wheels_, previous, t,
+                           over_imu_gap ? options_.imu_gap.odometry_roll_pitch_per_sqrt_m : 0.0);
     switch (odo.outcome) {
       case OdometryUpdateOutcome::kApplied: ++counters_.odometry_applied; break;
       case OdometryUpdateOutcome::kAppliedAfterXiRelease:
@@ -377,7 +383,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
 
   t_stage = Clock::now();
   ManifoldUpdateStats manifold;
-  if (state_->hasManifold()) {
+  if (state_->hasManifold() && (!over_imu_gap || options_.imu_gap.manifold)) {
     manifold = manifold_.update(*state_, t, calib_.T_I_O);
     if (manifold.outcome == ManifoldUpdateOutcome::kApplied) ++counters_.manifold_applied;
     if (manifold.outcome == ManifoldUpdateOutcome::kGatedOut) ++counters_.manifold_gated_out;

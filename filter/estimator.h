@@ -179,6 +179,7 @@ class Estimator {
   TimeNs last_still_update_ns_ = 0;
   TimeNs imu_gap_seen_ns_ = -1;    ///< start of the last IMU gap counted
   TimeNs imu_gap_closed_ns_ = -1;  ///< start of the last IMU gap reported as bridged
+  bool imu_gap_since_clone_ = false;  ///< the propagation since the newest clone crossed an IMU gap
   bool camera_silent_ = false;
   bool xi_degenerate_ = true;
   double xi_observability_value_ = 0.0;

@@ -52,6 +52,8 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     g.readPositive("max_gap_s", o.propagation.gap.max_gap_s);
     g.readNonNegative("sigma_gyro", o.propagation.gap.sigma_gyro);
     g.readNonNegative("sigma_accel", o.propagation.gap.sigma_accel);
+    g.readNonNegative("roll_pitch_per_sqrt_m", o.imu_gap.odometry_roll_pitch_per_sqrt_m);
+    g.read("manifold", o.imu_gap.manifold);
   }
   {
     ConfigReader z = in.child("zupt");
@@ -131,6 +133,9 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_gap_s", o.propagation.gap.max_gap_s, "s, IMU sample spacing above which readings count as missing");
   out.write("sigma_gyro", o.propagation.gap.sigma_gyro, "rad/s, deviation of the rate from the bridged reading");
   out.write("sigma_accel", o.propagation.gap.sigma_accel, "m/s^2, deviation of the specific force from the bridged reading");
+  out.write("roll_pitch_per_sqrt_m", o.imu_gap.odometry_roll_pitch_per_sqrt_m,
+            "rad/sqrt(m), least odometry roll/pitch roughness over a gap");
+  out.write("manifold", o.imu_gap.manifold, "ground-manifold update on clones over a gap");
   out.endSection();
   out.beginSection("zupt");
   out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");

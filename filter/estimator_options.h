@@ -38,6 +38,20 @@ struct XiOptions {
   double degeneracy_min_excitation = 10.0;
 };
 
+/// The terrain constraints on a clone whose interval from the previous clone
+/// overlaps an IMU gap (docs/filter_state.md "IMU gaps"). Across a gap
+/// nothing measures the tilt but these constraints, and their usual noise is
+/// sized as a weak helper next to the accelerometer: at a slope onset they
+/// hold the bridged attitude level with false confidence.
+struct ImuGapConstraintOptions {
+  /// rad/sqrt(m): lower bound of the odometry roll/pitch roughness on such
+  /// intervals (the terrain's slope changes over the distance driven).
+  double odometry_roll_pitch_per_sqrt_m = 0.02;
+  /// Apply the ground-manifold update to such clones. Off: its tilt rows
+  /// would pin the clone to the surface fitted before the gap.
+  bool manifold = false;
+};
+
 struct EstimatorOptions {
   int max_clones = 11;
   bool use_camera = true;
@@ -52,6 +66,7 @@ struct EstimatorOptions {
   OdometryUpdateOptions odometry;
   ZeroVelocityOptions zupt;
   ManifoldOptions manifold;  ///< ground-manifold pseudo-measurements (enabled: on/off)
+  ImuGapConstraintOptions imu_gap;  ///< constraints across IMU gaps (the gap's process noise: propagation.gap)
   double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update
   /// Without a camera frame for this long, keyframes come from the wheels
   /// alone (wheel-inertial mode), until frames return.

@@ -1,5 +1,7 @@
 #include "filter/odometry_updater.h"
 
+#include <algorithm>
+
 #include "core/so3.h"
 #include "filter/odometry_residual.h"
 
@@ -9,10 +11,12 @@ OdometryUpdater::OdometryUpdater(const OdometryUpdateOptions& options, const Pos
     : options_(options), T_I_O_(T_I_O) {}
 
 OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<WheelSample>& wheels, TimeNs t0,
-                                            TimeNs t1) {
+                                            TimeNs t1, double roll_pitch_per_sqrt_m_floor) {
   OdometryUpdateStats stats;
   if (wheels.empty()) return stats;
-  OdometryIncrement inc = preintegrateWheels(wheels, t0, t1, state.xi(), options_.noise);
+  OdometryNoise noise = options_.noise;
+  noise.roll_pitch_per_sqrt_m = std::max(noise.roll_pitch_per_sqrt_m, roll_pitch_per_sqrt_m_floor);
+  OdometryIncrement inc = preintegrateWheels(wheels, t0, t1, state.xi(), noise);
   stats.distance_m = inc.distance_m;
   if (inc.max_gap_s > options_.max_sample_gap_s) {
     stats.outcome = OdometryUpdateOutcome::kSampleGap;

@@ -60,7 +60,12 @@ class OdometryUpdater {
 
   /// Uses the interval between the clones at t0 and t1 (both in the state).
   /// Counts consecutive rejections (see release_xi_after_rejections).
-  OdometryUpdateStats update(State& state, const std::vector<WheelSample>& wheels, TimeNs t0, TimeNs t1);
+  /// roll_pitch_per_sqrt_m_floor (rad/sqrt(m)), when larger than
+  /// options.noise.roll_pitch_per_sqrt_m, replaces it for this interval: an
+  /// interval over an IMU gap, whose tilt nothing else measures
+  /// (docs/filter_state.md "IMU gaps").
+  OdometryUpdateStats update(State& state, const std::vector<WheelSample>& wheels, TimeNs t0, TimeNs t1,
+                             double roll_pitch_per_sqrt_m_floor = 0.0);
 
  private:
   int consecutive_rejections_ = 0;

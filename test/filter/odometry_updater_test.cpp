@@ -211,3 +211,48 @@ TEST_CASE("odometry update: wheel noise on a gentle arc does not bias xi (denois
   CHECK(std::abs(err(XiIndex::X_v)) < 0.03);
   CHECK(std::abs(dY_err_noisy) > 3.0 * std::abs(dY_err));
 }
+
+TEST_CASE("odometry update: the roll/pitch floor of an IMU-gap interval only ever loosens the tilt", "[odometry][imu_gap]") {
+  // Two clones 1 m apart (0.5 m/s for 2 s) whose relative attitude the
+  // propagation left very uncertain, as across an IMU gap (0.1 rad).
+  StateInit init;
+  init.imu.R_G_I = Mat3::Identity();
+  init.imu.p_G_I = kT_I_O.p;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.xi = kXi;
+  init.P_xi = Mat5::Identity() * 1e-6;
+  State base(init);
+  base.augmentClone();
+  ImuState x = base.imu();
+  x.p_G_I = kT_I_O.p + Vec3(1.0, 0.0, 0.0);
+  Mat15 Qd = Mat15::Identity() * 1e-6;
+  Qd.topLeftCorner<3, 3>() = Mat3::Identity() * 1e-2;
+  base.applyImuPropagation(fromSeconds(2.0), x, Mat15::Identity(), Qd, Vec5::Zero(), Vec6::Zero());
+  base.augmentClone();
+  const PlanarVelocity v = icrVelocity(kXi, 1.0, 1.0);
+  const std::vector<WheelSample> wheels = constantWheels(2.0, 0.5 / v(0), 0.5 / v(0));
+  // Roll and pitch variance of the second clone after the update with a floor.
+  const auto tiltVarianceAfter = [&](double floor) {
+    State s = base;
+    OdometryUpdater updater(OdometryUpdateOptions{}, kT_I_O);
+    const OdometryUpdateStats st = updater.update(s, wheels, 0, fromSeconds(2.0), floor);
+    REQUIRE(st.outcome == OdometryUpdateOutcome::kApplied);
+    const MatX P = s.covarianceOf({s.clone(fromSeconds(2.0)).block()});
+    return Vec2(P(0, 0), P(1, 1));
+  };
+  const Vec2 ordinary = tiltVarianceAfter(0.0);
+  // The ordinary roughness (0.005 rad/sqrt(m)) pins the relative tilt to
+  // about 0.005 rad: the clone's tilt variance falls to ~1e-4 + 2.5e-5.
+  CHECK(ordinary.maxCoeff() < 2e-4);
+  // A floor below the configured roughness changes nothing.
+  CHECK((tiltVarianceAfter(0.001) - ordinary).cwiseAbs().maxCoeff() < 1e-15);
+  // 0.02 rad/sqrt(m) over 1 m: the relative tilt may be ~0.02 rad, so the
+  // roll keeps 1 / (1 / 0.0101 + 1 / (1e-4 + 4e-4)) = 4.8e-4; the pitch a
+  // little less (the z roughness over the 1 m lever also measures it).
+  const Vec2 gap = tiltVarianceAfter(0.02);
+  INFO("tilt variances: ordinary " << ordinary.transpose() << ", floor 0.02 " << gap.transpose());
+  CHECK(gap(0) > 4.5e-4);
+  CHECK(gap(0) < 5.0e-4);
+  CHECK(gap(1) > 3.0 * ordinary(1));
+  CHECK(gap(1) < gap(0));
+}

@@ -139,3 +139,34 @@ TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and 
   for (const KeyframeRecord& k : r.records) inside += k.t_ns > fromSeconds(20.0) && k.t_ns < fromSeconds(21.0);
   CHECK(inside <= 1);
 }
+
+TEST_CASE("a 3 s IMU gap that ends on a slope onset does not leave the tilt wrong and certain", "[estimator][imu_gap]") {
+  // 28..31 s of `short`: a steady turn (0.7 m/s) onto a slope, the tilt
+  // changes 2.1 deg inside the gap. With the ordinary odometry roll/pitch
+  // noise (0.005 rad/sqrt(m)) the clones across the gap kept the pre-gap tilt
+  // (2.4 deg off, sigma 0.3 deg), gravity drove the velocity off, the gate
+  // rejected the wheels from then on and the run ended 98 m off. Now
+  // (filter.imu_gap.roll_pitch_per_sqrt_m, no manifold on gap clones;
+  // docs/filter_state.md "IMU gaps"): 0.125 m, NEES 5.5 / 4.3.
+  const test::TempDir clean_dir, gap_dir;
+  const EndToEnd clean = runShort(clean_dir);
+  const EndToEnd r = runShort(gap_dir, -1.0, -1.0, 28.0, 31.0);
+  REQUIRE(clean.accuracy);
+  REQUIRE(r.accuracy);
+  const RunAccuracy& a = *r.accuracy;
+  INFO("gap: drift " << a.final_drift.norm() << " m, ATE " << a.ate_se3.translation_m.rmse << " m, rotation "
+                     << a.ate_posyaw.rotation_deg.rmse << " deg, NEES " << a.nees_position << " / " << a.nees_orientation
+                     << "; clean: drift " << clean.accuracy->final_drift.norm() << " m");
+  CHECK(a.final_drift.norm() < 2.0 * clean.accuracy->final_drift.norm());
+  CHECK(a.ate_se3.translation_m.rmse < 0.15);
+  CHECK(a.ate_posyaw.rotation_deg.rmse < 1.0);
+  CHECK(a.nees_orientation < 10.0);
+  CHECK(a.nees_position < 15.0);
+  const EstimatorCounters& c = r.summary.counters;
+  CHECK(c.imu_gaps == 1);
+  CHECK(c.covariance_resets == 0);
+  // The wheels are not locked out after the gap: the gate rejects no more
+  // intervals than on the clean run plus a few.
+  INFO("odometry gated out: gap " << c.odometry_gated_out << ", clean " << clean.summary.counters.odometry_gated_out);
+  CHECK(c.odometry_gated_out <= clean.summary.counters.odometry_gated_out + 10);
+}
