@@ -102,15 +102,11 @@ TEST_CASE("a 10 s camera blackout falls back to wheel-inertial keyframes and rec
   CHECK(r.accuracy->ate_se3.translation_m.rmse < 0.3);
 }
 
-TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and recovers", "[estimator][imu_gap]") {
-  // 20..21 s of `short`: the end of a turn in place (-45 deg/s) and the stop.
-  // Before gaps were handled, keyframes inside the gap propagated on the held
-  // sample with ordinary noise, the odometry gate then rejected the wheels'
-  // yaw, and the run ended 9.3 m (25 %) off, orientation NEES ~1e4. Now
-  // (docs/filter_state.md "IMU gaps"): 0.129 m, NEES 5.6 / 4.3, as the clean run.
-  const test::TempDir clean_dir, gap_dir;
-  const EndToEnd clean = runShort(clean_dir);
-  const EndToEnd r = runShort(gap_dir, -1.0, -1.0, 20.0, 21.0);
+namespace {
+
+/// A run with an IMU gap ends about as well as the same run without it, and
+/// stays consistent.
+void checkGapRunLikeClean(const EndToEnd& clean, const EndToEnd& r) {
   REQUIRE(clean.accuracy);
   REQUIRE(r.accuracy);
   const RunAccuracy& a = *r.accuracy;
@@ -122,6 +118,20 @@ TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and 
   CHECK(a.ate_posyaw.rotation_deg.rmse < 1.0);
   CHECK(a.nees_orientation < 10.0);
   CHECK(a.nees_position < 15.0);
+}
+
+}  // namespace
+
+TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and recovers", "[estimator][imu_gap]") {
+  // 20..21 s of `short`: the end of a turn in place (-45 deg/s) and the stop.
+  // Before gaps were handled, keyframes inside the gap propagated on the held
+  // sample with ordinary noise, the odometry gate then rejected the wheels'
+  // yaw, and the run ended 9.3 m (25 %) off, orientation NEES ~1e4. Now
+  // (docs/filter_state.md "IMU gaps"): 0.129 m, NEES 5.6 / 4.3, as the clean run.
+  const test::TempDir clean_dir, gap_dir;
+  const EndToEnd clean = runShort(clean_dir);
+  const EndToEnd r = runShort(gap_dir, -1.0, -1.0, 20.0, 21.0);
+  checkGapRunLikeClean(clean, r);
   // Reported once, as silent and as bridged; nothing reset.
   const EstimatorCounters& c = r.summary.counters;
   CHECK(c.imu_gaps == 1);
@@ -151,17 +161,7 @@ TEST_CASE("a 3 s IMU gap that ends on a slope onset does not leave the tilt wron
   const test::TempDir clean_dir, gap_dir;
   const EndToEnd clean = runShort(clean_dir);
   const EndToEnd r = runShort(gap_dir, -1.0, -1.0, 28.0, 31.0);
-  REQUIRE(clean.accuracy);
-  REQUIRE(r.accuracy);
-  const RunAccuracy& a = *r.accuracy;
-  INFO("gap: drift " << a.final_drift.norm() << " m, ATE " << a.ate_se3.translation_m.rmse << " m, rotation "
-                     << a.ate_posyaw.rotation_deg.rmse << " deg, NEES " << a.nees_position << " / " << a.nees_orientation
-                     << "; clean: drift " << clean.accuracy->final_drift.norm() << " m");
-  CHECK(a.final_drift.norm() < 2.0 * clean.accuracy->final_drift.norm());
-  CHECK(a.ate_se3.translation_m.rmse < 0.15);
-  CHECK(a.ate_posyaw.rotation_deg.rmse < 1.0);
-  CHECK(a.nees_orientation < 10.0);
-  CHECK(a.nees_position < 15.0);
+  checkGapRunLikeClean(clean, r);
   const EstimatorCounters& c = r.summary.counters;
   CHECK(c.imu_gaps == 1);
   CHECK(c.covariance_resets == 0);
