@@ -6,7 +6,7 @@
 ///
 /// For r ~= H_x dx + H_f dp_f + n (2n rows, n ~ N(0, sigma^2 I)) and N an
 /// orthonormal basis of the left nullspace of H_f, the projected measurement is
-/// H_o = N^T H_x, r_o = N^T r (nullspace_projection.h). With Q1 (2n x 3) an
+/// H_o = N^T H_x, r_o = N^T r (test/support/nullspace_projection.h). With Q1 (2n x 3) an
 /// orthonormal basis of range(H_f), N N^T = I - Q1 Q1^T, so
 ///
 ///   H_o^T H_o = H_x^T H_x - U U^T,   H_o^T r_o = H_x^T r - U (Q1^T r),   U = H_x^T Q1,

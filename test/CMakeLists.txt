@@ -20,9 +20,18 @@ function(skidvio_test_suite name)
     PROPERTIES ENVIRONMENT "SKIDVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
+# The explicit (dense) forms of the MSCKF steps: Givens nullspace projection
+# and QR compression. The updater works in normal-equation form
+# (filter/feature_elimination.h); the tests use these as its references.
+add_library(skidvio_test_reference STATIC support/givens_triangularization.cpp support/nullspace_projection.cpp
+                                          support/measurement_compression.cpp)
+target_link_libraries(skidvio_test_reference PUBLIC skidvio::core)
+target_include_directories(skidvio_test_reference PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+skidvio_warnings(skidvio_test_reference)
+
 skidvio_test_suite(core skidvio::core)
 skidvio_test_suite(frontend skidvio::frontend)
-skidvio_test_suite(filter skidvio::filter)
+skidvio_test_suite(filter skidvio::filter skidvio_test_reference)
 skidvio_test_suite(tools skidvio_tools)
 # test/tools/cli_test.cpp runs the built executable.
 if(TARGET test_tools)

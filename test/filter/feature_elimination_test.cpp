@@ -6,7 +6,7 @@
 
 #include "filter/feature_elimination.h"
 #include "filter/msckf_feature_jacobian.h"
-#include "filter/nullspace_projection.h"
+#include "support/nullspace_projection.h"
 #include "msckf_test_scene.h"
 
 using namespace skidvio;

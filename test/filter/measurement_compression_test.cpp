@@ -2,9 +2,9 @@
 
 #include <random>
 
-#include "filter/measurement_compression.h"
+#include "support/measurement_compression.h"
 #include "filter/msckf_feature_jacobian.h"
-#include "filter/nullspace_projection.h"
+#include "support/nullspace_projection.h"
 #include "msckf_test_scene.h"
 
 using namespace skidvio;

@@ -4,7 +4,7 @@
 #include <random>
 
 #include "filter/msckf_feature_jacobian.h"
-#include "filter/nullspace_projection.h"
+#include "support/nullspace_projection.h"
 #include "msckf_test_scene.h"
 
 using namespace skidvio;

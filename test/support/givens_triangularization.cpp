@@ -1,4 +1,4 @@
-#include "filter/givens_triangularization.h"
+#include "support/givens_triangularization.h"
 
 #include <Eigen/Jacobi>
 

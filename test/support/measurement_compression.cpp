@@ -1,4 +1,4 @@
-#include "filter/measurement_compression.h"
+#include "support/measurement_compression.h"
 
 #include <Eigen/QR>
 #include <stdexcept>

@@ -1,9 +1,9 @@
-#include "filter/nullspace_projection.h"
+#include "support/nullspace_projection.h"
 
 #include <stdexcept>
 #include <string>
 
-#include "filter/givens_triangularization.h"
+#include "support/givens_triangularization.h"
 
 namespace skidvio {
 
