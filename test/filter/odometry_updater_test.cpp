@@ -21,17 +21,24 @@ std::vector<WheelSample> constantWheels(double t_end_s, double o_l, double o_r) 
   return w;
 }
 
-// A state with clones at 0, 0.2, ..., n*0.2 s on a straight line along x at
-// `speed_clones` m/s (O's path), IMU poses through T_I_O.
-State straightLineState(int n, double speed_clones) {
+// O at G's origin, level, xi = kXi, with isotropic IMU and xi variances, and
+// one clone at t = 0.
+State levelStateWithClone(double var_imu, double var_xi) {
   StateInit init;
   init.imu.R_G_I = Mat3::Identity();
   init.imu.p_G_I = kT_I_O.p;
-  init.P_imu = Mat15::Identity() * 1e-4;
+  init.P_imu = Mat15::Identity() * var_imu;
   init.xi = kXi;
-  init.P_xi = Mat5::Identity() * 1e-4;
+  init.P_xi = Mat5::Identity() * var_xi;
   State s(init);
   s.augmentClone();
+  return s;
+}
+
+// A state with clones at 0, 0.2, ..., n*0.2 s on a straight line along x at
+// `speed_clones` m/s (O's path), IMU poses through T_I_O.
+State straightLineState(int n, double speed_clones) {
+  State s = levelStateWithClone(1e-4, 1e-4);
   for (int k = 1; k <= n; ++k) {
     ImuState x = s.imu();
     x.p_G_I = kT_I_O.p + Vec3(speed_clones * 0.2 * k, 0.0, 0.0);
@@ -67,14 +74,7 @@ TEST_CASE("odometry update with FEJ gains no information along the global yaw di
   // estimates (as earlier updates do). Global yaw about G's z at the first
   // estimates, N = [R_k^T e3; e3 x p_k] per clone, must stay unobserved: the
   // update must not change N^T P^-1 N restricted to the clones and xi.
-  StateInit init;
-  init.imu.R_G_I = Mat3::Identity();
-  init.imu.p_G_I = kT_I_O.p;
-  init.P_imu = Mat15::Identity() * 1e-2;
-  init.xi = kXi;
-  init.P_xi = Mat5::Identity() * 1e-4;
-  State s(init);
-  s.augmentClone();
+  State s = levelStateWithClone(1e-2, 1e-4);
   const double o_l = 0.5, o_r = 0.8;
   const std::vector<WheelSample> wheels = constantWheels(0.5, o_l, o_r);
   const OdometryIncrement inc = preintegrateWheels(wheels, 0, fromSeconds(0.5), kXi, OdometryNoise());
@@ -215,14 +215,7 @@ TEST_CASE("odometry update: wheel noise on a gentle arc does not bias xi (denois
 TEST_CASE("odometry update: the roll/pitch floor of an IMU-gap interval only ever loosens the tilt", "[odometry][imu_gap]") {
   // Two clones 1 m apart (0.5 m/s for 2 s) whose relative attitude the
   // propagation left very uncertain, as across an IMU gap (0.1 rad).
-  StateInit init;
-  init.imu.R_G_I = Mat3::Identity();
-  init.imu.p_G_I = kT_I_O.p;
-  init.P_imu = Mat15::Identity() * 1e-4;
-  init.xi = kXi;
-  init.P_xi = Mat5::Identity() * 1e-6;
-  State base(init);
-  base.augmentClone();
+  State base = levelStateWithClone(1e-4, 1e-6);
   ImuState x = base.imu();
   x.p_G_I = kT_I_O.p + Vec3(1.0, 0.0, 0.0);
   Mat15 Qd = Mat15::Identity() * 1e-6;
