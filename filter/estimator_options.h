@@ -53,7 +53,7 @@ struct ImuGapConstraintOptions {
 };
 
 struct EstimatorOptions {
-  int max_clones = 11;
+  int max_clones = 20;
   bool use_camera = true;
   bool use_wheels = true;
   bool use_zupt = true;
