@@ -274,11 +274,17 @@ UpdateResult State::update(const MatX& H, const std::vector<StateBlock>& blocks,
   const VecX dx = Wt.transpose() * Linv_r;
 
   P_.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), -1.0);
+  result.health = checkDiagonal(P_);
+  if (!result.health.ok()) {
+    // Undo: a reset of the whole filter would cost more than losing this
+    // measurement (docs/filter_state.md "Health").
+    P_.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), 1.0);
+    mirrorLowerToUpper(P_);
+    result.status = UpdateStatus::kCovarianceUnhealthy;
+    return result;
+  }
   mirrorLowerToUpper(P_);
   boxplusInPlace(dx);
-
-  result.health = checkDiagonal(P_);
-  if (!result.health.ok()) result.status = UpdateStatus::kCovarianceUnhealthy;
   return result;
 }
 
@@ -331,11 +337,15 @@ UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const s
   w.X.noalias() = w.P_xc * w.G;
   // P_xc A^-1 Lambda P_xc^T is symmetric in exact arithmetic: one triangle, mirrored.
   P_.triangularView<Eigen::Lower>() -= w.X * w.P_xc.transpose();
+  result.health = checkDiagonal(P_);
+  if (!result.health.ok()) {
+    P_.triangularView<Eigen::Lower>() += w.X * w.P_xc.transpose();  // undo, as in update
+    mirrorLowerToUpper(P_);
+    result.status = UpdateStatus::kCovarianceUnhealthy;
+    return result;
+  }
   mirrorLowerToUpper(P_);
   boxplusInPlace(dx);
-
-  result.health = checkDiagonal(P_);
-  if (!result.health.ok()) result.status = UpdateStatus::kCovarianceUnhealthy;
   return result;
 }
 

@@ -98,7 +98,8 @@ enum class UpdateStatus {
   kOk,
   kNonFiniteInput,                 ///< H, r or R has NaN/inf; nothing changed
   kInnovationNotPositiveDefinite,  ///< S = H P H^T + R failed Cholesky; nothing changed
-  kCovarianceUnhealthy,            ///< applied, but the diagonal of P is now bad (see health)
+  kCovarianceUnhealthy,            ///< not applied: it would have left a bad diagonal of P (see health);
+                                   ///< P restored (to rounding), x unchanged
 };
 
 /// Work matrices of State::updateInformation (their values mean nothing to the
@@ -115,7 +116,7 @@ struct UpdateResult {
   UpdateStatus status = UpdateStatus::kOk;
   double mahalanobis_sq = 0.0;  ///< r^T S^-1 r (chi-square with `dof` degrees of freedom)
   int dof = 0;                  ///< number of residual rows
-  CovarianceHealth health;      ///< diagonal check after the update
+  CovarianceHealth health;      ///< diagonal check after the update (of the rejected P if kCovarianceUnhealthy)
   bool ok() const { return status == UpdateStatus::kOk; }
 };
 
@@ -197,7 +198,10 @@ class State {
   /// computed symmetric (docs/filter_state.md "Update"):
   ///   S = H P H^T + R = L L^T,  W = P H^T L^-T,
   ///   dx = W L^-1 r,  P <- P - W W^T,  x <- x [+] dx  (every variable).
-  /// First estimates are not touched. Throws std::invalid_argument on
+  /// If P - W W^T has a non-positive or non-finite diagonal (P was numerically
+  /// indefinite along a direction the measurement pins: docs/filter_state.md
+  /// "Health"), W W^T is added back, x is left alone and the result is
+  /// kCovarianceUnhealthy. First estimates are not touched. Throws std::invalid_argument on
   /// inconsistent sizes or blocks outside the state.
   UpdateResult update(const MatX& H, const std::vector<StateBlock>& blocks, const VecX& r, const MatX& R);
   /// Dense form: H has dim() columns.
@@ -209,7 +213,8 @@ class State {
   /// by the push-through identity H^T S^-1 = (I + Lambda P_cc)^-1 H^T R^-1
   /// (docs/filter_state.md "Update from the normal equations"):
   ///   A = I + Lambda P_cc  (eigenvalues >= 1: invertible even for a singular P_cc),
-  ///   dx = P_xc A^-1 g,   P <- P - P_xc (A^-1 Lambda) P_xc^T  (lower half, mirrored).
+  ///   dx = P_xc A^-1 g,   P <- P - P_xc (A^-1 Lambda) P_xc^T  (lower half, mirrored);
+  /// undone, as in update, when it would leave a bad diagonal.
   /// For a tall H (many more rows than d, e.g. the stacked MSCKF features) it
   /// skips forming or compressing H. The result has dof = 0 and
   /// mahalanobis_sq = 0: r itself is not known here. kInnovationNotPositiveDefinite

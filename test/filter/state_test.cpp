@@ -285,6 +285,42 @@ TEST_CASE("a failed update reports and changes nothing", "[state]") {
   CHECK_THROWS_AS(state.update(H, blocks, VecX::Ones(2), MatX::Identity(3, 3)), std::invalid_argument);
 }
 
+TEST_CASE("an update that would leave a bad diagonal is undone", "[state]") {
+  // P slightly indefinite in the first two rotation errors (correlation
+  // 1 + 1e-4, the kind of rounding a singular P accumulates), and a
+  // measurement of the first one so precise that the second one's variance
+  // would become 0.01 - 0.010001^2 / 0.01 < 0.
+  State state(someInit(false));
+  Mat15 Qd = Mat15::Zero();
+  Qd(0, 1) = Qd(1, 0) = 0.010001;
+  state.applyImuPropagation(state.timeNs(), state.imu(), Mat15::Identity(), Qd, Vec5::Zero());
+  REQUIRE(state.checkHealth(HealthCheckLevel::kDiagonal).ok());
+  const State before = state;
+  const MatX H = MatX::Identity(1, 1);
+  const std::vector<StateBlock> blocks = {{ImuErr::kTheta, 1}};
+  const VecX r = VecX::Constant(1, 0.05);
+  const double R = 1e-12;
+
+  SECTION("standard form") {
+    const UpdateResult result = state.update(H, blocks, r, MatX::Constant(1, 1, R));
+    CHECK(result.status == UpdateStatus::kCovarianceUnhealthy);
+    CHECK(result.health.problem == CovarianceProblem::kNonPositiveDiagonal);
+    CHECK(result.health.row == ImuErr::kTheta + 1);
+  }
+  SECTION("normal equations") {
+    const UpdateResult result = state.updateInformation(H / R, r / R, blocks);
+    CHECK(result.status == UpdateStatus::kCovarianceUnhealthy);
+    CHECK(result.health.row == ImuErr::kTheta + 1);
+  }
+  CHECK(boxminus(state, before).norm() == 0.0);
+  CHECK((state.covariance() - before.covariance()).cwiseAbs().maxCoeff() < 1e-15);
+  CHECK(state.covariance() == state.covariance().transpose());
+  CHECK(state.checkHealth(HealthCheckLevel::kDiagonal).ok());
+  // A measurement the indefinite direction does not break still goes in.
+  CHECK(state.update(H, blocks, r, MatX::Constant(1, 1, 1e-2)).ok());
+  CHECK(boxminus(state, before).norm() > 0.0);
+}
+
 TEST_CASE("the health check finds what is wrong and says where", "[state]") {
   State state(someInit(false));
   CHECK(state.checkHealth(HealthCheckLevel::kFull).ok());
