@@ -185,6 +185,17 @@ TEST_CASE("cli: time jumps and repeated or out-of-order samples are survived and
   CHECK(std::stod(trajectory.back()) > 59.0);
 }
 
+TEST_CASE("cli: montecarlo refuses a bad --xi-init-offset before simulating", "[cli]") {
+  const TempDir dir;
+  const Result r = runSkidvio(
+      "montecarlo --scenario short --seeds 1 --jobs 1 --xi-init-offset 0.08,0.14,-0.1,0.2 --out M", dir.path());
+  INFO(r.output);
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.output, Catch::Contains("skidvio: error: --xi-init-offset: expected 5 comma-separated numbers, "
+                                       "got '0.08,0.14,-0.1,0.2'"));
+  CHECK_FALSE(fs::exists(dir.path() / "M"));
+}
+
 TEST_CASE("cli: bad input exits non-zero with a message naming the file and line", "[cli]") {
   const TempDir dir;
   const fs::path data = simulateShort(dir);

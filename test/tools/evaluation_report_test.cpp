@@ -119,8 +119,27 @@ TEST_CASE("evaluate adds xi and NEES parts, and refuses mismatched time bases", 
   const nlohmann::json j = nlohmann::json::parse(evaluationReportJson(r));
   CHECK(j.at("xi").at("components").at("X_v").at("fraction_inside_3sigma").get<double>() == Approx(0.75));
   CHECK(j.at("xi").at("components").at("X_v").at("inside_since_s").get<double>() == Approx(10.0));
+  // Settled after the default 30 s: only the keyframe at 30 s, inside.
+  CHECK(j.at("xi").at("settle_s").get<double>() == 30.0);
+  CHECK(j.at("xi").at("components").at("X_v").at("with_sigma_after_settle").get<int>() == 1);
+  CHECK(j.at("xi").at("components").at("X_v").at("fraction_inside_3sigma_after_settle").get<double>() == 1.0);
   CHECK(j.at("nees").at("count").get<int>() == 7);
   CHECK(j.at("nees").at("pose").at("expected").get<double>() == 6.0);
+
+  // A settling time past the last keyframe: no settled fraction (null, "n/a"), the whole-run one unchanged.
+  EvaluationOptions late;
+  late.xi_settle_s = 40.0;
+  const EvaluationReport r_late = evaluate(in, late);
+  REQUIRE(r_late.xi);
+  CHECK(r_late.xi->settle_s == 40.0);
+  const nlohmann::json j_late = nlohmann::json::parse(evaluationReportJson(r_late));
+  const nlohmann::json& xv_late = j_late.at("xi").at("components").at("X_v");
+  CHECK(xv_late.at("with_sigma_after_settle").get<int>() == 0);
+  CHECK(xv_late.at("fraction_inside_3sigma_after_settle").is_null());
+  CHECK(xv_late.at("fraction_inside_3sigma").get<double>() == Approx(0.75));
+  CHECK_THAT(evaluationReportMarkdown(r_late), Catch::Contains("inside 3 sigma after 40 s (%)") &&
+                                                   Catch::Contains("| 75.0 | n/a (0) |"));
+  CHECK_THAT(evaluationReportMarkdown(r), Catch::Contains("| 75.0 | 100.0 (1) |"));
 
   EvaluationInputs shifted = loopInputs();
   for (StampedPose& p : shifted.groundtruth) p.t_ns += fromSeconds(1000.0);

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/xi_file.h"
 #include "support/temp_dir.h"
 #include "tools/run/montecarlo_study.h"
 
@@ -28,7 +29,9 @@ MonteCarloOptions shortStudy(const test::TempDir& dir) {
 TEST_CASE("a tiny Monte-Carlo study: 2 seeds of short, 1 variant, a CSV row each with finite numbers",
           "[study][montecarlo]") {
   const test::TempDir dir;
-  const MonteCarloOptions o = shortStudy(dir);
+  MonteCarloOptions o = shortStudy(dir);
+  const Vec5 offset = (Vec5() << 0.08, 0.14, -0.10, 0.2, 0.2).finished();  // the paper's bad start
+  o.xi_init_offset = offset;
   int progress_calls = 0;
   const MonteCarloStudy study = runMonteCarloStudy(o, [&](const MonteCarloProgress& p) {
     ++progress_calls;
@@ -72,6 +75,18 @@ TEST_CASE("a tiny Monte-Carlo study: 2 seeds of short, 1 variant, a CSV row each
   CHECK(study.summaries[0].runs == 2);
   CHECK(study.summaries[0].metrics[studyMetricIndex("drift_norm_m")].count == 2);
   CHECK_THAT(dir.read("study/montecarlo.md"), Catch::Contains("| xi | 2 |"));
+
+  // --xi-init-offset reached every run: its first xi is config/sim_robot.yaml's prior plus the offset,
+  // and config_used.yaml records that prior.
+  const Vec5 prior = (Vec5() << 0.0, 0.282, -0.282, 1.0, 1.0).finished();
+  for (const char* seed : {"short-7", "short-8"}) {
+    const std::vector<StampedXi> xi = XiReader(o.out / "runs" / seed / "xi" / "xi.csv").readAll();
+    REQUIRE_FALSE(xi.empty());
+    CHECK((xi.front().xi - (prior + offset)).cwiseAbs().maxCoeff() < 1e-9);
+  }
+  CHECK_THAT(dir.read("study/runs/short-7/xi/config_used.yaml"),
+             Catch::Contains("xi_prior: [0.08, 0.422, -0.382, 1.2, 1.2]"));
+  CHECK_THAT(dir.read("study/montecarlo.md"), Catch::Contains("xi prior mean offset by [0.08, 0.14, -0.1, 0.2, 0.2]"));
 }
 
 TEST_CASE("a study checks its options before simulating anything", "[study][montecarlo]") {
@@ -88,5 +103,8 @@ TEST_CASE("a study checks its options before simulating anything", "[study][mont
   o.scenario = "short";
   o.seeds = 0;
   CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--seeds"));
+  o.seeds = 1;
+  o.xi_init_offset = (Vec5() << 0.0, -0.3, 0.3, 0.0, 0.0).finished();  // Y_l below Y_r
+  CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--xi-init-offset"));
   CHECK_FALSE(std::filesystem::exists(o.out));
 }

@@ -32,27 +32,31 @@ std::vector<std::string> lines(const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("summary statistics: mean, median, sample std and max, NaN skipped", "[study]") {
+TEST_CASE("summary statistics: mean, median, sample std, min and max, NaN skipped", "[study]") {
   const SummaryStatistics even = summaryStatistics({4.0, 1.0, kNaN, 3.0, 2.0});
   CHECK(even.count == 4);
   CHECK(even.mean == Approx(2.5));
   CHECK(even.median == Approx(2.5));
   CHECK(even.std == Approx(std::sqrt(5.0 / 3.0)));  // sum of squares 5, n - 1 = 3
+  CHECK(even.min == 1.0);
   CHECK(even.max == 4.0);
 
   const SummaryStatistics odd = summaryStatistics({3.0, -1.0, 10.0});
   CHECK(odd.median == 3.0);
   CHECK(odd.mean == Approx(4.0));
   CHECK(odd.std == Approx(std::sqrt((1.0 + 25.0 + 36.0) / 2.0)));
+  CHECK(odd.min == -1.0);
   CHECK(odd.max == 10.0);
 
   const SummaryStatistics one = summaryStatistics({7.5});
   CHECK(one.std == 0.0);
   CHECK(one.median == 7.5);
+  CHECK(one.min == 7.5);
 
   const SummaryStatistics none = summaryStatistics({kNaN, kNaN});
   CHECK(none.count == 0);
   CHECK(std::isnan(none.mean));
+  CHECK(std::isnan(none.min));
   CHECK(std::isnan(none.max));
 }
 
@@ -72,6 +76,7 @@ TEST_CASE("a study summary per variant, with the drift ratio to the first varian
   CHECK(s[0].metrics[drift].mean == Approx(0.3));
   CHECK(s[0].metrics[drift].median == Approx(0.3));
   CHECK(s[0].metrics[drift].std == Approx(0.1));
+  CHECK(s[0].metrics[drift].min == Approx(0.2));
   CHECK(s[0].metrics[drift].max == Approx(0.4));
   CHECK(s[0].metrics[nees].mean == Approx(3.0));
   CHECK(s[0].drift_ratio_to_first == Approx(1.0));
@@ -91,7 +96,8 @@ TEST_CASE("a study summary per variant, with the drift ratio to the first varian
   CHECK_THAT(md, Catch::Contains("# Study\n\na note\n"));
   CHECK_THAT(md, Catch::Contains("| ordinary | 2 (1 failed) | 1.5 ± 0.7071 |"));
   CHECK_THAT(md, Catch::Contains("xi 1.000, ordinary 5.000, no-camera -."));
-  CHECK_THAT(md, Catch::Contains("| final drift (m) | 0.3 | 0.3 | 0.1 | 0.4 | 3 |"));
+  CHECK_THAT(md, Catch::Contains("| metric | mean | median | std | min | max | n |"));
+  CHECK_THAT(md, Catch::Contains("| final drift (m) | 0.3 | 0.3 | 0.1 | 0.2 | 0.4 | 3 |"));
   CHECK_THAT(md, Catch::Contains("## ordinary (2 runs, 1 failed)"));
 }
 
@@ -131,6 +137,9 @@ TEST_CASE("study metrics come from a run's accuracy; absent parts are NaN", "[st
   x.components[0].mean_normalized_error_sq = 0.5;
   x.components[3].mean_normalized_error_sq = 1.5;  // the others held fixed: 0
   x.fraction_all_inside_3sigma = 0.9;
+  x.components[0].fraction_inside_3sigma_after_settle = 0.95;
+  x.components[3].fraction_inside_3sigma_after_settle = 0.85;
+  x.components[1].fraction_inside_3sigma_after_settle = 0.0;  // held fixed: no envelope, not the worst
   a.report.xi = x;
   r.accuracy = a;
   const std::vector<double> v = studyMetricValues(r, 2.0);
@@ -146,5 +155,18 @@ TEST_CASE("study metrics come from a run's accuracy; absent parts are NaN", "[st
   CHECK(v[studyMetricIndex("xi_nees")] == Approx(1.0));     // mean over the two estimated components
   CHECK(v[studyMetricIndex("xi_rmse_X_v_m")] == Approx(0.01));
   CHECK(v[studyMetricIndex("xi_inside_3sigma")] == Approx(0.9));
+  CHECK(v[studyMetricIndex("xi_settled_inside_X_v")] == Approx(0.95));
+  CHECK(v[studyMetricIndex("xi_settled_inside_alpha_l")] == Approx(0.85));
+  CHECK(std::isnan(v[studyMetricIndex("xi_settled_inside_Y_l")]));  // held fixed
+  CHECK(std::isnan(v[studyMetricIndex("xi_settled_inside_alpha_r")]));
+  CHECK(v[studyMetricIndex("xi_settled_inside_worst")] == Approx(0.85));  // min over X_v and alpha_l
   CHECK_THROWS(studyMetricIndex("nope"));
+
+  // An estimated component without keyframes after the settling time: no worst value (not 0, not the others' min).
+  a.report.xi->components[3].fraction_inside_3sigma_after_settle.reset();
+  r.accuracy = a;
+  const std::vector<double> short_run = studyMetricValues(r, 2.0);
+  CHECK(short_run[studyMetricIndex("xi_settled_inside_X_v")] == Approx(0.95));
+  CHECK(std::isnan(short_run[studyMetricIndex("xi_settled_inside_alpha_l")]));
+  CHECK(std::isnan(short_run[studyMetricIndex("xi_settled_inside_worst")]));
 }

@@ -96,3 +96,56 @@ TEST_CASE("xi error against a one-row truth treats it as constant", "[eval]") {
   CHECK(x.count == 3);
   CHECK(x.components[XiIndex::Y_r].final_error == Approx(0.02));
 }
+
+TEST_CASE("xi error: fraction inside 3 sigma after the settling time, counted from the first keyframe", "[eval]") {
+  // Constant truth from 0 s; the first compared keyframe is at 2 s, so with
+  // settle_s = 30 the settled keyframes are those at >= 32 s (31 s is not).
+  std::vector<StampedXi> truth(2);
+  truth[0].t_ns = fromSeconds(0.0);
+  truth[1].t_ns = fromSeconds(100.0);
+  truth[0].xi = truth[1].xi = kXi0;
+  // Y_l error per keyframe against 3 sigma = 0.03: out, out, in, out | in, out, in, in.
+  const double t_s[8] = {2.0, 10.0, 20.0, 31.0, 32.0, 40.0, 50.0, 60.0};
+  const double y_errors[8] = {0.2, -0.05, 0.01, 0.04, -0.029, 0.031, 0.0, -0.02};
+  std::vector<StampedXi> est;
+  for (int i = 0; i < 8; ++i) {
+    StampedXi e;
+    e.t_ns = fromSeconds(t_s[i]);
+    e.xi = kXi0;
+    e.xi(XiIndex::Y_l) += y_errors[i];
+    e.xi(XiIndex::alpha_r) += 0.02;  // inside throughout
+    e.sigma = Vec5::Constant(0.01);
+    est.push_back(e);
+  }
+  const XiError x = xiError(est, truth, 0.01, 30.0);
+  REQUIRE(x.count == 8);
+  CHECK(x.settle_s == 30.0);
+  const XiComponentError& yl = x.components[XiIndex::Y_l];
+  CHECK(yl.fraction_inside_3sigma == Approx(0.5));  // whole run: 20, 32, 50, 60 s of 8
+  CHECK(yl.with_sigma_after_settle == 4);           // 32, 40, 50, 60 s
+  REQUIRE(yl.fraction_inside_3sigma_after_settle);
+  CHECK(*yl.fraction_inside_3sigma_after_settle == Approx(0.75));
+  const XiComponentError& ar = x.components[XiIndex::alpha_r];
+  REQUIRE(ar.fraction_inside_3sigma_after_settle);
+  CHECK(*ar.fraction_inside_3sigma_after_settle == 1.0);
+
+  // Settling time 0: every keyframe counts, as the whole-run fraction.
+  const XiError all = xiError(est, truth, 0.01, 0.0);
+  CHECK(all.components[XiIndex::Y_l].with_sigma_after_settle == 8);
+  REQUIRE(all.components[XiIndex::Y_l].fraction_inside_3sigma_after_settle);
+  CHECK(*all.components[XiIndex::Y_l].fraction_inside_3sigma_after_settle == Approx(0.5));
+
+  // No keyframe after the settling time: count 0 and no fraction (neither 0 nor 1).
+  const XiError none = xiError(est, truth, 0.01, 58.5);
+  for (const XiComponentError& c : none.components) {
+    CHECK(c.with_sigma_after_settle == 0);
+    CHECK_FALSE(c.fraction_inside_3sigma_after_settle);
+  }
+  CHECK(none.components[XiIndex::Y_l].fraction_inside_3sigma == Approx(0.5));
+
+  // Without sigmas there is no envelope, after the settling time either.
+  for (StampedXi& e : est) e.sigma.reset();
+  const XiError no_sigma = xiError(est, truth, 0.01, 30.0);
+  CHECK(no_sigma.components[XiIndex::Y_l].with_sigma_after_settle == 0);
+  CHECK_FALSE(no_sigma.components[XiIndex::Y_l].fraction_inside_3sigma_after_settle);
+}

@@ -1,6 +1,6 @@
 // skidvio eval --est FILE (--dataset DIR | --gt FILE) [--align se3|posyaw|none]
 // [--max-diff S] [--segments 10,20,50,100] [--gps FILE] [--xi FILE]
-// [--xi-truth FILE] [--pose-cov FILE] [--out DIR] [--json]: compare an
+// [--xi-truth FILE] [--xi-settle-s S] [--pose-cov FILE] [--out DIR] [--json]: compare an
 // estimated trajectory with ground truth, GPS and the true xi
 // (docs/evaluation.md). A summary (or, with --json, the JSON report) on
 // stdout; with --out, evaluation.json and evaluation.md in DIR.
@@ -25,6 +25,7 @@ struct EvalArgs {
   std::string estimate, dataset, groundtruth, gps, xi, xi_truth, pose_cov, out;
   std::string align = "posyaw";
   double max_diff_s = 0.01;
+  double xi_settle_s = kDefaultXiSettleSeconds;
   std::vector<double> segments = defaultRpeSegmentLengths();
   bool json = false;
 };
@@ -67,6 +68,7 @@ int runEval(const EvalArgs& a) {
   options.alignment = parseAlignment(a.align);
   options.max_diff_s = a.max_diff_s;
   options.segment_lengths_m = a.segments;
+  options.xi_settle_s = a.xi_settle_s;
 
   const EvaluationInputs inputs = loadEvaluationInputs(files, &notes);
   if (inputs.groundtruth.empty() && inputs.gps.empty()) {
@@ -124,6 +126,11 @@ void addEvalCommand(CLI::App& app, Commands& commands) {
       ->check(CLI::ExistingFile);
   sub->add_option("--xi-truth", a->xi_truth, "true xi (truth/xi.csv format; overrides the dataset's)")
       ->check(CLI::ExistingFile);
+  sub->add_option("--xi-settle-s", a->xi_settle_s,
+                  "settling time, s after the first xi keyframe: the share of keyframes inside +-3 sigma is also "
+                  "reported over the keyframes after it")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--pose-cov", a->pose_cov,
                   "per-keyframe pose covariance for NEES; default: pose_cov.csv beside --est")
       ->check(CLI::ExistingFile);

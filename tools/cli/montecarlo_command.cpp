@@ -1,6 +1,7 @@
 // skidvio montecarlo --scenario NAME --seeds N [--first-seed S]
-// [--variants xi,ordinary,...] [--config FILE] [--set key=value]... [--out DIR]
-// [--jobs N] [--keep-datasets]: a seeded multi-run study (docs/studies.md).
+// [--variants xi,ordinary,...] [--config FILE] [--set key=value]...
+// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--out DIR] [--jobs N]
+// [--keep-datasets]: a seeded multi-run study (docs/studies.md).
 // Simulates each seed, runs every variant on it, writes montecarlo.csv (one
 // row per run) and montecarlo.md (per-variant statistics over the seeds).
 // Progress on stderr; exit 2 when a run failed, naming it.
@@ -11,6 +12,7 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
 #include "tools/run/montecarlo_study.h"
+#include "tools/run/xi_init_offset.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio::cli {
@@ -19,11 +21,12 @@ namespace {
 struct MonteCarloArgs {
   MonteCarloOptions options;
   std::string variants = "xi,ordinary", out;
-  std::string robot_config;
+  std::string robot_config, xi_offset;
 };
 
 int runMonteCarlo(MonteCarloArgs a) {
   MonteCarloOptions& o = a.options;
+  if (!a.xi_offset.empty()) o.xi_init_offset = parseXiInitOffset(a.xi_offset);
   o.variants.clear();
   std::stringstream list(a.variants);
   for (std::string name; std::getline(list, name, ',');)
@@ -68,6 +71,8 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--config", args->options.run_config, "config of the runs (default: each dataset's config.yaml)");
   sub->add_option("--set", args->options.overrides,
                   "override a config key of every run, e.g. filter.max_clones=15 (repeatable)");
+  sub->add_option("--xi-init-offset", args->xi_offset,
+                  "add dXv,dYl,dYr,dal,dar to the xi prior mean of every run, as run --xi-init-offset");
   sub->add_option("--out", args->out, "study folder (default runs/montecarlo-<scenario>)");
   sub->add_option("--jobs", args->options.jobs, "seeds in parallel (default: the number of cores)");
   sub->add_flag("--keep-datasets", args->options.keep_datasets,

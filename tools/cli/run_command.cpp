@@ -9,11 +9,11 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
-#include <sstream>
 
 #include "core/error.h"
 #include "tools/cli/commands.h"
 #include "tools/run/variant_run.h"
+#include "tools/run/xi_init_offset.h"
 
 namespace skidvio::cli {
 namespace {
@@ -35,26 +35,6 @@ std::string defaultConfig(const std::string& dataset) {
   throw InputError(dataset, "no --config given and the dataset has no config.yaml");
 }
 
-Vec5 parseOffset(const std::string& text) {
-  Vec5 v;
-  std::stringstream in(text);
-  std::string field;
-  int i = 0;
-  while (std::getline(in, field, ',')) {
-    if (i >= 5) break;
-    try {
-      std::size_t used = 0;
-      v(i) = std::stod(field, &used);
-      if (used != field.size()) throw std::invalid_argument("trailing");
-    } catch (const std::exception&) {
-      throw InputError("--xi-init-offset", "expected 5 comma-separated numbers, got '" + text + "'");
-    }
-    ++i;
-  }
-  if (i != 5) throw InputError("--xi-init-offset", "expected 5 comma-separated numbers, got '" + text + "'");
-  return v;
-}
-
 int run(const RunArgs& a) {
   RunConfig config = loadRunConfig(a.config.empty() ? defaultConfig(a.dataset) : a.config, a.overrides);
   if (!a.mode.empty()) {
@@ -64,7 +44,7 @@ int run(const RunArgs& a) {
     if (!found) throw InputError("--mode", "expected xi, ordinary or ordinary-b, got '" + a.mode + "'");
   }
   if (a.no_manifold) config.filter.manifold.enabled = false;
-  if (!a.xi_offset.empty()) config.filter.kinematics.xi_prior += parseOffset(a.xi_offset);
+  if (!a.xi_offset.empty()) applyXiInitOffset(parseXiInitOffset(a.xi_offset), config);
   const CameraSource source = a.camera == "tracks" ? CameraSource::kTracks
                               : a.camera == "images" ? CameraSource::kImages
                               : a.camera == "none"   ? CameraSource::kNone

@@ -106,7 +106,7 @@ EvaluationReport evaluate(const EvaluationInputs& in, const EvaluationOptions& o
   }
 
   if (!in.xi_estimate.empty() && !in.xi_truth.empty()) {
-    XiError x = xiError(in.xi_estimate, in.xi_truth, options.max_diff_s);
+    XiError x = xiError(in.xi_estimate, in.xi_truth, options.max_diff_s, options.xi_settle_s);
     if (x.count == 0) {
       r.notes.push_back("no xi estimate lies inside the span of the xi truth " + in.xi_truth_name +
                         "; xi error skipped");

@@ -22,6 +22,7 @@ struct EvaluationOptions {
   Alignment alignment = Alignment::kPosYaw;  ///< for ATE and GPS RMSE
   double max_diff_s = 0.01;                  ///< association tolerance, s (evo's default)
   std::vector<double> segment_lengths_m = defaultRpeSegmentLengths();
+  double xi_settle_s = kDefaultXiSettleSeconds;  ///< xi envelope test after this time, s (xiError)
 };
 
 /// "se3", "posyaw", "none".

@@ -59,11 +59,15 @@ json xiJson(const XiError& x) {
                                {"final_error", c.final_error},
                                {"with_sigma", c.with_sigma},
                                {"fraction_inside_3sigma", c.fraction_inside_3sigma},
+                               {"with_sigma_after_settle", c.with_sigma_after_settle},
+                               {"fraction_inside_3sigma_after_settle",
+                                optionalNumber(c.fraction_inside_3sigma_after_settle)},
                                {"inside_since_s", optionalNumber(c.inside_since_s)},
                                {"mean_normalized_error_sq", c.mean_normalized_error_sq}};
   }
   return {{"count", x.count},
           {"skipped", x.skipped},
+          {"settle_s", x.settle_s},
           {"fraction_all_inside_3sigma", x.fraction_all_inside_3sigma},
           {"all_inside_since_s", optionalNumber(x.all_inside_since_s)},
           {"components", components}};
@@ -75,6 +79,16 @@ std::string num(double v, int decimals = 4) {
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
   return buf;
 }
+
+/// Shortest %g form (30, 12.5), for settings in headings.
+std::string shortNumber(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+/// A fraction as a percentage, "n/a" when absent.
+std::string percentOrNa(const std::optional<double>& f) { return f ? num(100.0 * *f, 1) : "n/a"; }
 
 std::string sinceText(const std::optional<double>& s) { return s ? num(*s, 2) + " s" : "never"; }
 
@@ -219,12 +233,13 @@ std::string evaluationReportMarkdown(const EvaluationReport& r) {
     md << "\n## Kinematic parameters xi\n\n"
        << x.count << " keyframes; all components inside +-3 sigma: " << num(100.0 * x.fraction_all_inside_3sigma, 1)
        << " % of keyframes, from " << sinceText(x.all_inside_since_s) << " on.\n\n";
-    md << "| component | RMSE | mean error | final error | inside 3 sigma (%) | inside since | mean e^2/sigma^2 "
-          "|\n|---|---|---|---|---|---|---|\n";
+    md << "| component | RMSE | mean error | final error | inside 3 sigma (%) | inside 3 sigma after "
+       << shortNumber(x.settle_s) << " s (%) | inside since | mean e^2/sigma^2 |\n|---|---|---|---|---|---|---|---|\n";
     for (int k = 0; k < XiIndex::kDim; ++k) {
       const XiComponentError& c = x.components[static_cast<std::size_t>(k)];
       md << "| " << kXiNames[k] << " | " << num(c.abs_error.rmse, 5) << " | " << num(c.mean_error, 5) << " | "
          << num(c.final_error, 5) << " | " << (c.with_sigma ? num(100.0 * c.fraction_inside_3sigma, 1) : "n/a") << " | "
+         << percentOrNa(c.fraction_inside_3sigma_after_settle) << " (" << c.with_sigma_after_settle << ") | "
          << sinceText(c.inside_since_s) << " | " << (c.with_sigma ? num(c.mean_normalized_error_sq, 3) : "n/a")
          << " |\n";
     }
@@ -286,7 +301,12 @@ std::string evaluationReportSummary(const EvaluationReport& r) {
     for (int k = 0; k < XiIndex::kDim; ++k) {
       out << " " << kXiNames[k] << " " << num(r.xi->components[static_cast<std::size_t>(k)].abs_error.rmse, 4);
     }
-    out << "\n";
+    out << "\n  inside 3 sigma after " << shortNumber(r.xi->settle_s) << " s (%):";
+    for (int k = 0; k < XiIndex::kDim; ++k) {
+      const XiComponentError& c = r.xi->components[static_cast<std::size_t>(k)];
+      out << " " << kXiNames[k] << " " << percentOrNa(c.fraction_inside_3sigma_after_settle);
+    }
+    out << " (" << r.xi->components[0].with_sigma_after_settle << " keyframes)\n";
   }
   if (r.nees) {
     out << "NEES over " << r.nees->count << " keyframes: position " << num(r.nees->position.mean, 3) << ", orientation "

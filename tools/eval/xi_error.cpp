@@ -37,8 +37,10 @@ std::optional<double> insideSince(const std::vector<TimeNs>& t_ns, const std::ve
 
 }  // namespace
 
-XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<StampedXi>& truth, double max_diff_s) {
+XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<StampedXi>& truth, double max_diff_s,
+                double settle_s) {
   XiError out;
+  out.settle_s = settle_s;
   std::vector<TimeNs> t;
   std::vector<Xi> err;
   std::vector<std::optional<Vec5>> sigma;
@@ -54,6 +56,7 @@ XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<Stampe
   }
   out.count = static_cast<int>(t.size());
   if (out.count == 0) return out;
+  const TimeNs settled_from = t.front() + fromSeconds(settle_s);
 
   std::vector<TimeNs> t_sigma;
   std::vector<bool> all_inside;
@@ -63,7 +66,7 @@ XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<Stampe
     std::vector<TimeNs> t_k;
     std::vector<bool> inside;
     double sum = 0.0, sum_nes = 0.0;
-    int nes_count = 0;
+    int nes_count = 0, inside_after_settle = 0;
     for (std::size_t i = 0; i < t.size(); ++i) {
       const double e = err[i](k);
       abs_err.push_back(std::abs(e));
@@ -72,6 +75,10 @@ XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<Stampe
       const double s = (*sigma[i])(k);
       t_k.push_back(t[i]);
       inside.push_back(std::abs(e) <= 3.0 * s);
+      if (t[i] >= settled_from) {
+        ++c.with_sigma_after_settle;
+        if (inside.back()) ++inside_after_settle;
+      }
       if (s > 0.0) {
         sum_nes += e * e / (s * s);
         ++nes_count;
@@ -84,6 +91,9 @@ XiError xiError(const std::vector<StampedXi>& estimate, const std::vector<Stampe
     if (c.with_sigma > 0) {
       c.fraction_inside_3sigma =
           static_cast<double>(std::count(inside.begin(), inside.end(), true)) / c.with_sigma;
+    }
+    if (c.with_sigma_after_settle > 0) {
+      c.fraction_inside_3sigma_after_settle = static_cast<double>(inside_after_settle) / c.with_sigma_after_settle;
     }
     c.inside_since_s = insideSince(t_k, inside);
     if (nes_count > 0) c.mean_normalized_error_sq = sum_nes / nes_count;

@@ -3,10 +3,12 @@
 #include <chrono>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 
 #include "core/config_file.h"
 #include "core/error.h"
+#include "core/icr_model.h"
 #include "tools/run/parallel_jobs.h"
 #include "tools/run/thread_cpu_clock.h"
 #include "tools/sim/dataset_export.h"
@@ -19,6 +21,15 @@ void writeFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
   if (!out) throw InputError(path.string(), "cannot write the file");
+}
+
+/// "[0.08, 0.14, -0.1, 0.2, 0.2]"
+std::string offsetText(const Vec5& v) {
+  std::ostringstream out;
+  out << "[";
+  for (int i = 0; i < 5; ++i) out << (i ? ", " : "") << v(i);
+  out << "]";
+  return out.str();
 }
 
 }  // namespace
@@ -44,8 +55,13 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
   for (const std::string& name : options.variants) {
     Variant v = builtinVariant(name);
     v.overrides.insert(v.overrides.begin(), options.overrides.begin(), options.overrides.end());
+    v.xi_init_offset = options.xi_init_offset;
     // Loads (and discards) the run config with these overrides: a bad key fails now, not after simulating.
-    loadRunConfig(options.run_config.empty() ? options.robot_config : options.run_config, v.overrides);
+    const RunConfig config =
+        loadRunConfig(options.run_config.empty() ? options.robot_config : options.run_config, v.overrides);
+    const std::string xi_problem = xiProblem(config.filter.kinematics.xi_prior + v.xi_init_offset);
+    if (!v.xi_init_offset.isZero() && !xi_problem.empty())
+      throw InputError("--xi-init-offset", "the xi prior plus the offset is unusable: " + xi_problem);
     variants.push_back(v);
   }
   const SkidvioConfig robot = loadConfigFile(options.robot_config);
@@ -131,7 +147,11 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
           std::to_string(last_seed) + " (" + std::to_string(options.seeds) + "), variants " + variant_list + ".",
       "Robot (simulation): `" + options.robot_config + "`; runs: " +
           (options.run_config.empty() ? std::string("each dataset's config.yaml") : "`" + options.run_config + "`") +
-          (override_list.empty() ? "" : " with " + override_list) + ".",
+          (override_list.empty() ? "" : " with " + override_list) +
+          (options.xi_init_offset.isZero()
+               ? std::string()
+               : ", xi prior mean offset by " + offsetText(options.xi_init_offset) + " (`--xi-init-offset`)") +
+          ".",
       "Per-run numbers: montecarlo.csv; metrics described in docs/studies.md."};
   if (study.failed() > 0) notes.push_back("**" + std::to_string(study.failed()) + " runs failed** (see montecarlo.csv).");
   study.markdown = studyMarkdown("Monte-Carlo study: " + options.scenario + ", " + std::to_string(options.seeds) +

@@ -21,6 +21,7 @@ struct MonteCarloOptions {
   std::string robot_config;                ///< skidvio config the simulator's robot comes from (required)
   std::string run_config;                  ///< config of the runs; empty: each dataset's config.yaml
   std::vector<std::string> overrides;      ///< "key=value" for every run, applied before the variant's own
+  Vec5 xi_init_offset = Vec5::Zero();      ///< added to every run's xi prior mean (`--xi-init-offset`)
   std::filesystem::path out;               ///< study folder
   int jobs = 0;                            ///< seeds in parallel; <= 0: one per core
   bool keep_datasets = false;              ///< keep out/data/<scenario>-<seed>/ after its runs
@@ -48,8 +49,9 @@ struct MonteCarloStudy {
 /// studyCsv) and out/montecarlo.md (studyMarkdown); each run's own outputs go
 /// to out/runs/<scenario>-<seed>/<variant>/ and the datasets to
 /// out/data/<scenario>-<seed>/. Options are checked before anything runs:
-/// an unknown scenario or variant, seeds < 1, a config that does not load or
-/// an override with an unknown key throw InputError. A failing run (or
+/// an unknown scenario or variant, seeds < 1, a config that does not load,
+/// an override with an unknown key or an xi_init_offset that makes the xi
+/// prior unusable (xiProblem) throw InputError. A failing run (or
 /// simulation) does not stop the study: it is a failed StudyRun. Progress is
 /// reported through on_progress, one call at a time (from the worker threads).
 MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,

@@ -43,10 +43,13 @@ std::optional<RunAccuracy> evaluateRun(const std::vector<KeyframeRecord>& record
   if (acc.report.xi) {
     XiAccuracy x;
     x.count = acc.report.xi->count;
+    x.settle_s = acc.report.xi->settle_s;
     for (int i = 0; i < XiIndex::kDim; ++i) {
       const XiComponentError& c = acc.report.xi->components[static_cast<std::size_t>(i)];
       x.rmse(i) = c.abs_error.rmse;
       x.inside_3sigma(i) = c.fraction_inside_3sigma;
+      if (c.fraction_inside_3sigma_after_settle)
+        x.inside_3sigma_after_settle(i) = *c.fraction_inside_3sigma_after_settle;
       x.final_error(i) = c.final_error;
     }
     acc.xi = x;

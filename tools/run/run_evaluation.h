@@ -3,6 +3,7 @@
 /// same code as `skidvio eval` (tools/eval/evaluation_report.h) from the
 /// run's keyframes kept in memory, plus the SE(3)-aligned ATE beside the
 /// pos-yaw one, and a few headline numbers for reports and tests.
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,9 @@ namespace skidvio {
 struct XiAccuracy {
   Vec5 rmse = Vec5::Zero();           ///< per component, against the interpolated truth
   Vec5 inside_3sigma = Vec5::Zero();  ///< fraction of keyframes with |error| <= 3 sigma
+  /// The same over the keyframes at least settle_s after the first (NaN: none).
+  Vec5 inside_3sigma_after_settle = Vec5::Constant(std::numeric_limits<double>::quiet_NaN());
+  double settle_s = 0.0;
   Vec5 final_error = Vec5::Zero();
   int count = 0;
 };

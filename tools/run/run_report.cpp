@@ -97,7 +97,9 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
     if (acc->xi) {
       const XiAccuracy& x = *acc->xi;
       out << "| xi RMSE [X_v, Y_l, Y_r, a_l, a_r] | " << x.rmse.transpose() << " |\n"
-          << "| xi inside 3 sigma (fraction) | " << x.inside_3sigma.transpose() << " |\n";
+          << "| xi inside 3 sigma (fraction) | " << x.inside_3sigma.transpose() << " |\n"
+          << "| xi inside 3 sigma after " << std::defaultfloat << x.settle_s << std::fixed
+          << " s (fraction; nan: no keyframe after it) | " << x.inside_3sigma_after_settle.transpose() << " |\n";
     }
     out << "\n";
   }

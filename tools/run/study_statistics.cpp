@@ -11,6 +11,8 @@ namespace skidvio {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// The xi_settled_inside labels say 30 s: the runs use xiError's default settling time.
+static_assert(kDefaultXiSettleSeconds == 30.0, "update the xi_settled_inside labels");
 
 /// The columns, in order; studyMetricValues fills them in the same order.
 const std::vector<StudyMetric> kMetrics = {
@@ -37,6 +39,12 @@ const std::vector<StudyMetric> kMetrics = {
     {"xi_rmse_alpha_l", "xi RMSE alpha_l"},
     {"xi_rmse_alpha_r", "xi RMSE alpha_r"},
     {"xi_inside_3sigma", "xi all inside 3 sigma (fraction)"},
+    {"xi_settled_inside_X_v", "xi inside 3 sigma after 30 s, X_v (fraction)"},
+    {"xi_settled_inside_Y_l", "xi inside 3 sigma after 30 s, Y_l (fraction)"},
+    {"xi_settled_inside_Y_r", "xi inside 3 sigma after 30 s, Y_r (fraction)"},
+    {"xi_settled_inside_alpha_l", "xi inside 3 sigma after 30 s, alpha_l (fraction)"},
+    {"xi_settled_inside_alpha_r", "xi inside 3 sigma after 30 s, alpha_r (fraction)"},
+    {"xi_settled_inside_worst", "xi worst component inside 3 sigma after 30 s (fraction)"},
     {"keyframes", "keyframes"},
     {"cpu_s", "CPU (s)"},
 };
@@ -106,18 +114,30 @@ std::vector<double> studyMetricValues(const VariantResult& result, double cpu_s)
     const XiError& x = *a.report.xi;
     const char* rmse_columns[XiIndex::kDim] = {"xi_rmse_X_v_m", "xi_rmse_Y_l_m", "xi_rmse_Y_r_m", "xi_rmse_alpha_l",
                                                "xi_rmse_alpha_r"};
-    double nes_sum = 0.0;
+    const char* settled_columns[XiIndex::kDim] = {"xi_settled_inside_X_v", "xi_settled_inside_Y_l",
+                                                  "xi_settled_inside_Y_r", "xi_settled_inside_alpha_l",
+                                                  "xi_settled_inside_alpha_r"};
+    double nes_sum = 0.0, settled_worst = kNaN;
     int estimated = 0;
+    bool settled_all = true;  // every estimated component has keyframes after the settling time
     for (int k = 0; k < XiIndex::kDim; ++k) {
       const XiComponentError& c = x.components[static_cast<std::size_t>(k)];
       set(rmse_columns[k], c.abs_error.rmse);
-      // A component held fixed (sigma 0, e.g. mode ordinary) has no normalized error.
+      // A component held fixed (sigma 0, e.g. mode ordinary) has no normalized error and no envelope.
       if (c.mean_normalized_error_sq > 0.0) {
         nes_sum += c.mean_normalized_error_sq;
         ++estimated;
+        if (c.fraction_inside_3sigma_after_settle) {
+          set(settled_columns[k], *c.fraction_inside_3sigma_after_settle);
+          settled_worst = std::isnan(settled_worst) ? *c.fraction_inside_3sigma_after_settle
+                                                    : std::min(settled_worst, *c.fraction_inside_3sigma_after_settle);
+        } else {
+          settled_all = false;
+        }
       }
     }
     if (estimated > 0) set("xi_nees", nes_sum / estimated);
+    if (settled_all) set("xi_settled_inside_worst", settled_worst);
     if (x.components[0].with_sigma > 0) set("xi_inside_3sigma", x.fraction_all_inside_3sigma);
   }
   return v;
@@ -136,7 +156,7 @@ SummaryStatistics summaryStatistics(const std::vector<double>& values) {
   std::vector<double> finite;
   for (double v : values)
     if (std::isfinite(v)) finite.push_back(v);
-  SummaryStatistics s{static_cast<int>(finite.size()), kNaN, kNaN, kNaN, kNaN};
+  SummaryStatistics s{static_cast<int>(finite.size()), kNaN, kNaN, kNaN, kNaN, kNaN};
   if (finite.empty()) return s;
   const double n = static_cast<double>(finite.size());
   double sum = 0.0;
@@ -148,6 +168,7 @@ SummaryStatistics summaryStatistics(const std::vector<double>& values) {
   std::sort(finite.begin(), finite.end());
   const std::size_t mid = finite.size() / 2;
   s.median = finite.size() % 2 ? finite[mid] : 0.5 * (finite[mid - 1] + finite[mid]);
+  s.min = finite.front();
   s.max = finite.back();
   return s;
 }
@@ -225,11 +246,11 @@ std::string studyMarkdown(const std::string& title, const std::vector<std::strin
 
   for (const VariantSummary& s : summaries) {
     md << "\n## " << s.variant << " (" << s.runs << " runs" << (s.failed ? ", " + std::to_string(s.failed) + " failed" : "")
-       << ")\n\n| metric | mean | median | std | max | n |\n| --- | --- | --- | --- | --- | --- |\n";
+       << ")\n\n| metric | mean | median | std | min | max | n |\n| --- | --- | --- | --- | --- | --- | --- |\n";
     for (std::size_t m = 0; m < kMetrics.size(); ++m) {
       const SummaryStatistics& st = s.metrics[m];
       md << "| " << kMetrics[m].label << " | " << number(st.mean) << " | " << number(st.median) << " | "
-         << number(st.std) << " | " << number(st.max) << " | " << st.count << " |\n";
+         << number(st.std) << " | " << number(st.min) << " | " << number(st.max) << " | " << st.count << " |\n";
     }
   }
   return md.str();

@@ -1,7 +1,7 @@
 #pragma once
 /// The numbers of a multi-run study (`skidvio montecarlo`, docs/studies.md):
 /// one row of metrics per (seed, variant) run, their mean, median, standard
-/// deviation and maximum over the seeds per variant, and the tables (CSV
+/// deviation, minimum and maximum over the seeds per variant, and the tables (CSV
 /// and Markdown) made of them.
 #include <cstdint>
 #include <string>
@@ -20,7 +20,8 @@ struct StudyMetric {
 /// The metrics of a study in CSV column order: path length, final drift
 /// (norm, % of length, x, y, z, |z|), ATE (SE(3) and pos-yaw), roll, pitch
 /// and tilt RMSE, NEES (position, orientation, pose), xi NEES and xi RMSE
-/// per component, keyframes and CPU time. docs/studies.md describes each.
+/// per component, xi inside 3 sigma (all components over the run; per
+/// component and the worst estimated one after 30 s), keyframes and CPU time. docs/studies.md describes each.
 const std::vector<StudyMetric>& studyMetrics();
 
 /// Position of `column` in studyMetrics(); std::invalid_argument if unknown.
@@ -44,10 +45,10 @@ std::vector<double> studyMetricValues(const VariantResult& result, double cpu_s)
 StudyRun failedStudyRun(std::uint64_t seed, const std::string& variant, const std::string& error);
 
 /// Statistics over the seeds of one metric. NaN values (not available) are
-/// skipped; with no finite value all four numbers are NaN.
+/// skipped; with no finite value all five numbers are NaN.
 struct SummaryStatistics {
   int count = 0;  ///< finite values used
-  double mean, median, std, max;  ///< std: sample standard deviation (n - 1), 0 for one value
+  double mean, median, std, min, max;  ///< std: sample standard deviation (n - 1), 0 for one value
 };
 SummaryStatistics summaryStatistics(const std::vector<double>& values);
 
@@ -73,7 +74,7 @@ std::string studyCsv(const std::string& scenario, const std::vector<StudyRun>& r
 /// montecarlo.md: `title` and `notes` lines, a headline table (one row per
 /// variant: mean +- std of the main numbers and the drift ratio), the ratio
 /// of each variant's mean drift to the first's, and per variant a table of
-/// mean, median, std, max and count of every metric.
+/// mean, median, std, min, max and count of every metric.
 std::string studyMarkdown(const std::string& title, const std::vector<std::string>& notes,
                           const std::vector<VariantSummary>& summaries);
 

@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "tools/eval/evaluation_report_format.h"
 #include "tools/run/run_report.h"
+#include "tools/run/xi_init_offset.h"
 
 namespace skidvio {
 
@@ -61,8 +62,9 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
 
 VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
                          const std::filesystem::path& out_dir) {
-  const RunConfig config =
+  RunConfig config =
       loadRunConfig(config_path.empty() ? (dataset / "config.yaml").string() : config_path, variant.overrides);
+  applyXiInitOffset(variant.xi_init_offset, config);
   VariantResult r = runIntoFolder(dataset, config, CameraSource::kAuto, out_dir);
   r.variant = variant.name;
   return r;

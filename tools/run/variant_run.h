@@ -17,6 +17,8 @@ namespace skidvio {
 struct Variant {
   std::string name;
   std::vector<std::string> overrides;
+  /// Added to the xi prior mean after loading (applyXiInitOffset), as `run --xi-init-offset`.
+  Vec5 xi_init_offset = Vec5::Zero();
 };
 
 /// The built-in variants by name: xi, ordinary, ordinary-b, no-manifold,
@@ -48,7 +50,7 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
                             double progress_interval_s = 1.0, bool imu_rate_trajectory = false);
 
 /// runIntoFolder for `variant`, with `config_path` (empty: the dataset's
-/// config.yaml) and the variant's overrides.
+/// config.yaml), the variant's overrides and its xi_init_offset.
 VariantResult runVariant(const std::filesystem::path& dataset, const std::string& config_path, const Variant& variant,
                          const std::filesystem::path& out_dir);
 
