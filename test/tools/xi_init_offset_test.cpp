@@ -42,3 +42,18 @@ TEST_CASE("xi init offset: a bad value names the option and repeats what was giv
     }
   }
 }
+
+TEST_CASE("xi init offset: an offset that makes the prior unusable names the option, a zero one passes", "[cli]") {
+  RunConfig config;
+  const Xi prior = (Xi() << 0.0, 0.3, -0.3, 1.0, 1.0).finished();
+  config.filter.kinematics.xi_prior = config.base.robot.kinematics.xi_prior = prior;
+  try {
+    applyXiInitOffset((Vec5() << 0.0, -0.5, 0.5, 0.0, 0.0).finished(), config);  // Y_l < Y_r
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).rfind("--xi-init-offset: the xi prior plus the offset is unusable: ", 0) == 0);
+  }
+  CHECK((config.filter.kinematics.xi_prior - prior).norm() == 0.0);  // left alone
+  applyXiInitOffset(Vec5::Zero(), config);
+  CHECK((config.filter.kinematics.xi_prior - prior).norm() == 0.0);
+}

@@ -8,9 +8,9 @@
 
 #include "core/config_file.h"
 #include "core/error.h"
-#include "core/icr_model.h"
 #include "tools/run/parallel_jobs.h"
 #include "tools/run/thread_cpu_clock.h"
+#include "tools/run/xi_init_offset.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/simulator.h"
 
@@ -56,12 +56,11 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
     Variant v = builtinVariant(name);
     v.overrides.insert(v.overrides.begin(), options.overrides.begin(), options.overrides.end());
     v.xi_init_offset = options.xi_init_offset;
-    // Loads (and discards) the run config with these overrides: a bad key fails now, not after simulating.
-    const RunConfig config =
+    // Loads (and discards) the run config with these overrides and the offset: a bad key or offset fails now,
+    // not after simulating.
+    RunConfig config =
         loadRunConfig(options.run_config.empty() ? options.robot_config : options.run_config, v.overrides);
-    const std::string xi_problem = xiProblem(config.filter.kinematics.xi_prior + v.xi_init_offset);
-    if (!v.xi_init_offset.isZero() && !xi_problem.empty())
-      throw InputError("--xi-init-offset", "the xi prior plus the offset is unusable: " + xi_problem);
+    applyXiInitOffset(v.xi_init_offset, config);
     variants.push_back(v);
   }
   const SkidvioConfig robot = loadConfigFile(options.robot_config);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/icr_model.h"
 
 namespace skidvio {
 
@@ -33,6 +34,9 @@ Vec5 parseXiInitOffset(const std::string& text) {
 }
 
 void applyXiInitOffset(const Vec5& offset, RunConfig& config) {
+  if (offset.isZero()) return;
+  const std::string problem = xiProblem(config.filter.kinematics.xi_prior + offset);
+  if (!problem.empty()) throw InputError("--xi-init-offset", "the xi prior plus the offset is unusable: " + problem);
   config.filter.kinematics.xi_prior += offset;
   config.base.robot.kinematics.xi_prior += offset;
 }

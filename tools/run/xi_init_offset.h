@@ -18,7 +18,8 @@ Vec5 parseXiInitOffset(const std::string& text);
 /// Adds `offset` to the filter's xi prior mean and to the robot section's
 /// kinematics.xi_prior, so that config_used.yaml records the prior the run
 /// used (`run --config config_used.yaml` repeats it). The ordinary modes do
-/// not use the prior.
+/// not use the prior. Throws InputError naming --xi-init-offset when the
+/// prior plus a non-zero offset is unusable (xiProblem, e.g. Y_l <= Y_r).
 void applyXiInitOffset(const Vec5& offset, RunConfig& config);
 
 }  // namespace skidvio
