@@ -104,8 +104,12 @@ Xi5<T> TrueXi::xi(const T& t) const {
   if (xo_.random_walk) {
     const double h = xo_.random_walk_knot_s;
     int j = static_cast<int>(std::floor(tv / h));
+    // Before the first extendTo() (the samples at t = 0) only the three zero
+    // points of the start exist: the missing ones are zero too, never read
+    // past the vector (that read gave NaNs once the heap held other data).
+    const int size = static_cast<int>(control_.size());
+    if (j + 3 >= size) j = size - 4;
     if (j < 0) j = 0;
-    if (j + 3 >= static_cast<int>(control_.size())) j = static_cast<int>(control_.size()) - 4;
     const T u = t * (1.0 / h) - static_cast<double>(j);
     const T u2 = u * u, u3 = u2 * u;
     const T om = 1.0 - u;
@@ -113,9 +117,9 @@ Xi5<T> TrueXi::xi(const T& t) const {
     const T b1 = (u3 * 3.0 - u2 * 6.0 + 4.0) * (1.0 / 6.0);
     const T b2 = (u3 * -3.0 + u2 * 3.0 + u * 3.0 + 1.0) * (1.0 / 6.0);
     const T b3 = u3 * (1.0 / 6.0);
-    for (int i = 0; i < 5; ++i) {
-      out[i] += b0 * control_[j](i) + b1 * control_[j + 1](i) + b2 * control_[j + 2](i) + b3 * control_[j + 3](i);
-    }
+    auto point = [&](int index) { return index < size ? control_[index] : Xi::Zero().eval(); };
+    const Xi c0 = point(j), c1 = point(j + 1), c2 = point(j + 2), c3 = point(j + 3);
+    for (int i = 0; i < 5; ++i) out[i] += b0 * c0(i) + b1 * c1(i) + b2 * c2(i) + b3 * c3(i);
   }
   return out;
 }
