@@ -257,6 +257,12 @@ ImuPropagator::ImuPropagator(const PropagatorParams& params)
   }
 }
 
+void ImuPropagator::setMaxGapS(double max_gap_s) {
+  if (!std::isfinite(max_gap_s) || max_gap_s <= 0.0)
+    throw std::invalid_argument("ImuPropagator: gap.max_gap_s must be positive");
+  params_.gap.max_gap_s = max_gap_s;
+}
+
 ImuPropagation ImuPropagator::propagateImu(const ImuState& x0, const ImuState& x0_fej,
                                            const std::vector<ImuSample>& samples, TimeNs t0_ns,
                                            TimeNs t1_ns) const {

@@ -47,7 +47,10 @@ struct ImuNoise {
 /// a constant reading error of sigma: rotation ~ sigma_gyro L, velocity ~
 /// sigma_accel L, whatever the number of steps the gap is cut into.
 struct ImuGapNoise {
-  double max_gap_s = 0.025;   ///< sample spacing above which the readings count as missing, s
+  /// Sample spacing above which the readings count as missing, s. The
+  /// estimator sets it from the data (EstimatorOptions::imu_gap_spacings)
+  /// unless the config fixes it.
+  double max_gap_s = 0.025;
   double sigma_gyro = 0.5;    ///< rad/s: unknown deviation of the angular rate from the bridged reading
   double sigma_accel = 2.0;   ///< m/s^2: unknown deviation of the specific force from the bridged reading
 };
@@ -115,6 +118,9 @@ class ImuPropagator {
   explicit ImuPropagator(const PropagatorParams& params);
 
   const PropagatorParams& params() const { return params_; }
+  /// The spacing above which readings count as missing (s, > 0): the
+  /// estimator sets it from the measured sample spacing.
+  void setMaxGapS(double max_gap_s);
   /// g_G = [0, 0, -|g|], m/s^2.
   const Vec3& gravity() const { return g_G_; }
 

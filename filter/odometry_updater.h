@@ -67,6 +67,11 @@ class OdometryUpdater {
  public:
   OdometryUpdater(const OdometryUpdateOptions& options, const Pose& T_I_O);
 
+  /// The wheel-sample spacing above which an interval is not used (s): the
+  /// estimator sets it from the measured spacing.
+  void setMaxSampleGapS(double max_gap_s) { options_.max_sample_gap_s = max_gap_s; }
+  double maxSampleGapS() const { return options_.max_sample_gap_s; }
+
   /// Uses the interval between the clones at t0 and t1 (both in the state).
   /// Counts consecutive rejections (see release_xi_after_rejections) and
   /// feeds the xi step detector (options.xi_step) with every gated interval.
