@@ -50,12 +50,14 @@ void writeImuOptions(ConfigWriter& out, const ImuOptions& imu) {
 void readWheelOptions(ConfigReader& in, WheelOptions& wheels) {
   in.readPositive("rate_hz", wheels.rate_hz);
   in.readPositive("speed_noise_density", wheels.speed_noise_density);
+  in.readInRange("time_offset_s", wheels.time_offset_s, -2.0, 2.0);
 }
 
 void writeWheelOptions(ConfigWriter& out, const WheelOptions& wheels) {
   out.write("rate_hz", wheels.rate_hz, "Hz");
   out.write("speed_noise_density", wheels.speed_noise_density,
             "m/s/sqrt(Hz); per sample: this * sqrt(rate_hz) m/s");
+  out.write("time_offset_s", wheels.time_offset_s, "s, added to wheel stamps to put them on the IMU clock");
 }
 
 // --- kinematics ---------------------------------------------------------------
@@ -126,6 +128,7 @@ void readCameraOptions(ConfigReader& in, CameraOptions& camera) {
 
   in.readPositive("rate_hz", camera.rate_hz);
   in.readPositive("pixel_noise_sigma", camera.pixel_noise_sigma);
+  in.readInRange("time_offset_s", camera.time_offset_s, -1.0, 1.0);
 }
 
 void writeCameraOptions(ConfigWriter& out, const CameraOptions& camera) {
@@ -140,6 +143,7 @@ void writeCameraOptions(ConfigWriter& out, const CameraOptions& camera) {
   out.writeTransform("T_cam_imu", camera.T_I_C.inverse(), "Kalibr: maps IMU-frame points into the camera frame, m");
   out.write("rate_hz", camera.rate_hz, "Hz");
   out.write("pixel_noise_sigma", camera.pixel_noise_sigma, "px");
+  out.write("time_offset_s", camera.time_offset_s, "s, added to frame stamps to put them on the IMU clock (Kalibr timeshift_cam_imu)");
 }
 
 // --- robot --------------------------------------------------------------------

@@ -36,6 +36,10 @@ struct ImuOptions {
 struct WheelOptions {
   double rate_hz = 100.0;              ///< Hz
   double speed_noise_density = 5e-3;   ///< m/s/sqrt(Hz) (0.05 m/s per sample at 100 Hz)
+  /// Added to every wheel stamp to put it on the IMU's clock (s): a wheel
+  /// stream that lags the gyro by 0.4 s (smoothed controller odometry) has
+  /// -0.4. `skidvio doctor` measures it from the yaw rates.
+  double time_offset_s = 0.0;
 
   /// Standard deviation of one speed sample, m/s.
   double speedSigmaPerSample() const { return speed_noise_density * std::sqrt(rate_hz); }
@@ -62,6 +66,9 @@ struct CameraOptions {
   Pose T_I_C;
   double rate_hz = 10.0;           ///< Hz
   double pixel_noise_sigma = 1.0;  ///< px, standard deviation of a feature's u and v
+  /// Added to every frame stamp to put it on the IMU's clock (s); Kalibr's
+  /// timeshift_cam_imu (t_imu = t_cam + shift).
+  double time_offset_s = 0.0;
 };
 
 /// Everything about the robot.

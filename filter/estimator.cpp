@@ -59,6 +59,9 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
+      divergence_(options.divergence),
+      imu_spacing_(options.sampling.imu_rate_hz),
+      wheel_spacing_(options.sampling.wheel_rate_hz),
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
                         XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}) {
   if (options_.use_camera) {
@@ -70,6 +73,34 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
   const XiOptions& k = options_.kinematics;
   validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
+  updateSamplingLimits(0);
+}
+
+// --- limits from the data -------------------------------------------------------
+
+void Estimator::updateSamplingLimits(TimeNs t_ns) {
+  const SamplingLimitOptions& o = options_.sampling;
+  const double dt_imu = imu_spacing_.spacingS(), dt_wheel = wheel_spacing_.spacingS();
+  imu_gap_limit_s_ = o.imu_max_gap_s > 0.0 ? o.imu_max_gap_s : o.imu_gap_spacings * dt_imu;
+  propagator_.setMaxGapS(imu_gap_limit_s_);
+  propagator_xi_held_.setMaxGapS(imu_gap_limit_s_);
+  odometry_.setMaxSampleGapS(o.wheel_max_gap_s > 0.0 ? o.wheel_max_gap_s : o.wheel_gap_spacings * dt_wheel);
+  still_window_s_ = std::max({options_.still_window_s, o.still_imu_samples * dt_imu, o.still_wheel_samples * dt_wheel});
+  init_window_s_ = std::max({options_.init_window_s, o.init_imu_samples * dt_imu, o.init_wheel_samples * dt_wheel});
+  still_ = options_.initialization.still;
+  if (still_.recent_s > 0.0)
+    still_.recent_s = std::max({still_.recent_s, o.recent_imu_samples * dt_imu, o.recent_wheel_samples * dt_wheel});
+  reportRateMismatch(t_ns, "imu0", imu_spacing_, imu_rate_reported_);
+  reportRateMismatch(t_ns, "wheel0", wheel_spacing_, wheel_rate_reported_);
+}
+
+void Estimator::reportRateMismatch(TimeNs t_ns, const char* stream, const SampleSpacing& spacing, bool& reported) {
+  if (reported || !spacing.measured() || spacing.rateMismatch() <= options_.sampling.rate_mismatch_warning) return;
+  reported = true;
+  std::ostringstream msg;
+  msg << stream << ": measured rate " << 1.0 / spacing.spacingS() << " Hz, the config says "
+      << spacing.configuredRateHz() << " Hz: the limits follow the measured rate (set rate_hz to silence this)";
+  event(t_ns, msg.str());
 }
 
 // --- input --------------------------------------------------------------------
@@ -81,7 +112,18 @@ void Estimator::addImu(const ImuSample& s) {
     event(s.t_ns, "IMU sample dropped (non-finite or not after the previous one)");
     return;
   }
+  const SampleRangeOptions& range = options_.sample_range;
+  if (s.w_m.cwiseAbs().maxCoeff() > range.max_gyro_rad_s || s.a_m.cwiseAbs().maxCoeff() > range.max_accel_m_s2) {
+    ++counters_.imu_out_of_range;
+    std::ostringstream msg;
+    msg << "IMU sample dropped: beyond the physical range (gyro " << s.w_m.transpose() << " rad/s, accel "
+        << s.a_m.transpose() << " m/s^2)";
+    event(s.t_ns, msg.str());
+    return;
+  }
   imu_.push_back(s);
+  imu_spacing_.add(s.t_ns);
+  updateSamplingLimits(s.t_ns);
   if (!initialized()) {
     tryInitialize();
     return;
@@ -96,7 +138,16 @@ void Estimator::addWheel(const WheelSample& s) {
     event(s.t_ns, "wheel sample dropped (non-finite or not after the previous one)");
     return;
   }
+  if (std::max(std::abs(s.v_left), std::abs(s.v_right)) > options_.sample_range.max_wheel_speed_m_s) {
+    ++counters_.wheel_out_of_range;
+    std::ostringstream msg;
+    msg << "wheel sample dropped: beyond the physical range (" << s.v_left << ", " << s.v_right << " m/s)";
+    event(s.t_ns, msg.str());
+    return;
+  }
   wheels_.push_back(s);
+  wheel_spacing_.add(s.t_ns);
+  updateSamplingLimits(s.t_ns);
   if (!initialized()) return;
 
   // Observability of xi from the motion: wheel speeds and the gyro's yaw rate of O.
@@ -163,7 +214,7 @@ void Estimator::addFrame(const FeatureFrame& frame) {
 }
 
 bool Estimator::imuSilentAt(TimeNs t_ns) const {
-  return !imu_.empty() && toSeconds(t_ns - imu_.back().t_ns) > options_.propagation.gap.max_gap_s;
+  return !imu_.empty() && toSeconds(t_ns - imu_.back().t_ns) > imu_gap_limit_s_;
 }
 
 void Estimator::deferForImuGap(const FeatureFrame& frame) {
@@ -210,14 +261,16 @@ std::vector<KeyframeEstimate> Estimator::takeEstimates() {
 void Estimator::tryInitialize() {
   if (imu_.size() < 2 || wheels_.size() < 2) return;
   const TimeNs t = imu_.back().t_ns;
-  const TimeNs t0 = t - fromSeconds(options_.init_window_s);
+  const TimeNs t0 = t - fromSeconds(init_window_s_);
   if (imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return;  // not enough data yet
   const std::vector<ImuSample> imu = window(imu_, t0, t);
   const std::vector<WheelSample> wheels = window(wheels_, t0, t);
   if (imu.size() < 2 || wheels.size() < 2) return;
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
-  const InitialState init = initializeState(imu, wheels, calib_.T_I_O, xi, options_.initialization);
+  InitializerOptions init_options = options_.initialization;
+  init_options.still = still_;  // with the trailing part sized for the measured rates
+  const InitialState init = initializeState(imu, wheels, calib_.T_I_O, xi, init_options);
   initial_ = makeStateInit(init);
   state_ = std::make_unique<State>(initial_);
   last_keyframe_ns_ = init.t_ns;
@@ -280,9 +333,9 @@ MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns, bool still) cons
 }
 
 bool Estimator::isStill(TimeNs t_ns) const {
-  const TimeNs t0 = t_ns - fromSeconds(options_.still_window_s);
+  const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
   if (imu_.empty() || wheels_.empty() || imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return false;
-  return detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), options_.initialization.still).still;
+  return detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), still_).still;
 }
 
 KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
@@ -311,7 +364,7 @@ void Estimator::propagateTo(TimeNs t_ns) {
   // A gap (docs/filter_state.md "IMU gaps") is propagated through with the
   // gap process noise; it is counted once, reported when first seen while
   // the IMU is still silent and again when the samples after it arrive.
-  if (report.max_gap_s <= options_.propagation.gap.max_gap_s) return;
+  if (report.max_gap_s <= imu_gap_limit_s_) return;
   imu_gap_since_clone_ = true;
   if (report.gap_begin_ns != imu_gap_seen_ns_) {
     imu_gap_seen_ns_ = report.gap_begin_ns;
@@ -329,8 +382,8 @@ void Estimator::propagateTo(TimeNs t_ns) {
 void Estimator::processStill(TimeNs t_ns) {
   if (t_ns <= state_->timeNs()) return;
   propagateTo(t_ns);
-  const TimeNs t0 = t_ns - fromSeconds(options_.still_window_s);
-  const StillStats still = detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), options_.initialization.still);
+  const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
+  const StillStats still = detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), still_);
   if (!zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt).ok()) {
     ++counters_.update_failures;
     event(t_ns, "zero-velocity update failed");
@@ -445,6 +498,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   xi_degenerate_ = obs.degenerate;
   xi_observability_value_ = obs.excitation;
   checkHealthAndRecover(t);
+  if (options_.use_wheels) checkDivergence(t, odo);
 
   last_keyframe_ns_ = t;
   ++counters_.keyframes;
@@ -510,12 +564,76 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
   last_keyframe_ns_ = s.t_ns;
 }
 
+std::optional<PlanarVelocity> Estimator::wheelVelocity(TimeNs t_ns, double window_s) const {
+  const std::vector<WheelSample> recent = window(wheels_, t_ns - fromSeconds(window_s), t_ns);
+  if (recent.empty()) return std::nullopt;
+  double v_l = 0.0, v_r = 0.0;
+  for (const WheelSample& w : recent) {
+    v_l += w.v_left;
+    v_r += w.v_right;
+  }
+  const double n = static_cast<double>(recent.size());
+  return icrVelocity(state_->xi(), v_l / n, v_r / n);
+}
+
+void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry) {
+  const ImuState& x = state_->imu();
+  const Mat3 R_G_O = x.R_G_I * calib_.T_I_O.R;
+  // Velocity of O: v_G_O = v_G_I + R_G_I (w_I x p_I_O), w_I from the latest gyro sample.
+  const Vec3 w_I = imu_.empty() ? Vec3::Zero() : Vec3(imu_.back().w_m - x.b_g);
+  DivergenceInput in;
+  in.v_filter_O = R_G_O.transpose() * (x.v_G_I + x.R_G_I * w_I.cross(calib_.T_I_O.p));
+  // Over a few wheel samples: one sample of encoder noise is not a velocity.
+  const double window_s = std::max(0.3, 3.0 * wheel_spacing_.spacingS());
+  const std::optional<PlanarVelocity> wheels = wheelVelocity(t_ns, window_s);
+  if (wheels) {
+    in.wheels_valid = true;
+    in.v_wheels_O = Vec3((*wheels)(0), (*wheels)(1), 0.0);
+  }
+  const Vec3 p_G_O = (x.pose() * calib_.T_I_O).p;
+  if (last_estimate_p_G_O_ && odometry.outcome != OdometryUpdateOutcome::kNoSamples) {
+    in.estimate_step_m = (p_G_O - *last_estimate_p_G_O_).head<2>().norm();
+    in.wheel_distance_m = odometry.distance_m;
+  }
+  last_estimate_p_G_O_ = p_G_O;
+  in.odometry_rejected = odometry.outcome == OdometryUpdateOutcome::kGatedOut;
+  in.odometry_used = odometry.outcome == OdometryUpdateOutcome::kApplied ||
+                     odometry.outcome == OdometryUpdateOutcome::kAppliedAfterXiRelease;
+  const std::string why = divergence_.observe(in);
+  if (divergence_.jumped()) {
+    ++counters_.estimate_jumps;
+    std::ostringstream msg;
+    msg << "estimate jumped " << in.estimate_step_m << " m between keyframes while the wheels drove "
+        << in.wheel_distance_m << " m";
+    event(t_ns, msg.str());
+  }
+  if (why.empty() || !wheels) return;
+
+  // Repair: the velocity the wheels give, and the uncertainty of a start in
+  // motion on everything that could have carried the filter away.
+  const Vec3 w_O(0.0, 0.0, (*wheels)(2));
+  const Vec3 v_G_I = R_G_O * in.v_wheels_O - x.R_G_I * (calib_.T_I_O.R * w_O).cross(calib_.T_I_O.p);
+  const InitializerOptions& init = options_.initialization;
+  state_->resetVelocity(v_G_I, init.sigma_velocity_moving * init.sigma_velocity_moving);
+  auto widen = [&](int offset, int size, double sigma) {
+    state_->addProcessNoise({StateLayout::kImuOffset + offset, size}, VecX::Constant(size, sigma * sigma));
+  };
+  widen(ImuErr::kTheta, 3, init.sigma_roll_pitch);
+  widen(ImuErr::kBg, 3, init.sigma_gyro_bias_moving);
+  widen(ImuErr::kBa, 3, init.sigma_accel_bias);
+  if (options_.kinematics.mode == KinematicsMode::kXi)
+    state_->addProcessNoise(State::xiBlock(), options_.kinematics.xi_prior_sigma.array().square().matrix());
+  ++counters_.divergence_recoveries;
+  event(t_ns, "divergence: " + why + ": velocity re-initialized from the wheels, attitude, IMU-bias and xi "
+              "covariances widened");
+}
+
 void Estimator::trimBuffers() {
   // IMU: what the still window needs behind the state time. Wheels: from the
   // last keyframe (the next odometry interval starts there) or the still window.
-  const TimeNs keep_imu = state_->timeNs() - fromSeconds(options_.still_window_s + 0.1);
+  const TimeNs keep_imu = state_->timeNs() - fromSeconds(still_window_s_ + 0.1);
   const TimeNs keep_wheels =
-      std::min(last_keyframe_ns_, state_->timeNs() - fromSeconds(options_.still_window_s + 0.1)) - fromSeconds(0.05);
+      std::min(last_keyframe_ns_, state_->timeNs() - fromSeconds(still_window_s_ + 0.1)) - fromSeconds(0.05);
   auto trim = [](auto& buffer, TimeNs keep_from) {
     // Keep one sample before keep_from so interpolation at keep_from works.
     auto it = std::lower_bound(buffer.begin(), buffer.end(), keep_from,

@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "core/camera_model.h"
+#include "core/sample_spacing.h"
+#include "filter/divergence_monitor.h"
 #include "filter/estimator_options.h"
 #include "filter/feature_database.h"
 #include "filter/imu_rate_predictor.h"
@@ -84,8 +86,11 @@ struct EstimatorCounters {
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
   long undistort_failed = 0;
   long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
-  long imu_gaps = 0;             ///< IMU data gaps longer than propagation.gap.max_gap_s, each counted once
+  long imu_gaps = 0;             ///< IMU data gaps longer than the gap limit (from the data), each counted once
   long update_failures = 0, covariance_resets = 0;
+  long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
+  long estimate_jumps = 0;  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
+  long divergence_recoveries = 0;  ///< velocity re-initialized from the wheels (divergence_monitor.h)
 };
 
 /// A fault and when it happened.
@@ -119,6 +124,9 @@ class Estimator {
   static constexpr std::size_t kMaxEvents = 200;
   /// Null before initialization.
   const State* state() const { return state_.get(); }
+  /// Median sample spacings measured so far (s; the configured rates' before a few samples).
+  double imuSpacingS() const { return imu_spacing_.spacingS(); }
+  double wheelSpacingS() const { return wheel_spacing_.spacingS(); }
   /// T_G_O at the latest accepted IMU sample (stamped with its time; the
   /// state time if that is later): the filter's mean of the last update
   /// carried forward through the IMU samples since, mean only, without any
@@ -140,7 +148,7 @@ class Estimator {
   /// still: isStill(t_ns), computed once by the caller.
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;
   bool isStill(TimeNs t_ns) const;
-  /// The latest IMU sample is older than t_ns by more than propagation.gap.max_gap_s.
+  /// The latest IMU sample is older than t_ns by more than the IMU gap limit.
   bool imuSilentAt(TimeNs t_ns) const;
   /// A frame while the IMU is silent and a keyframe is pending: it replaces
   /// the pending request if it is a keyframe itself, so the one keyframe
@@ -152,7 +160,18 @@ class Estimator {
   void processStill(TimeNs t_ns);
   void propagateTo(TimeNs t_ns);
   void checkHealthAndRecover(TimeNs t_ns);
+  /// The divergence monitor's verdict on this keyframe and, when it fires,
+  /// the repair: velocity from the wheels, attitude, bias and xi covariances
+  /// widened to their initial sigmas, an event.
+  void checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry);
+  /// Mean ICR velocity of O (vx, vy, yaw rate, in O) over the wheel samples
+  /// of the last `window_s` before t_ns; nullopt without samples there.
+  std::optional<PlanarVelocity> wheelVelocity(TimeNs t_ns, double window_s) const;
   void trimBuffers();
+  /// Limits from the measured sample spacing (SamplingLimitOptions); t_ns
+  /// stamps the report of a rate that disagrees with the config.
+  void updateSamplingLimits(TimeNs t_ns);
+  void reportRateMismatch(TimeNs t_ns, const char* stream, const SampleSpacing& spacing, bool& reported);
   void event(TimeNs t_ns, const std::string& what);
   KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
   /// T_G_O = T_G_I T_I_O of an IMU state (DESIGN.md section 6).
@@ -167,7 +186,17 @@ class Estimator {
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;
   XiObservabilityWindow xi_observability_;
+  DivergenceMonitor divergence_;
+  std::optional<Vec3> last_estimate_p_G_O_;  ///< O's position at the previous keyframe estimate
   ImuRatePredictor imu_rate_;  ///< only used by predictedPoseAtLatestImu
+
+  SampleSpacing imu_spacing_, wheel_spacing_;
+  bool imu_rate_reported_ = false, wheel_rate_reported_ = false;
+  // The limits in force (updateSamplingLimits).
+  double imu_gap_limit_s_ = 0.0;
+  double still_window_s_ = 0.0;
+  double init_window_s_ = 0.0;
+  StillDetectorOptions still_;
 
   std::unique_ptr<State> state_;
   StateInit initial_;  ///< kept for covariance resets

@@ -43,7 +43,8 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.readNonNegative("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m);
     w.readNonNegative("roll_pitch_per_sqrt_m", o.odometry.noise.roll_pitch_per_sqrt_m);
     w.readPositive("chi2_multiplier", o.odometry.chi2_multiplier);
-    w.readPositive("max_sample_gap_s", o.odometry.max_sample_gap_s);
+    w.readNonNegative("max_sample_gap_s", o.sampling.wheel_max_gap_s);
+    w.readPositive("max_sample_gap_spacings", o.sampling.wheel_gap_spacings);
     w.readInRange("release_xi_after_rejections", o.odometry.release_xi_after_rejections, 0, 1000);
     w.readNonNegative("xi_release_sigma", o.odometry.xi_release_sigma);
     w.read("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian);
@@ -60,11 +61,36 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
   }
   {
     ConfigReader g = in.child("imu_gap");
-    g.readPositive("max_gap_s", o.propagation.gap.max_gap_s);
+    g.readNonNegative("max_gap_s", o.sampling.imu_max_gap_s);
+    g.readPositive("max_gap_spacings", o.sampling.imu_gap_spacings);
     g.readNonNegative("sigma_gyro", o.propagation.gap.sigma_gyro);
     g.readNonNegative("sigma_accel", o.propagation.gap.sigma_accel);
     g.readNonNegative("roll_pitch_per_sqrt_m", o.imu_gap.odometry_roll_pitch_per_sqrt_m);
     g.read("manifold", o.imu_gap.manifold);
+  }
+  {
+    ConfigReader h = in.child("health");
+    h.read("divergence_recovery", o.divergence.enabled);
+    h.readPositive("divergence_speed_abs_m_s", o.divergence.speed_abs_m_s);
+    h.readPositive("divergence_speed_rel", o.divergence.speed_rel);
+    h.readInRange("divergence_keyframes", o.divergence.speed_keyframes, 1, 1000);
+    h.readPositive("jump_abs_m", o.divergence.jump_abs_m);
+    h.readNonNegative("jump_rel", o.divergence.jump_rel);
+    h.readInRange("divergence_rejection_streak", o.divergence.rejection_streak, 0, 100000);
+    h.readPositive("max_gyro_rad_s", o.sample_range.max_gyro_rad_s);
+    h.readPositive("max_accel_m_s2", o.sample_range.max_accel_m_s2);
+    h.readPositive("max_wheel_speed_m_s", o.sample_range.max_wheel_speed_m_s);
+  }
+  {
+    // Initial uncertainty (filter/initializer.h): every sigma of the first state.
+    ConfigReader i = in.child("initialization");
+    InitializerOptions& n = o.initialization;
+    i.readPositive("sigma_roll_pitch_rad", n.sigma_roll_pitch);
+    i.readPositive("sigma_velocity_still", n.sigma_velocity_still);
+    i.readPositive("sigma_velocity_moving", n.sigma_velocity_moving);
+    i.readPositive("sigma_gyro_bias_still", n.sigma_gyro_bias_still);
+    i.readPositive("sigma_gyro_bias_moving", n.sigma_gyro_bias_moving);
+    i.readPositive("sigma_accel_bias", n.sigma_accel_bias);
   }
   {
     ConfigReader z = in.child("zupt");
@@ -146,7 +172,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m, "m/sqrt(m), terrain roughness");
   out.write("roll_pitch_per_sqrt_m", o.odometry.noise.roll_pitch_per_sqrt_m, "rad/sqrt(m), terrain roughness");
   out.write("chi2_multiplier", o.odometry.chi2_multiplier);
-  out.write("max_sample_gap_s", o.odometry.max_sample_gap_s, "s");
+  out.write("max_sample_gap_s", o.sampling.wheel_max_gap_s, "s, wheel spacing above which an interval is skipped; 0 = from the data");
+  out.write("max_sample_gap_spacings", o.sampling.wheel_gap_spacings, "median wheel spacings above which an interval is skipped");
   out.write("release_xi_after_rejections", o.odometry.release_xi_after_rejections,
             "consecutive rejections before xi is released (terrain change); 0 = never");
   out.write("xi_release_sigma", o.odometry.xi_release_sigma, "added to xi's sigma on a terrain change");
@@ -166,12 +193,35 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.endSection();
   out.endSection();
   out.beginSection("imu_gap");
-  out.write("max_gap_s", o.propagation.gap.max_gap_s, "s, IMU sample spacing above which readings count as missing");
+  out.write("max_gap_s", o.sampling.imu_max_gap_s, "s, IMU sample spacing above which readings count as missing; 0 = from the data");
+  out.write("max_gap_spacings", o.sampling.imu_gap_spacings, "median IMU spacings above which readings count as missing");
   out.write("sigma_gyro", o.propagation.gap.sigma_gyro, "rad/s, deviation of the rate from the bridged reading");
   out.write("sigma_accel", o.propagation.gap.sigma_accel, "m/s^2, deviation of the specific force from the bridged reading");
   out.write("roll_pitch_per_sqrt_m", o.imu_gap.odometry_roll_pitch_per_sqrt_m,
             "rad/sqrt(m), least odometry roll/pitch roughness over a gap");
   out.write("manifold", o.imu_gap.manifold, "ground-manifold update on clones over a gap");
+  out.endSection();
+  out.beginSection("health");
+  out.write("divergence_recovery", o.divergence.enabled, "repair the state when it leaves what the wheels allow");
+  out.write("divergence_speed_abs_m_s", o.divergence.speed_abs_m_s, "m/s, filter vs wheel speed, absolute part");
+  out.write("divergence_speed_rel", o.divergence.speed_rel, "filter vs wheel speed, share of the wheel speed");
+  out.write("divergence_keyframes", o.divergence.speed_keyframes, "consecutive keyframes off before a recovery");
+  out.write("jump_abs_m", o.divergence.jump_abs_m, "m the estimate may move beyond the wheels' distance between keyframes");
+  out.write("jump_rel", o.divergence.jump_rel, "the same as a share of the wheels' distance (the larger applies)");
+  out.write("divergence_rejection_streak", o.divergence.rejection_streak,
+            "consecutive rejected wheel intervals before a recovery; 0 = never");
+  out.write("max_gyro_rad_s", o.sample_range.max_gyro_rad_s, "rad/s per axis; beyond: the sample is dropped");
+  out.write("max_accel_m_s2", o.sample_range.max_accel_m_s2, "m/s^2 per axis; beyond: the sample is dropped");
+  out.write("max_wheel_speed_m_s", o.sample_range.max_wheel_speed_m_s, "m/s per track; beyond: the sample is dropped");
+  out.endSection();
+  out.beginSection("initialization");
+  const InitializerOptions& n = o.initialization;
+  out.write("sigma_roll_pitch_rad", n.sigma_roll_pitch, "rad, tilt from the mean specific force");
+  out.write("sigma_velocity_still", n.sigma_velocity_still, "m/s, start at rest");
+  out.write("sigma_velocity_moving", n.sigma_velocity_moving, "m/s, start in motion (velocity from the wheels)");
+  out.write("sigma_gyro_bias_still", n.sigma_gyro_bias_still, "rad/s, start at rest (bias = mean gyro)");
+  out.write("sigma_gyro_bias_moving", n.sigma_gyro_bias_moving, "rad/s, start in motion (bias taken as 0)");
+  out.write("sigma_accel_bias", n.sigma_accel_bias, "m/s^2");
   out.endSection();
   out.beginSection("zupt");
   out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");
@@ -223,6 +273,8 @@ void applyRobotConfig(const RobotConfig& robot, EstimatorOptions& o) {
   n.sigma_gyro_bias = robot.imu.gyroscope_random_walk;
   n.sigma_accel_bias = robot.imu.accelerometer_random_walk;
   o.propagation.gravity_magnitude = robot.imu.gravity_magnitude;
+  o.sampling.imu_rate_hz = robot.imu.rate_hz;
+  o.sampling.wheel_rate_hz = robot.wheels.rate_hz;
   o.initialization.gravity = robot.imu.gravity_magnitude;
   o.propagation.sigma_xi_rw = robot.kinematics.xi_random_walk;
   o.odometry.noise.speed_density = robot.wheels.speed_noise_density;

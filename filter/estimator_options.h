@@ -3,6 +3,7 @@
 /// with what noise, and the window. Every field has an in-class default; the
 /// config layer (tools) fills them from YAML.
 #include "core/icr_model.h"
+#include "filter/divergence_monitor.h"
 #include "filter/imu_propagator.h"
 #include "filter/initializer.h"
 #include "filter/keyframe_policy.h"
@@ -52,6 +53,42 @@ struct ImuGapConstraintOptions {
   bool manifold = false;
 };
 
+/// Limits from the data (docs/config.md "Limits from the data"): each limit
+/// that depends on sampling is a multiple of its stream's measured median
+/// spacing (core/sample_spacing.h). The configured rates are the answer until
+/// a stream has a few samples, and a measured rate more than
+/// rate_mismatch_warning away from them is reported.
+struct SamplingLimitOptions {
+  double imu_rate_hz = 200.0;    ///< imu.rate_hz of the robot config
+  double wheel_rate_hz = 100.0;  ///< wheels.rate_hz of the robot config
+  /// An IMU spacing above this many median spacings is a gap. 5: the
+  /// 25 ms of a 200 Hz IMU; 167 ms at 30 Hz.
+  double imu_gap_spacings = 5.0;
+  /// s; > 0 fixes the IMU gap limit instead (imu_gap.max_gap_s).
+  double imu_max_gap_s = 0.0;
+  /// A wheel spacing above this many median spacings skips the odometry
+  /// interval. 10: the 0.1 s of 100 Hz encoders; 1 s at 10 Hz.
+  double wheel_gap_spacings = 10.0;
+  /// s; > 0 fixes the wheel gap limit instead (odometry.max_sample_gap_s).
+  double wheel_max_gap_s = 0.0;
+  /// The still and initialization windows hold at least this many samples
+  /// (they are longer than still_window_s / init_window_s when the rates are low).
+  int still_imu_samples = 10, still_wheel_samples = 4;
+  int init_imu_samples = 20, init_wheel_samples = 5;
+  /// The still detector's trailing part holds at least this many samples.
+  int recent_imu_samples = 3, recent_wheel_samples = 2;
+  /// |measured / configured rate - 1| above which the run reports it.
+  double rate_mismatch_warning = 0.2;
+};
+
+/// Readings no sensor on a ground robot gives: rejected and counted, never
+/// integrated (a single 30 rad/s gyro spike made `short` drift 957 %).
+struct SampleRangeOptions {
+  double max_gyro_rad_s = 10.0;       ///< per axis; a skid-steer robot turns at a few rad/s at most
+  double max_accel_m_s2 = 100.0;      ///< per axis, ~10 g
+  double max_wheel_speed_m_s = 10.0;  ///< per track
+};
+
 struct EstimatorOptions {
   int max_clones = 20;
   bool use_camera = true;
@@ -60,14 +97,17 @@ struct EstimatorOptions {
   XiOptions kinematics;
   PropagatorParams propagation;
   InitializerOptions initialization;
-  double init_window_s = 1.0;       ///< data used for the initialization
+  double init_window_s = 1.0;       ///< data used for the initialization (at least sampling.init_*_samples)
+  SamplingLimitOptions sampling;
+  SampleRangeOptions sample_range;
+  DivergenceOptions divergence;
   KeyframePolicyOptions keyframes;
   MsckfOptions msckf;
   OdometryUpdateOptions odometry;
   ZeroVelocityOptions zupt;
   ManifoldOptions manifold;  ///< ground-manifold pseudo-measurements (enabled: on/off)
   ImuGapConstraintOptions imu_gap;  ///< constraints across IMU gaps (the gap's process noise: propagation.gap)
-  double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update
+  double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update (at least sampling.still_*_samples)
   /// Without a camera frame for this long, keyframes come from the wheels
   /// alone (wheel-inertial mode), until frames return.
   double camera_timeout_s = 0.5;

@@ -349,6 +349,17 @@ UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const s
   return result;
 }
 
+void State::resetVelocity(const Vec3& v_G_I, double variance) {
+  if (!v_G_I.allFinite() || !std::isfinite(variance) || variance <= 0.0)
+    throw std::invalid_argument("State::resetVelocity: the velocity must be finite and the variance positive");
+  imu_.v_G_I = v_G_I;
+  imu_fej_.v_G_I = v_G_I;
+  const int v = StateLayout::kImuOffset + ImuErr::kVel;
+  P_.middleRows<3>(v).setZero();
+  P_.middleCols<3>(v).setZero();
+  P_.block<3, 3>(v, v) = Mat3::Identity() * variance;
+}
+
 void State::boxplusInPlace(const VecX& dx) {
   if (dx.size() != dim()) {
     throw std::invalid_argument("State::boxplus: dx has size " + std::to_string(dx.size()) + ", state " +

@@ -235,6 +235,12 @@ class State {
   /// under the robot changed and xi must be let free again.
   void addProcessNoise(const StateBlock& block, const VecX& variance);
 
+  /// Recovery from a diverged velocity (filter/divergence_monitor.h): the
+  /// velocity and its first estimate become v_G_I, its rows and columns of P
+  /// are cleared and its diagonal set to `variance` (m^2/s^2, > 0). Dropping
+  /// the correlations of one block keeps P positive definite.
+  void resetVelocity(const Vec3& v_G_I, double variance);
+
   /// Replaces m by m_new = f(m), a change of parametrization with Jacobian
   /// d_new_d_old (e.g. re-anchoring the manifold at a new origin): the rows
   /// and columns of m in P are multiplied by it, and m and its first

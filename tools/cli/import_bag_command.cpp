@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/config_file.h"
+#include "tools/run/run_config.h"
 #include "core/error.h"
 #include "tools/cli/commands.h"
 
@@ -107,7 +108,8 @@ int runImportBag(const ImportBagArgs& a) {
     options.has_R_I_M = true;
   }
   if (a.stamp == "bag") options.stamp = bag::StampSource::kBag;
-  if (!a.config.empty()) bag::applyRobotConfig(loadConfigFile(a.config).robot, options);
+  // The run config a user runs with (filter: and frontend: included), not only its robot part.
+  if (!a.config.empty()) bag::applyRobotConfig(loadRunConfig(a.config).base.robot, options);
 
   if (a.list) return listTopics(a, options);
   if (a.out.empty()) throw InputError("--out", "give the output dataset folder (or --list to only list the topics)");

@@ -13,13 +13,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One stream of samples with a look-ahead of one, so streams can be merged by time.
+// One stream of samples with a look-ahead of one, so streams can be merged by
+// time; offset_ns puts its stamps on the IMU's clock (wheels.time_offset_s).
 template <class Reader, class Sample>
 struct Stream {
   std::optional<Reader> reader;
   Sample next;
   bool has_next = false;
-  void advance() { has_next = reader && reader->next(next); }
+  TimeNs offset_ns = 0;
+  void advance() {
+    has_next = reader && reader->next(next);
+    if (has_next) next.t_ns += offset_ns;
+  }
   TimeNs t() const { return has_next ? next.t_ns : std::numeric_limits<TimeNs>::max(); }
 };
 
@@ -34,6 +39,7 @@ class CameraInput {
                                                    : CameraSource::kNone;
     if (!config.filter.use_camera) source = CameraSource::kNone;
     used_ = source;
+    offset_ns_ = fromSeconds(config.base.robot.camera.time_offset_s);
     if (source == CameraSource::kTracks) {
       tracks_.emplace(dataset.openTracks());
       advance();
@@ -85,12 +91,15 @@ class CameraInput {
   }
 
  private:
+  // Frame stamps on the IMU's clock (camera.time_offset_s).
   void advance() {
     if (tracks_) {
       has_next_ = tracks_->next(frame_);
+      frame_.t_ns += offset_ns_;
       t_next_ = frame_.t_ns;
     } else if (images_) {
       has_next_ = images_->next(image_);
+      image_.t_ns += offset_ns_;
       t_next_ = image_.t_ns;
     }
   }
@@ -107,6 +116,7 @@ class CameraInput {
   ImageEntry image_;
   bool has_next_ = false;
   TimeNs t_next_ = 0;
+  TimeNs offset_ns_ = 0;
 };
 
 }  // namespace
@@ -121,6 +131,7 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
   imu.reader.emplace(dataset.openImu());
   imu.advance();
   Stream<WheelReader, WheelSample> wheels;
+  wheels.offset_ns = fromSeconds(config.base.robot.wheels.time_offset_s);
   wheels.reader.emplace(dataset.openWheels());
   wheels.advance();
   CameraInput camera(dataset, source, config, calib);

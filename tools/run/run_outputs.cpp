@@ -14,7 +14,10 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate)
       pose_cov_(dir / "pose_cov.csv"),
       timing_(dir / "timing.csv",
               "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
-              "odometry_outcome,xi_degenerate") {
+              "odometry_outcome,xi_degenerate"),
+      imu_state_(dir / "imu_state.csv",
+                 "#timestamp [ns],v_x [m s^-1],v_y [m s^-1],v_z [m s^-1],b_gx [rad s^-1],b_gy [rad s^-1],"
+                 "b_gz [rad s^-1],b_ax [m s^-2],b_ay [m s^-2],b_az [m s^-2]") {
   if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum");
 }
 
@@ -36,6 +39,10 @@ void RunOutputs::write(const KeyframeEstimate& e) {
       .addInt(static_cast<int>(e.odometry.outcome))
       .addInt(e.xi_degenerate ? 1 : 0);
   timing_.endRow();
+  imu_state_.addInt(e.t_ns);
+  for (const Vec3* v : {&e.v_G_I, &e.b_g, &e.b_a})
+    for (int i = 0; i < 3; ++i) imu_state_.addReal((*v)(i));
+  imu_state_.endRow();
   records_.push_back(keyframeRecord(e));
   if (imu_rate_) imu_rate_->addKeyframePose({e.t_ns, e.T_G_O});
 }
@@ -49,6 +56,7 @@ void RunOutputs::close() {
   xi_.close();
   pose_cov_.close();
   timing_.close();
+  imu_state_.close();
   if (imu_rate_) imu_rate_->close();
 }
 

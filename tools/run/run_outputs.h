@@ -1,7 +1,8 @@
 #pragma once
 /// The files `skidvio run` writes per keyframe into its output folder
 /// (docs/outputs.md): trajectory.tum (T_G_O), xi.csv (xi and sigma),
-/// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage), and
+/// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage),
+/// imu_state.csv (velocity and IMU biases, to diagnose a run), and
 /// with imu_rate trajectory_imu.tum (T_G_O per IMU sample and keyframe,
 /// imu_rate_trajectory.h). Streams: nothing is kept in memory but a compact
 /// copy of the keyframe poses and covariances for the evaluation at the end.
@@ -50,6 +51,7 @@ class RunOutputs {
   XiWriter xi_;
   PoseCovWriter pose_cov_;
   CsvWriter timing_;
+  CsvWriter imu_state_;
   std::optional<ImuRateTrajectoryWriter> imu_rate_;
   std::vector<KeyframeRecord> records_;
 };

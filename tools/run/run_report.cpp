@@ -77,7 +77,10 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << c.msckf_triangulation_failed << " not triangulated |\n"
       << "| faults | " << c.imu_gaps << " IMU gaps (" << c.keyframes_deferred << " keyframes deferred), "
       << c.camera_blackouts << " camera blackouts, "
-      << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n\n";
+      << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n"
+      << "| health | " << c.imu_out_of_range << " IMU and " << c.wheel_out_of_range
+      << " wheel samples beyond their physical range dropped, " << c.estimate_jumps << " estimate jumps, "
+      << c.divergence_recoveries << " divergence recoveries |\n\n";
   if (!s.events.empty()) {
     out << "## Events (first " << s.events.size() << ")\n\n";
     for (const HealthEvent& e : s.events) out << "- " << toSeconds(e.t_ns) << " s: " << e.what << "\n";

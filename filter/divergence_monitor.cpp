@@ -1,0 +1,39 @@
+#include "filter/divergence_monitor.h"
+
+#include <algorithm>
+#include <sstream>
+
+namespace skidvio {
+
+std::string DivergenceMonitor::observe(const DivergenceInput& in) {
+  if (!options_.enabled) return {};
+  if (in.odometry_rejected) ++rejection_streak_;
+  if (in.odometry_used) rejection_streak_ = 0;
+  std::ostringstream why;
+  if (in.wheels_valid) {
+    const double wheel_speed = in.v_wheels_O.head<2>().norm();
+    const double difference = (in.v_filter_O.head<2>() - in.v_wheels_O.head<2>()).norm();
+    const bool off = difference > std::max(options_.speed_abs_m_s, options_.speed_rel * wheel_speed);
+    speed_streak_ = off ? speed_streak_ + 1 : 0;
+    if (speed_streak_ >= options_.speed_keyframes) {
+      why << "filter speed " << in.v_filter_O.head<2>().norm() << " m/s against the wheels' " << wheel_speed
+          << " m/s for " << speed_streak_ << " keyframes";
+    }
+  }
+  jumped_ = false;
+  if (in.estimate_step_m >= 0.0 && in.wheel_distance_m >= 0.0) {
+    jumped_ = in.estimate_step_m >
+              in.wheel_distance_m + std::max(options_.jump_abs_m, options_.jump_rel * in.wheel_distance_m);
+    jump_streak_ = jumped_ ? jump_streak_ + 1 : 0;
+    if (why.str().empty() && jump_streak_ >= options_.speed_keyframes) {
+      why << "the estimate jumped " << in.estimate_step_m << " m while the wheels drove " << in.wheel_distance_m
+          << " m, " << jump_streak_ << " keyframes in a row";
+    }
+  }
+  if (why.str().empty() && options_.rejection_streak > 0 && rejection_streak_ >= options_.rejection_streak)
+    why << rejection_streak_ << " wheel intervals rejected in a row";
+  if (!why.str().empty()) reset();
+  return why.str();
+}
+
+}  // namespace skidvio
