@@ -3,6 +3,7 @@
 file(GLOB tool_lib_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/doctor/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp)
 if(tool_lib_sources)
   add_library(skidvio_tools STATIC ${tool_lib_sources})

@@ -7,6 +7,7 @@ void addCheckConfigCommand(CLI::App& app, Commands& commands);
 void addCheckDatasetCommand(CLI::App& app, Commands& commands);
 void addCompareCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
+void addDoctorCommand(CLI::App& app, Commands& commands);
 void addEvalCommand(CLI::App& app, Commands& commands);
 void addImportBagCommand(CLI::App& app, Commands& commands);
 void addMonteCarloCommand(CLI::App& app, Commands& commands);
@@ -20,6 +21,7 @@ Commands registerCommands(CLI::App& app) {
   addCheckDatasetCommand(app, commands);
   addCompareCommand(app, commands);
   addDemoCommand(app, commands);
+  addDoctorCommand(app, commands);
   addEvalCommand(app, commands);
   addImportBagCommand(app, commands);
   addMonteCarloCommand(app, commands);
