@@ -276,3 +276,38 @@ TEST_CASE("cli: bad input exits non-zero with a message naming the file and line
     CHECK_THAT(r.output, Catch::Contains("--no-such-option"));
   }
 }
+
+TEST_CASE("cli: doctor on a simulated dataset, and with a turned IMU in T_I_O", "[cli][doctor]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+  const Result ok = runSkidvio("doctor data --json doctor.json --patch-out patch.yaml", dir.path());
+  INFO(ok.output);
+  CHECK(ok.exit_code == 0);
+  CHECK_THAT(ok.output, Catch::Contains("[ok]   imu0 rate: 200.0 Hz") &&
+                            Catch::Contains("[ok]   gravity direction: at rest") &&
+                            Catch::Contains("[ok]   wheel stream smoothing") && Catch::Contains("camera tracks") &&
+                            Catch::Contains("verdict: "));
+  CHECK(fs::exists(dir.path() / "doctor.json"));
+  CHECK_THAT(readLines(dir.path() / "doctor.json")[0], Catch::StartsWith("{"));
+  CHECK_THAT(readLines(dir.path() / "patch.yaml")[0], Catch::StartsWith("# skidvio doctor"));
+
+  // The same robot with a config claiming the IMU is turned (x forward -> z up).
+  std::vector<std::string> config = readLines(data / "config.yaml");
+  for (std::size_t i = 0; i + 3 < config.size(); ++i) {
+    if (config[i].rfind("T_I_O:", 0) != 0) continue;
+    config[i + 1] = "  - [0, 0, 1, 0]";
+    config[i + 2] = "  - [0, 1, 0, 0]";
+    config[i + 3] = "  - [-1, 0, 0, -0.2]";
+  }
+  writeLines(dir.path() / "turned.yaml", config);
+  const Result turned = runSkidvio("doctor data --config turned.yaml", dir.path());
+  INFO(turned.output);
+  CHECK(turned.exit_code == 1);
+  CHECK_THAT(turned.output, Catch::Contains("[fail] gravity direction") &&
+                                Catch::Contains("the IMU rotation in T_I_O is probably wrong") &&
+                                Catch::Contains("suggested axis-aligned T_I_O rotation R_I_O = [1 0 0; 0 1 0; 0 0 1]"));
+
+  const Result missing = runSkidvio("doctor no_such_dataset", dir.path());
+  CHECK(missing.exit_code == 2);
+  CHECK_THAT(missing.output, Catch::Contains("no_such_dataset"));
+}

@@ -53,7 +53,9 @@ std::string configPatchYaml(const ConfigPatch& patch, const std::string& header)
   std::istringstream lines(header);
   for (std::string line; std::getline(lines, line);) text += "# " + line + "\n";
   if (patch.empty()) return text + "# nothing to change: every measured value agrees with the config\n";
-  return text + out.str() + "\n";
+  std::string yaml = out.str();
+  if (!yaml.empty() && yaml.back() != '\n') yaml += "\n";
+  return text + yaml;
 }
 
 }  // namespace skidvio

@@ -21,6 +21,7 @@ constexpr double kMaxGapShare = 0.01;            ///< share of spacings > 2x med
 constexpr double kMaxGapS = 0.5;                 ///< s, longest tolerated gap (when over 2x median)
 constexpr double kNoiseHighRatio = 1.5;          ///< measured / config density above: the filter over-trusts the IMU
 constexpr double kNoiseLowRatio = 0.5;           ///< below: the config is pessimistic
+constexpr double kMaxWhiteAutocorrelation = 0.3;  ///< |autocorrelation| at lags 2..10 of white noise at rest below
 constexpr double kAllanMinStillS = 20.0;         ///< s, still period needed for an Allan deviation
 constexpr double kGravityMagnitudeTolerance = 0.2;  ///< m/s^2
 constexpr double kTiltWarnDeg = 5.0;
@@ -149,7 +150,10 @@ void stillFinding(Context& c, const std::vector<StillPeriod>& periods) {
   std::string line;
   for (const StillPeriod& p : periods) {
     total_s += p.durationS();
-    list.push_back({{"begin_s", c.relative(p.begin_ns)}, {"end_s", c.relative(p.end_ns)}, {"duration_s", p.durationS()}});
+    list.push_back({{"begin_s", c.relative(p.begin_ns)},
+                    {"end_s", c.relative(p.end_ns)},
+                    {"duration_s", p.durationS()},
+                    {"filter_still_share", p.filter_still_share}});
     if (list.size() <= 8) line += (line.empty() ? "" : ", ") + f1(c.relative(p.begin_ns)) + "-" + f1(c.relative(p.end_ns)) + " s";
   }
   if (periods.size() > 8) line += ", ...";
@@ -162,14 +166,41 @@ void stillFinding(Context& c, const std::vector<StillPeriod>& periods) {
     return;
   }
   f.reason = std::to_string(periods.size()) + " period(s), " + f1(total_s) + " s in all: " + line;
+  double filter_s = 0.0;
+  for (const StillPeriod& p : periods) filter_s += p.filter_still_share * p.durationS();
+  f.values["filter_still_s"] = filter_s;
+  if (filter_s < 0.9 * total_s) {
+    raise(f, Verdict::kWarn);
+    f.reason += "; the filter's own still test (max_gyro_norm " + g3(c.config.still.detector.max_gyro_norm) +
+                " rad/s, max_accel_std " + g3(c.config.still.detector.max_accel_std) + " m/s^2) accepts only " +
+                f1(filter_s) + " s of them: no zero-velocity updates or static initialization there";
+  }
 }
 
 /// Gyro or accelerometer noise at rest and in motion against the config.
 void noiseFinding(Context& c, const std::string& sensor, const char* unit, const Vec3& rest, const Vec3& motion,
-                  bool have_rest, double rest_s, double config_density, const char* config_key,
+                  const Vec3& autocorrelation, const Eigen::Vector3i& autocorrelation_lag, bool have_rest,
+                  double rest_s, double config_density, const char* config_key,
                   std::optional<Suggestion<double>>& patch_entry) {
   Finding& f = add(c, "imu_noise." + sensor, sensor + " noise density");
-  const double rest_value = axisRms(rest), motion_value = axisRms(motion);
+  // Axes whose samples at rest are correlated carry a vibration (motion), not
+  // white sensor noise: the density is taken over the white axes.
+  double white_sum_sq = 0.0;
+  int white_axes = 0;
+  std::vector<std::string> coloured;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (std::abs(autocorrelation[axis]) < kMaxWhiteAutocorrelation) {
+      white_sum_sq += rest[axis] * rest[axis];
+      ++white_axes;
+    } else {
+      coloured.push_back(std::string(1, "xyz"[axis]) + " (autocorrelation " + f2(autocorrelation[axis]) +
+                         " at lag " + std::to_string(autocorrelation_lag[axis]) + ", " +
+                         f1(1.0 / (c.imu_dt_s * autocorrelation_lag[axis])) + " Hz or an alias; density " +
+                         g3(rest[axis]) + ")");
+    }
+  }
+  const double rest_value = white_axes > 0 ? std::sqrt(white_sum_sq / white_axes) : axisRms(rest);
+  const double motion_value = axisRms(motion);
   f.values = {{"config", config_density}, {"motion_per_axis", vecJson(motion)}, {"motion", motion_value}};
   if (have_rest) {
     f.values["rest_per_axis"] = vecJson(rest);
@@ -180,15 +211,27 @@ void noiseFinding(Context& c, const std::string& sensor, const char* unit, const
   const double ratio = measured / config_density;
   f.values["ratio_to_config"] = ratio;
   f.reason = (have_rest ? "at rest " : "no still period; in motion ") + g3(measured) + " " + unit +
-             " (axis rms), config " + std::string(config_key) + " " + g3(config_density) + ": " + f2(ratio) + "x";
+             (have_rest && white_axes < 3 && white_axes > 0 ? " (rms of the white axes)" : " (axis rms)") + ", config " + std::string(config_key) + " " + g3(config_density) + ": " + f2(ratio) + "x";
   if (have_rest) {
     f.details.push_back("at rest per axis " + vecText(rest, "%.3g") + " (norm " + g3(rest.norm()) + ") over " +
                         f1(rest_s) + " s");
+    if (!coloured.empty()) {
+      std::string line = "not white at rest, left out: axis";
+      for (const std::string& axis : coloured) line += " " + axis + ",";
+      line.pop_back();
+      f.details.push_back(line + ": a vibration or rocking of the robot at rest, not sensor noise");
+    }
+    f.values["rest_autocorrelation"] = vecJson(autocorrelation);
+    f.values["rest_white_axes"] = white_axes;
   }
-  f.details.push_back("in motion (residual about a short moving average) " + g3(motion_value) + " " + unit +
+  f.details.push_back("in motion (residual about a short moving average) per axis " + vecText(motion, "%.3g") + ", rms " +
+                      g3(motion_value) + " " + unit +
                       (have_rest && rest_value > 0 ? ", " + f1(motion_value / rest_value) + "x the rest value" : "") +
                       ": vibration and unmodelled motion");
-  if (ratio > kNoiseHighRatio || ratio < kNoiseLowRatio) {
+  const bool motion_above_config = motion_value > config_density;
+  if (ratio < kNoiseLowRatio && motion_above_config) {
+    f.reason += ": below the config at rest, but " + g3(motion_value) + " in motion: keep the config";
+  } else if (ratio > kNoiseHighRatio || ratio < kNoiseLowRatio) {
     raise(f, Verdict::kWarn);
     f.reason += ratio > 1.0 ? ": the config is optimistic, the filter over-trusts the IMU"
                             : ": the config is pessimistic";
@@ -265,7 +308,8 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
   const ImuRestNoise rest = measureRestNoise(in.imu, still, c.imu_dt_s);
   const ImuMotionNoise motion = measureMotionNoise(in.imu, still, c.imu_dt_s);
   const bool have_rest = rest.samples > 1;
-  noiseFinding(c, "gyro", "rad/s/sqrt(Hz)", rest.gyro_density, motion.gyro_density, have_rest, rest.duration_s,
+  noiseFinding(c, "gyro", "rad/s/sqrt(Hz)", rest.gyro_density, motion.gyro_density, rest.gyro_autocorrelation,
+               rest.gyro_autocorrelation_lag, have_rest, rest.duration_s,
                robot.imu.gyroscope_noise_density, "imu.gyroscope_noise_density", patch.gyroscope_noise_density);
   if (have_rest) {
     Finding& gyro = report.findings.back();
@@ -274,7 +318,8 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
     gyro.details.push_back("gyro bias at rest " + vecText(rest.gyro_bias, "%.3g") + " rad/s" +
                            (still.size() > 1 ? ", moving by up to " + g3(rest.gyro_bias_spread) + " between stops" : ""));
   }
-  noiseFinding(c, "accel", "m/s^2/sqrt(Hz)", rest.accel_density, motion.accel_density, have_rest, rest.duration_s,
+  noiseFinding(c, "accel", "m/s^2/sqrt(Hz)", rest.accel_density, motion.accel_density, rest.accel_autocorrelation,
+               rest.accel_autocorrelation_lag, have_rest, rest.duration_s,
                robot.imu.accelerometer_noise_density, "imu.accelerometer_noise_density",
                patch.accelerometer_noise_density);
   allanFinding(c, still);
@@ -427,11 +472,12 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
       f.reason = "not measurable (the accelerometer does not follow the wheels' speed changes: correlation " +
                  f2(forward.correlation) + ")";
     } else {
-      const Vec3 forward_O = R_O_I * forward.forward_I;
+      const Vec3 forward_O = R_O_I_used * forward.forward_I;
       const double angle = std::acos(std::clamp(forward_O.x(), -1.0, 1.0)) * 180.0 / M_PI;
       f.values["angle_to_x_O_deg"] = angle;
       f.reason = "speed changes show forward as " + vecText(forward_O, "%.2f") + " in O through T_I_O, " + f1(angle) +
                  " deg from +x of O (correlation " + f2(forward.correlation) + ")";
+      if (rotation_wrong) f.reason = "in I " + vecText(forward.forward_I, "%.2f") + " (correlation " + f2(forward.correlation) + "): used for the suggested rotation";
       if (angle > kForwardWarnDeg && !rotation_wrong) {
         raise(f, Verdict::kWarn);
         f.reason += ": T_I_O's rotation about z looks wrong";
@@ -456,7 +502,7 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
     const Vec3 p_O_offset = R_O_I * robot.T_I_O.p;
     const Pose T_I_O(R_I_O, R_I_O * p_O_offset);
     patch.T_I_O = Suggestion<Pose>{
-        T_I_O, "gravity at rest is " + f1(gravity.tilt_deg) +
+        T_I_O, std::string(have_rest ? "gravity at rest is " : "the whole-run mean specific force is ") + f1(gravity.tilt_deg) +
                    " deg from +z of O through the config's rotation; translation re-expressed in the new IMU axes "
                    "(same offset in robot axes): check it, and camera.T_cam_imu, which refers to the same IMU frame"};
   }

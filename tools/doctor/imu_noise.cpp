@@ -22,6 +22,27 @@ struct VectorMoments {
   Vec3 squaredDeviations() const { return n > 0 ? Vec3(sum_sq - sum.cwiseProduct(sum) / n) : Vec3::Zero(); }
 };
 
+/// Sums of products of the samples (about `mean`) with the sample `lag` later, per axis.
+Vec3 laggedProducts(const std::vector<Vec3>& samples, const Vec3& mean, std::size_t lag) {
+  Vec3 sum = Vec3::Zero();
+  for (std::size_t i = 0; i + lag < samples.size(); ++i) sum += (samples[i] - mean).cwiseProduct(samples[i + lag] - mean);
+  return sum;
+}
+
+/// Largest |autocorrelation| per axis over lags 2..kWhitenessLags and its lag,
+/// from lagged sums pooled over periods (lagged[0] is the lag-0 sum).
+void strongestAutocorrelation(const std::vector<Vec3>& lagged, Vec3& value, Eigen::Vector3i& lag) {
+  for (int axis = 0; axis < 3; ++axis) {
+    value[axis] = 0.0;
+    lag[axis] = 0;
+    if (lagged[0][axis] <= 0.0) continue;
+    for (int k = 2; k <= kWhitenessLags; ++k) {
+      const double r = lagged[static_cast<std::size_t>(k)][axis] / lagged[0][axis];
+      if (std::abs(r) > std::abs(value[axis])) value[axis] = r, lag[axis] = k;
+    }
+  }
+}
+
 }  // namespace
 
 ImuRestNoise measureRestNoise(const std::vector<ImuSample>& imu, const std::vector<StillPeriod>& periods, double dt_s) {
@@ -30,14 +51,22 @@ ImuRestNoise measureRestNoise(const std::vector<ImuSample>& imu, const std::vect
   Vec3 gyro_sum = Vec3::Zero(), accel_sum = Vec3::Zero();
   double dof = 0;
   std::vector<Vec3> period_gyro_means;
+  std::vector<Vec3> gyro_lagged(kWhitenessLags + 1, Vec3::Zero()), accel_lagged(kWhitenessLags + 1, Vec3::Zero());
   for (const StillPeriod& period : periods) {
     VectorMoments gyro, accel;
+    std::vector<Vec3> gyro_samples, accel_samples;
     for (const ImuSample& s : imu) {
       if (!period.contains(s.t_ns)) continue;
       gyro.add(s.w_m);
       accel.add(s.a_m);
+      gyro_samples.push_back(s.w_m);
+      accel_samples.push_back(s.a_m);
     }
     if (gyro.n < 2) continue;
+    for (std::size_t k = 0; k <= kWhitenessLags; ++k) {
+      gyro_lagged[k] += laggedProducts(gyro_samples, gyro.mean(), k);
+      accel_lagged[k] += laggedProducts(accel_samples, accel.mean(), k);
+    }
     noise.samples += static_cast<std::size_t>(gyro.n);
     noise.duration_s += period.durationS();
     gyro_ss += gyro.squaredDeviations();
@@ -53,6 +82,8 @@ ImuRestNoise measureRestNoise(const std::vector<ImuSample>& imu, const std::vect
   noise.mean_accel = accel_sum / n;
   noise.gyro_density = (gyro_ss / dof).cwiseMax(0.0).cwiseSqrt() * std::sqrt(dt_s);
   noise.accel_density = (accel_ss / dof).cwiseMax(0.0).cwiseSqrt() * std::sqrt(dt_s);
+  strongestAutocorrelation(gyro_lagged, noise.gyro_autocorrelation, noise.gyro_autocorrelation_lag);
+  strongestAutocorrelation(accel_lagged, noise.accel_autocorrelation, noise.accel_autocorrelation_lag);
   for (const Vec3& m : period_gyro_means) {
     noise.gyro_bias_spread = std::max(noise.gyro_bias_spread, (m - noise.gyro_bias).norm());
   }

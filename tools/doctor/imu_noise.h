@@ -24,7 +24,18 @@ struct ImuRestNoise {
   /// rad/s, largest distance of one still period's mean gyro from gyro_bias
   /// (the bias moving between stops; 0 with one period).
   double gyro_bias_spread = 0.0;
+  /// Per axis, the largest |autocorrelation| at lags 2..kWhitenessLags of the
+  /// samples about their period's mean (pooled over the periods): near 0 for
+  /// white noise; large for a vibration or rocking, which is motion, not
+  /// sensor noise. Its lag is the period of that vibration in samples. Lag 1
+  /// is left out: a sensor's own output filter correlates neighbours.
+  Vec3 gyro_autocorrelation = Vec3::Zero();
+  Vec3 accel_autocorrelation = Vec3::Zero();
+  Eigen::Vector3i gyro_autocorrelation_lag = Eigen::Vector3i::Zero();
+  Eigen::Vector3i accel_autocorrelation_lag = Eigen::Vector3i::Zero();
 };
+
+constexpr int kWhitenessLags = 10;
 
 /// Pooled over `periods`: each period's samples about its own mean, so a
 /// bias that differs between stops does not count as noise. dt_s is the
