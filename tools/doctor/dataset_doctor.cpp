@@ -532,7 +532,7 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
                 {"saturated_share", s.saturated_share}, {"black_share", s.black_share},
                 {"laplacian_variance", s.laplacian_variance}, {"features", s.features},
                 {"min_features", s.min_features}, {"num_features", config.frontend.num_features}};
-    f.reason = std::to_string(s.images) + " images (every " + std::to_string(in.image_step) + "th): brightness " +
+    f.reason = std::to_string(s.images) + " images (1 in " + std::to_string(in.image_step) + "): brightness " +
                f1(s.mean_brightness) + ", saturated " + percent(s.saturated_share) + ", black " +
                percent(s.black_share) + ", sharpness " + f1(s.laplacian_variance) + ", features " +
                f1(s.features) + " of " + std::to_string(config.frontend.num_features) + " (min " +
