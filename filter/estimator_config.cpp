@@ -99,6 +99,9 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     z.readPositive("still_window_s", o.still_window_s);
     z.readPositive("max_wheel_speed", o.initialization.still.max_wheel_speed);
     z.readPositive("max_gyro_deviation", o.initialization.still.max_gyro_norm);
+    z.readPositive("max_gyro_std", o.initialization.still.max_gyro_std);
+    z.readPositive("noise_factor", o.initialization.still.noise_factor);
+    z.readPositive("spike_factor", o.initialization.still.spike_factor);
     z.readPositive("max_accel_std", o.initialization.still.max_accel_std);
     z.readNonNegative("recent_s", o.initialization.still.recent_s);
   }
@@ -228,8 +231,12 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("sigma_gyro", o.zupt.sigma_gyro, "rad/s");
   out.write("still_window_s", o.still_window_s, "s");
   out.write("max_wheel_speed", o.initialization.still.max_wheel_speed, "m/s");
-  out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm, "rad/s");
-  out.write("max_accel_std", o.initialization.still.max_accel_std, "m/s^2");
+  out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm,
+            "rad/s, least limit of one gyro reading's deviation from the window mean");
+  out.write("max_gyro_std", o.initialization.still.max_gyro_std, "rad/s, least limit of the per-axis gyro std");
+  out.write("noise_factor", o.initialization.still.noise_factor, "std limits in white-noise sigmas per sample");
+  out.write("spike_factor", o.initialization.still.spike_factor, "single-reading limit in white-noise sigmas");
+  out.write("max_accel_std", o.initialization.still.max_accel_std, "m/s^2, least limit of the std of |a_m|");
   out.write("recent_s", o.initialization.still.recent_s, "s, trailing part of the window that must be still too; 0 = off");
   out.endSection();
   out.beginSection("manifold");
@@ -276,6 +283,8 @@ void applyRobotConfig(const RobotConfig& robot, EstimatorOptions& o) {
   o.sampling.imu_rate_hz = robot.imu.rate_hz;
   o.sampling.wheel_rate_hz = robot.wheels.rate_hz;
   o.initialization.gravity = robot.imu.gravity_magnitude;
+  o.initialization.still.gyro_noise_density = robot.imu.gyroscope_noise_density;
+  o.initialization.still.accel_noise_density = robot.imu.accelerometer_noise_density;
   o.propagation.sigma_xi_rw = robot.kinematics.xi_random_walk;
   o.odometry.noise.speed_density = robot.wheels.speed_noise_density;
   o.kinematics.xi_prior = robot.kinematics.xi_prior;

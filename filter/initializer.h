@@ -27,7 +27,11 @@ struct InitializerOptions {
   double sigma_velocity_still = 0.01;   ///< m/s
   double sigma_velocity_moving = 0.1;   ///< m/s
   double sigma_gyro_bias_still = 0.002;   ///< rad/s, after averaging a still window
-  double sigma_gyro_bias_moving = 0.02;   ///< rad/s, unknown when starting in motion
+  /// rad/s, unknown when starting in motion. 0.005 (0.3 deg/s): the turn-on
+  /// bias of a MEMS gyro whose offset its driver or a calibration removed.
+  /// The 0.02 it was let a real Husky (UM6, bias ~3e-4) take the wheels'
+  /// track asymmetry for gyro bias: yaw sigma of radians, 59 m RMSE.
+  double sigma_gyro_bias_moving = 0.005;
   double sigma_accel_bias = 0.05;  ///< m/s^2 (not separable from tilt at start)
 };
 

@@ -32,9 +32,25 @@ StillStats detectStill(const std::vector<ImuSample>& imu, const std::vector<Whee
   s.mean_a_m /= count;
   const double mean_norm = norm_sum / count;
   s.accel_norm_std = std::sqrt(std::max(0.0, norm_sq_sum / count - mean_norm * mean_norm));
-  for (const ImuSample& m : imu) s.max_gyro_dev = std::max(s.max_gyro_dev, (m.w_m - s.mean_w_m).norm());
-  s.still = s.max_wheel_speed <= options.max_wheel_speed && s.max_gyro_dev <= options.max_gyro_norm &&
-            s.accel_norm_std <= options.max_accel_std;
+  Vec3 w_sq = Vec3::Zero();
+  for (const ImuSample& m : imu) {
+    const Vec3 d = m.w_m - s.mean_w_m;
+    s.max_gyro_dev = std::max(s.max_gyro_dev, d.norm());
+    w_sq += d.cwiseProduct(d);
+  }
+  s.max_gyro_axis_std = std::sqrt(w_sq.maxCoeff() / count);
+  // White-noise sigma per sample at the window's own spacing (a 30 Hz IMU
+  // averages its noise over 33 ms: a larger sigma per sample than at 200 Hz).
+  const double dt = toSeconds(imu.back().t_ns - imu.front().t_ns) / (count - 1.0);
+  if (dt > 0.0) {
+    s.gyro_sigma = options.gyro_noise_density / std::sqrt(dt);
+    s.accel_sigma = options.accel_noise_density / std::sqrt(dt);
+  }
+  const double gyro_std_limit = std::max(options.max_gyro_std, options.noise_factor * s.gyro_sigma);
+  const double gyro_spike_limit = std::max(options.max_gyro_norm, options.spike_factor * s.gyro_sigma);
+  const double accel_std_limit = std::max(options.max_accel_std, options.noise_factor * s.accel_sigma);
+  s.still = s.max_wheel_speed <= options.max_wheel_speed && s.max_gyro_axis_std <= gyro_std_limit &&
+            s.max_gyro_dev <= gyro_spike_limit && s.accel_norm_std <= accel_std_limit;
   if (options.recent_s <= 0.0 || !s.still) return s;
 
   // The trailing part of the window (see StillDetectorOptions::recent_s).
@@ -61,8 +77,11 @@ StillStats detectStill(const std::vector<ImuSample>& imu, const std::vector<Whee
     s.still = s.still && s.recent_wheel_speed <= options.max_wheel_speed * scale;
   }
   if (recent_imu > 0) {
+    // The trailing mean against the window's: white noise moves it by
+    // sigma / sqrt(recent samples) per axis.
     s.recent_accel_change = (recent_a / recent_imu - s.mean_a_m).norm();
-    s.still = s.still && s.recent_accel_change <= options.max_accel_std;
+    const double limit = std::max(options.max_accel_std, options.noise_factor * s.accel_sigma / std::sqrt(recent_imu));
+    s.still = s.still && s.recent_accel_change <= limit;
   }
   return s;
 }
