@@ -6,7 +6,6 @@
 namespace skidvio {
 
 std::string DivergenceMonitor::observe(const DivergenceInput& in) {
-  if (!options_.enabled) return {};
   if (in.odometry_rejected) ++rejection_streak_;
   if (in.odometry_used) rejection_streak_ = 0;
   std::ostringstream why;

@@ -13,6 +13,7 @@
 namespace skidvio {
 
 struct DivergenceOptions {
+  /// Repair the state on a detection; off, detections are still reported.
   bool enabled = true;
   /// The filter's body velocity differs from the wheels' by more than
   /// max(speed_abs_m_s, speed_rel * |wheel speed|) ...

@@ -59,11 +59,11 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
+      xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
+                        XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}),
       divergence_(options.divergence),
       imu_spacing_(options.sampling.imu_rate_hz),
-      wheel_spacing_(options.sampling.wheel_rate_hz),
-      xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
-                        XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}) {
+      wheel_spacing_(options.sampling.wheel_rate_hz) {
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
@@ -608,6 +608,10 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
     event(t_ns, msg.str());
   }
   if (why.empty() || !wheels) return;
+  if (!options_.divergence.enabled) {
+    event(t_ns, "divergence: " + why + " (recovery disabled: filter.health.divergence_recovery)");
+    return;
+  }
 
   // Repair: the velocity the wheels give, and the uncertainty of a start in
   // motion on everything that could have carried the filter away.

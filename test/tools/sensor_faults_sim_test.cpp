@@ -1,0 +1,92 @@
+// Faults in the data that used to run away with exit 0 (issue 17): each is
+// rejected, repaired or at least announced, never integrated silently.
+#include <catch2/catch.hpp>
+
+#include "core/config_file.h"
+#include "support/temp_dir.h"
+#include "tools/run/dataset_runner.h"
+#include "tools/run/run_evaluation.h"
+#include "tools/sim/dataset_export.h"
+#include "tools/sim/simulator.h"
+
+using namespace skidvio;
+
+namespace {
+
+struct Run {
+  RunSummary summary;
+  std::optional<RunAccuracy> accuracy;
+  double path_m = 0.0;  ///< planar path of the keyframe estimates
+};
+
+Run runData(const sim::SimulatedData& data, const test::TempDir& dir, const std::string& name,
+            const std::vector<std::string>& overrides = {}) {
+  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  const std::filesystem::path dataset = dir.path() / name;
+  sim::writeSimulatedDataset(data, dataset);
+  sim::writeSimulationConfig(robot, sim::builtinScenario("short"), 1, dataset);
+  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
+  Run out;
+  std::vector<KeyframeRecord> records;
+  RunCallbacks callbacks;
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
+    if (!records.empty()) out.path_m += (e.T_G_O.p - records.back().T_G_O.p).head<2>().norm();
+    records.push_back(keyframeRecord(e));
+  };
+  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
+  out.accuracy = evaluateRun(records, dataset.string());
+  return out;
+}
+
+sim::SimulatedData simulateShort() {
+  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  return sim::simulate(robot.robot, sim::builtinScenario("short"), 1);
+}
+
+long eventsContaining(const RunSummary& s, const std::string& text) {
+  long n = 0;
+  for (const HealthEvent& e : s.events) n += e.what.find(text) != std::string::npos;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("a single 30 rad/s gyro reading is dropped and counted, and the run ends as the clean one", "[faults]") {
+  const test::TempDir dir;
+  sim::SimulatedData data = simulateShort();
+  const Run clean = runData(data, dir, "clean");
+  data.imu[20 * 200].w_m.z() = 30.0;  // one sample at 20 s, mid-drive
+  const Run spike = runData(data, dir, "spike");
+  REQUIRE(clean.accuracy);
+  REQUIRE(spike.accuracy);
+  CHECK(spike.summary.counters.imu_out_of_range == 1);
+  CHECK(eventsContaining(spike.summary, "beyond the physical range") == 1);
+  INFO("final drift clean " << clean.accuracy->final_drift.norm() << " m, spike " << spike.accuracy->final_drift.norm());
+  CHECK(spike.accuracy->final_drift.norm() < 1.1 * clean.accuracy->final_drift.norm() + 0.01);
+}
+
+TEST_CASE("wheels stamped 0.5 s late, wheel-inertial: the divergence is detected, announced and repaired", "[faults]") {
+  const test::TempDir dir;
+  sim::SimulatedData data = simulateShort();
+  for (WheelSample& w : data.wheels) w.t_ns += 500'000'000;
+  const std::vector<std::string> wheel_inertial = {"filter.use_camera=false"};
+  const Run repaired = runData(data, dir, "late", wheel_inertial);
+  std::vector<std::string> detect_only = wheel_inertial;
+  detect_only.push_back("filter.health.divergence_recovery=false");
+  const Run unrepaired = runData(data, dir, "late_unrepaired", detect_only);
+  REQUIRE(repaired.accuracy);
+  const double truth_path = repaired.accuracy->path_length_m;
+  INFO("path: repaired " << repaired.path_m << " m, unrepaired " << unrepaired.path_m << " m, truth " << truth_path
+                         << " m; recoveries " << repaired.summary.counters.divergence_recoveries);
+  CHECK(repaired.summary.counters.divergence_recoveries > 0);
+  CHECK(eventsContaining(repaired.summary, "divergence:") > 0);
+  // Repaired, the path stays near the true one; unrepaired it runs away
+  // (1e33 m when this was written), but not unannounced.
+  CHECK(repaired.path_m < 2.0 * truth_path);
+  CHECK(unrepaired.summary.counters.divergence_recoveries == 0);
+  CHECK(eventsContaining(unrepaired.summary, "recovery disabled") > 0);
+  // The rule of issue 17: a path over 2x the wheels' has a health event.
+  for (const Run* r : {&repaired, &unrepaired}) {
+    if (r->path_m > 2.0 * truth_path) CHECK(eventsContaining(r->summary, "divergence:") > 0);
+  }
+}
