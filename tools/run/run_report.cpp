@@ -27,7 +27,8 @@ double peakResidentMegabytes() {
 }
 
 std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRecord>& records,
-                              const std::optional<RunAccuracy>& acc, double peak_rss_mb) {
+                              const std::optional<RunAccuracy>& acc, double peak_rss_mb,
+                              const std::optional<GpsComparison>& gps) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3);
   const EstimatorCounters& c = s.counters;
@@ -105,6 +106,14 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
           << " s (fraction; nan: no keyframe after it) | " << x.inside_3sigma_after_settle.transpose() << " |\n";
     }
     out << "\n";
+  }
+  if (gps) {
+    out << "## Against GPS (pos-yaw aligned, horizontal)\n\n"
+        << "| trajectory | RMSE horizontal | path | GPS samples |\n| --- | --- | --- | --- |\n";
+    for (const GpsScore* g : {&gps->estimate, &gps->wheel_gyro, &gps->wheels_only})
+      out << "| " << g->name << " | " << g->rmse_horizontal_m << " m | " << g->path_m << " m | " << g->gps_samples
+          << " |\n";
+    out << "\nThe two dead-reckoning rows use the same wheel and IMU files, no filter: what skidvio adds.\n\n";
   }
   return out.str();
 }

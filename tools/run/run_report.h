@@ -4,15 +4,18 @@
 #include <string>
 
 #include "tools/run/dataset_runner.h"
+#include "tools/run/gps_comparison.h"
 #include "tools/run/run_evaluation.h"
 
 namespace skidvio {
 
 /// Markdown: data, timing (CPU per second of data, per-keyframe cost
 /// percentiles, peak memory), counts of dropped and rejected inputs, health
-/// events, and the accuracy when ground truth exists.
+/// events, the accuracy when ground truth exists, and the GPS comparison
+/// with the dead-reckoning baselines when the dataset has GPS.
 std::string runReportMarkdown(const RunSummary& summary, const std::vector<KeyframeRecord>& records,
-                              const std::optional<RunAccuracy>& accuracy, double peak_rss_mb);
+                              const std::optional<RunAccuracy>& accuracy, double peak_rss_mb,
+                              const std::optional<GpsComparison>& gps = std::nullopt);
 
 /// Peak resident memory of this process, MB (from /proc/self/status; 0 if unknown).
 double peakResidentMegabytes();

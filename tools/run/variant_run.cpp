@@ -54,9 +54,11 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   r.summary = runDataset(dataset.string(), config, source, callbacks);
   outputs.close();
   r.accuracy = evaluateRun(outputs.records(), dataset.string());
-  r.report_markdown = runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes());
+  r.gps = compareWithGps(outputs.records(), dataset.string(), config);
+  r.report_markdown = runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps);
   std::ofstream(out_dir / "report.md") << r.report_markdown;
   if (r.accuracy) std::ofstream(out_dir / "report.json") << evaluationReportJson(r.accuracy->report);
+  if (r.gps) std::ofstream(out_dir / "gps_comparison.json") << gpsComparisonJson(*r.gps);
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tools/run/dataset_runner.h"
+#include "tools/run/gps_comparison.h"
 #include "tools/run/run_evaluation.h"
 
 namespace skidvio {
@@ -36,6 +37,7 @@ struct VariantResult {
   std::filesystem::path out_dir;
   RunSummary summary;
   std::optional<RunAccuracy> accuracy;
+  std::optional<GpsComparison> gps;  ///< with gps0: the run and the dead-reckoning baselines
   std::string report_markdown;  ///< what report.md holds
 };
 
