@@ -46,3 +46,12 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME tools:eval_matches_reference_computation
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/eval_reference.py --skidvio $<TARGET_FILE:skidvio>)
 endif()
+
+# A real Husky bag end to end (docs/real_data.md): needs the bag import (ROS1
+# packages) and the bag in ../shared/data beside the source tree; skipped
+# (exit 77) without the bag.
+if(TARGET skidvio_bag AND Python3_Interpreter_FOUND)
+  add_test(NAME real_data:husky_rl_test1_gps_rmse
+           COMMAND ${PROJECT_SOURCE_DIR}/test/real_data/husky_rl_test1.sh $<TARGET_FILE:skidvio> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(real_data:husky_rl_test1_gps_rmse PROPERTIES SKIP_RETURN_CODE 77)
+endif()
