@@ -410,8 +410,16 @@ DoctorReport diagnoseDataset(const DoctorInputs& in, const DoctorConfig& config,
     } else if (yaw->raw.lag_at_limit) {
       raise(offset, Verdict::kWarn);
       offset.reason += ": at the edge of the searched +-1 s, the offset may be larger";
-    } else if (std::abs(offset_s) > kTimeOffsetToleranceS) {
+    } else if (std::abs(offset_s - robot.wheels.time_offset_s) <= kTimeOffsetToleranceS) {
+      // The measurement is on the raw stamps: a config that already shifts
+      // them by about this much agrees.
+      if (robot.wheels.time_offset_s != 0.0)
+        offset.reason += ", the config's wheels.time_offset_s " + f3(robot.wheels.time_offset_s) + ": agrees";
+      offset_s = robot.wheels.time_offset_s;
+    } else if (std::abs(offset_s) > kTimeOffsetToleranceS || robot.wheels.time_offset_s != 0.0) {
       raise(offset, Verdict::kWarn);
+      if (robot.wheels.time_offset_s != 0.0)
+        offset.reason += ", the config says " + f3(robot.wheels.time_offset_s);
       patch.wheels_time_offset_s = Suggestion<double>{
           std::round(offset_s * 1000.0) / 1000.0,
           "wheel yaw rate lags the gyro by " + f3(yaw->raw.lag_s) + " s (correlation " + f3(yaw->raw.correlation) + ")"};
