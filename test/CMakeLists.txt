@@ -16,7 +16,9 @@ function(skidvio_test_suite name)
   target_compile_definitions(test_${name} PRIVATE
     SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   skidvio_warnings(test_${name})
-  catch_discover_tests(test_${name} TEST_PREFIX "${name}: "
+  # -w NoTests: an entry that matches no test case fails (Catch2 v2 exits 0
+  # on "No tests ran", which hid 11 cases whose names held a ';').
+  catch_discover_tests(test_${name} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
     PROPERTIES ENVIRONMENT "SKIDVIO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
@@ -54,4 +56,11 @@ if(TARGET skidvio_bag AND Python3_Interpreter_FOUND)
   add_test(NAME real_data:husky_rl_test1_gps_rmse
            COMMAND ${PROJECT_SOURCE_DIR}/test/real_data/husky_rl_test1.sh $<TARGET_FILE:skidvio> ${PROJECT_SOURCE_DIR})
   set_tests_properties(real_data:husky_rl_test1_gps_rmse PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
+# Every Catch2 test case is exactly one ctest entry (scripts/check_test_registration.py).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME meta:every_test_case_is_a_ctest_entry
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_test_registration.py
+                   ${CMAKE_BINARY_DIR} core frontend filter tools)
 endif()

@@ -131,7 +131,7 @@ TEST_CASE("config: values out of range are errors naming the range", "[config]")
   }
 }
 
-TEST_CASE("config: an unknown enum name lists the valid names; aliases are accepted", "[config]") {
+TEST_CASE("config: an unknown enum name lists the valid names, aliases are accepted", "[config]") {
   const InputError e = parseError(replaceLine(minimalConfig(), 6, "  distortion_model: fisheye"));
   CHECK(std::string(e.what()) ==
         "test.yaml:6: camera.distortion_model: unknown value 'fisheye' (valid: radtan, equidistant, equi)");
@@ -229,7 +229,7 @@ TEST_CASE("config: a bad xi prior is rejected at its line", "[config]") {
   }
 }
 
-TEST_CASE("config: overrides set nested keys; unknown ones fail like typos", "[config]") {
+TEST_CASE("config: overrides set nested keys, unknown ones fail like typos", "[config]") {
   SECTION("nested numeric key, replacing the file's value") {
     const SkidvioConfig c = parseConfig(minimalConfig(), "test.yaml", {"imu.rate_hz=400"});
     CHECK(c.robot.imu.rate_hz == 400.0);

@@ -93,7 +93,7 @@ TEST_CASE("manifold adaptive walk: full walk at the start and on changing terrai
   CHECK(walk.scale() == o.min_scale);
 }
 
-TEST_CASE("manifold adaptive walk: a non-finite residual is no evidence; bad options throw", "[manifold]") {
+TEST_CASE("manifold adaptive walk: a non-finite residual is no evidence, bad options throw", "[manifold]") {
   ManifoldAdaptiveWalkOptions o;
   o.window = 3;
   ManifoldAdaptiveWalk walk(o);

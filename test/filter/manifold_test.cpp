@@ -316,7 +316,7 @@ TEST_CASE("maybeReanchor moves the anchor with the robot and keeps the filter's 
         1e-12 * P_expected.norm());
 }
 
-TEST_CASE("manifold updates pull noisy clones onto a tilted plane; a pose 1 m off is gated out", "[manifold]") {
+TEST_CASE("manifold updates pull noisy clones onto a tilted plane, a pose 1 m off is gated out", "[manifold]") {
   // Truth: the plane z = 0.3 + 0.1 x + 0.05 y in G, robots standing on it.
   const Vec6 plane_G = (Vec6() << 0.0, 0.0, 0.0, -0.1, -0.05, -0.3).finished();  // anchor at the origin of G
   const ManifoldAnchor origin;
@@ -489,7 +489,7 @@ TEST_CASE("manifold random walk per distance driven is added before each clone",
   CHECK_THROWS_AS(ManifoldUpdater(bad), std::invalid_argument);
 }
 
-TEST_CASE("manifold release: a change of slope is absorbed, not locked out; a lifted pose still is rejected",
+TEST_CASE("manifold release: a change of slope is absorbed, not locked out, a lifted pose still is rejected",
           "[manifold]") {
   // Level ground learned tightly at the anchor, then the robot drives onto a
   // 10 deg ramp: its clone, well known (tilt 2 mrad, 5 mm), is on the ramp

@@ -315,7 +315,7 @@ TEST_CASE("MSCKF update re-linearizes the clones first when asked: equals resett
   }
 }
 
-TEST_CASE("Re-linearized clones gain no information along global yaw and translation; mixed points do", "[msckf][fej]") {
+TEST_CASE("Re-linearized clones gain no information along global yaw and translation, mixed points do", "[msckf][fej]") {
   std::mt19937 rng(67);
   const Scene scene = makeScene(rng, 8, 15, 0.02);
   MsckfOptions options;

@@ -321,7 +321,7 @@ TEST_CASE("FeatureTracker: the gyro-predicted rotation keeps tracks the plain KL
   CHECK(percentile(errors, 0.95) < 1.5);
 }
 
-TEST_CASE("FeatureTracker: caller-predicted positions start the search; a wrong-sized prediction is ignored",
+TEST_CASE("FeatureTracker: caller-predicted positions start the search, a wrong-sized prediction is ignored",
           "[frontend][rotation]") {
   // The same 10 deg roll as above, with two pyramid levels: the exact
   // predicted positions (from the true map between the views) keep the tracks.

@@ -43,7 +43,7 @@ EvaluationInputs loopInputs() {
 
 }  // namespace
 
-TEST_CASE("evaluate gathers ATE, drift, RPE and GPS; the JSON parses and carries the numbers", "[eval]") {
+TEST_CASE("evaluate gathers ATE, drift, RPE and GPS, the JSON parses and carries the numbers", "[eval]") {
   EvaluationOptions options;
   options.alignment = Alignment::kNone;
   options.segment_lengths_m = {10.0, 20.0, 100.0};

@@ -361,7 +361,7 @@ std::string folderBytes(const std::filesystem::path& dir) {
 }
 }  // namespace
 
-TEST_CASE("Same seed, same bytes; different seeds differ", "[sim]") {
+TEST_CASE("Same seed, same bytes, different seeds differ", "[sim]") {
   const SkidvioConfig config = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   SimulatorOptions o = builtinScenario("short");
   o.max_duration_s = 8.0;

@@ -114,7 +114,7 @@ TEST_CASE("the study CSV has one row per run, NaN as empty, errors quoted", "[st
   CHECK_THAT(l[2], Catch::EndsWith(",\"bad, \"\"file\"\"\""));
 }
 
-TEST_CASE("study metrics come from a run's accuracy; absent parts are NaN", "[study]") {
+TEST_CASE("study metrics come from a run's accuracy, absent parts are NaN", "[study]") {
   VariantResult r;
   r.variant = "xi";
   const std::vector<double> empty = studyMetricValues(r, 1.5);

@@ -4,7 +4,7 @@
 
 using namespace skidvio;
 
-TEST_CASE("built-in variants map to config overrides; unknown names list the valid ones", "[compare]") {
+TEST_CASE("built-in variants map to config overrides, unknown names list the valid ones", "[compare]") {
   CHECK(builtinVariant("ordinary").overrides == std::vector<std::string>{"filter.mode=ordinary"});
   CHECK(builtinVariant("no-wheels").overrides == std::vector<std::string>{"filter.use_wheels=false"});
   CHECK_THROWS_WITH(builtinVariant("xy"), Catch::Contains("--variants") && Catch::Contains("ordinary-b"));
