@@ -31,4 +31,12 @@ endif()
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(skidvio ${cli_sources})
 target_link_libraries(skidvio PRIVATE skidvio_tools CLI11::CLI11)
+# Where the shipped configs are found from any build folder (tools/cli/default_paths.h).
+target_compile_definitions(skidvio PRIVATE SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 skidvio_warnings(skidvio)
+
+# cmake --install: the executable, and the shipped configs and scripts under
+# share/skidvio/, where the installed skidvio looks for them.
+install(TARGETS skidvio RUNTIME DESTINATION bin)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION share/skidvio/config)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scripts/ DESTINATION share/skidvio/scripts USE_SOURCE_PERMISSIONS)

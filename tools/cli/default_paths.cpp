@@ -1,22 +1,32 @@
 #include "tools/cli/default_paths.h"
 
+#include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "core/error.h"
 
 namespace skidvio::cli {
 
 namespace {
-// <folder>/<name> from the working directory, else from the source tree the
-// executable was built in; empty when neither exists.
+// <folder>/<name> from, in order: $SKIDVIO_DATA_DIR; the working directory;
+// an installed tree (<prefix>/bin/skidvio -> <prefix>/share/skidvio/); the
+// source tree this executable was built from (any build folder); empty when
+// none has it.
 std::string shippedFile(const std::string& folder, const std::string& name) {
-  const std::filesystem::path local = std::filesystem::path(folder) / name;
-  if (std::filesystem::exists(local)) return local.string();
+  std::vector<std::filesystem::path> roots;
+  if (const char* data_dir = std::getenv("SKIDVIO_DATA_DIR")) roots.emplace_back(data_dir);
+  roots.emplace_back(".");
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto candidate = exe.parent_path().parent_path().parent_path() / folder / name;
-    if (std::filesystem::exists(candidate)) return candidate.string();
+  if (!ec) roots.push_back(exe.parent_path().parent_path() / "share" / "skidvio");
+#ifdef SKIDVIO_SOURCE_DIR
+  roots.emplace_back(SKIDVIO_SOURCE_DIR);
+#endif
+  for (const std::filesystem::path& root : roots) {
+    const std::filesystem::path candidate = root / folder / name;
+    if (std::filesystem::exists(candidate, ec)) return root == "." ? (std::filesystem::path(folder) / name).string()
+                                                                    : candidate.string();
   }
   return "";
 }

@@ -4,9 +4,10 @@
 
 namespace skidvio::cli {
 
-/// config/<name> from the working directory, else from the source tree the
-/// executable was built in (build*/bin/skidvio -> ../../config/<name>).
-/// Throws InputError when neither exists.
+/// config/<name> from $SKIDVIO_DATA_DIR, the working directory, an installed
+/// tree (<prefix>/share/skidvio/config, `cmake --install`) or the source tree
+/// the executable was built from, the first that has it. Throws InputError
+/// when none does.
 std::string shippedConfigPath(const std::string& name);
 
 /// scripts/<name> found the same way; empty when it is not there.
