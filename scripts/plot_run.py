@@ -14,6 +14,9 @@ truth/xi.csv when it has them. Writes into --out (default: the first RUN_DIR):
                          envelopes and the truth (the paper's convergence figure);
                          grey where the first run's timing.csv flags xi degenerate
     position_error.png   |p_est - p_gt| over time (needs ground truth)
+    gps_track.png        with gps0/data.csv: every run fitted (2-D position
+                         and yaw, as `skidvio eval`) onto the GPS track
+    gps_residual.png     the horizontal distance to each GPS fix over time
 
 Without matplotlib it prints a notice and exits 0: a run never fails for a plot.
 """
@@ -78,6 +81,16 @@ def read_groundtruth(path):
     for number, v in data_rows(path, ","):
         if len(v) != 8:
             raise ValueError("%s:%d: expected 8 fields, got %d" % (path, number, len(v)))
+        out.append((int(v[0]) * 1e-9, (float(v[1]), float(v[2]), float(v[3]))))
+    return out
+
+
+def read_gps(path):
+    """[(t_s, (x, y, z))] of an ASL gps0/data.csv."""
+    out = []
+    for number, v in data_rows(path, ","):
+        if len(v) != 4:
+            raise ValueError("%s:%d: expected 4 fields, got %d" % (path, number, len(v)))
         out.append((int(v[0]) * 1e-9, (float(v[1]), float(v[2]), float(v[3]))))
     return out
 
@@ -164,6 +177,80 @@ def position_errors(est, gt, align, max_diff_s=0.01):
         x, y, z = c * e[0] - s * e[1] + tx, s * e[0] + c * e[1] + ty, e[2] + tz
         out.append((t, math.sqrt((g[0] - x) ** 2 + (g[1] - y) ** 2 + (g[2] - z) ** 2)))
     return out
+
+
+def interpolate(est, t):
+    """The estimate's position linearly interpolated at t, None outside its span."""
+    lo, hi = 0, len(est) - 1
+    if not est or t < est[0][0] or t > est[-1][0]:
+        return None
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if est[mid][0] <= t:
+            lo = mid
+        else:
+            hi = mid
+    (t0, p0), (t1, p1) = est[lo], est[hi]
+    a = 0.0 if t1 == t0 else (t - t0) / (t1 - t0)
+    return tuple(p0[i] + a * (p1[i] - p0[i]) for i in range(3))
+
+
+def fit_to_gps(est, gps):
+    """[(t_s, (x, y) fitted, (x, y) gps)]: the estimate at each GPS stamp, moved
+    by the 2-D position + yaw fit (least squares) onto the fixes."""
+    pairs = [(t, q, g) for t, g in gps for q in [interpolate(est, t)] if q is not None]
+    if len(pairs) < 2:
+        return []
+    n = float(len(pairs))
+    me = [sum(q[1][i] for q in pairs) / n for i in range(2)]
+    mg = [sum(q[2][i] for q in pairs) / n for i in range(2)]
+    a = sum((e[0] - me[0]) * (g[0] - mg[0]) + (e[1] - me[1]) * (g[1] - mg[1]) for _, e, g in pairs)
+    b = sum((e[0] - me[0]) * (g[1] - mg[1]) - (e[1] - me[1]) * (g[0] - mg[0]) for _, e, g in pairs)
+    yaw = math.atan2(b, a)
+    c, s = math.cos(yaw), math.sin(yaw)
+    tx, ty = mg[0] - (c * me[0] - s * me[1]), mg[1] - (s * me[0] + c * me[1])
+    return [(t, (c * e[0] - s * e[1] + tx, s * e[0] + c * e[1] + ty), (g[0], g[1])) for t, e, g in pairs]
+
+
+def plot_gps(plt, runs, gps, t0, track_path, residual_path):
+    fig, ax = plt.subplots(figsize=(7, 6))
+    ax.plot([p[0] for _, p in gps], [p[1] for _, p in gps], ".", color="red", ms=2.5, label="GPS fixes")
+    fitted = []
+    for k, (label, est, _) in enumerate(runs):
+        pairs = fit_to_gps(est, gps)
+        fitted.append((label, pairs))
+        if not pairs:
+            print("plot_run: %s: no keyframes inside the GPS span" % label)
+            continue
+        color, style = RUN_STYLES[k % len(RUN_STYLES)]
+        rmse = math.sqrt(sum((q[0] - g[0]) ** 2 + (q[1] - g[1]) ** 2 for _, q, g in pairs) / len(pairs))
+        ax.plot([q[0] for _, q, _ in pairs], [q[1] for _, q, _ in pairs], color=color, ls=style, lw=1.3,
+                label="%s (RMSE %.2f m)" % (label, rmse))
+    ax.set_xlabel("east [m]")
+    ax.set_ylabel("north [m]")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title("Runs fitted onto the GPS track (2-D position + yaw)")
+    fig.tight_layout()
+    fig.savefig(track_path, dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for k, (label, pairs) in enumerate(fitted):
+        if not pairs:
+            continue
+        color, style = RUN_STYLES[k % len(RUN_STYLES)]
+        ax.plot([t - t0 for t, _, _ in pairs], [math.hypot(q[0] - g[0], q[1] - g[1]) for _, q, g in pairs],
+                color=color, ls=style, lw=1.2, label=label)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("horizontal distance to GPS [m]")
+    ax.set_title("GPS residual after the fit")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper left")
+    fig.tight_layout()
+    fig.savefig(residual_path, dpi=120)
+    plt.close(fig)
 
 
 def dataset_of(run_dir):
@@ -267,7 +354,7 @@ def plot_position_error(plt, runs, gt, align, t0, out_path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR", help="run folders with trajectory.tum [and xi.csv]")
-    ap.add_argument("--dataset", help="dataset folder (groundtruth/data.csv, truth/xi.csv)")
+    ap.add_argument("--dataset", help="dataset folder (groundtruth/data.csv, truth/xi.csv, gps0/data.csv)")
     ap.add_argument("--out", help="folder for the PNGs (default: the first RUN_DIR)")
     ap.add_argument("--labels", help="comma-separated legend labels, one per RUN_DIR (default: folder names)")
     ap.add_argument("--align", choices=["none", "posyaw"], default="none",
@@ -295,8 +382,10 @@ def main():
         timing_path = os.path.join(args.runs[0], "timing.csv")
         degenerate = read_degenerate(timing_path) if os.path.isfile(timing_path) else []
         dataset = args.dataset or dataset_of(args.runs[0])
-        gt, xi_truth = [], []
+        gt, xi_truth, gps = [], [], []
         if dataset:
+            gps_path = os.path.join(dataset, "gps0", "data.csv")
+            gps = read_gps(gps_path) if os.path.isfile(gps_path) else []
             gt_path = os.path.join(dataset, "groundtruth", "data.csv")
             xi_path = os.path.join(dataset, "truth", "xi.csv")
             gt = read_groundtruth(gt_path) if os.path.isfile(gt_path) else []
@@ -321,6 +410,10 @@ def main():
         path = os.path.join(out, "position_error.png")
         plot_position_error(plt, runs, gt, args.align, t0, path)
         written.append(path)
+    if gps:
+        track, residual = os.path.join(out, "gps_track.png"), os.path.join(out, "gps_residual.png")
+        plot_gps(plt, runs, gps, t0, track, residual)
+        written += [track, residual]
     for path in written:
         print("plot_run: wrote %s" % path)
     return 0
