@@ -565,14 +565,17 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
 }
 
 std::optional<PlanarVelocity> Estimator::wheelVelocity(TimeNs t_ns, double window_s) const {
-  const std::vector<WheelSample> recent = window(wheels_, t_ns - fromSeconds(window_s), t_ns);
-  if (recent.empty()) return std::nullopt;
+  // No copy of the window: this runs at every keyframe.
+  const TimeNs t0 = t_ns - fromSeconds(window_s);
+  auto it = std::lower_bound(wheels_.begin(), wheels_.end(), t0,
+                             [](const WheelSample& s, TimeNs t) { return s.t_ns < t; });
   double v_l = 0.0, v_r = 0.0;
-  for (const WheelSample& w : recent) {
-    v_l += w.v_left;
-    v_r += w.v_right;
+  int n = 0;
+  for (; it != wheels_.end() && it->t_ns <= t_ns; ++it, ++n) {
+    v_l += it->v_left;
+    v_r += it->v_right;
   }
-  const double n = static_cast<double>(recent.size());
+  if (n == 0) return std::nullopt;
   return icrVelocity(state_->xi(), v_l / n, v_r / n);
 }
 
