@@ -7,6 +7,7 @@
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
 #include "tools/run/run_evaluation.h"
+#include "tools/run/wheel_time_offset.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/simulator.h"
 
@@ -89,6 +90,12 @@ TEST_CASE("a wheel stream stamped 0.3 s late and wheels.time_offset_s = -0.3 giv
   }
 
   const Run late = runDatasetWith(dataset, {});
+  // The run report measures the lag from the yaw rates on the recorded stamps.
+  const std::optional<WheelTimeOffset> measured =
+      measureWheelTimeOffset(dataset.string(), loadRunConfig((dataset / "config.yaml").string()));
+  REQUIRE(measured);
+  CHECK(measured->reliable);
+  CHECK(measured->measured_s == Approx(-0.3).margin(0.03));
   const Run corrected = runDatasetWith(dataset, {"wheels.time_offset_s=-0.3"});
   REQUIRE(clean.records.size() == corrected.records.size());
   for (std::size_t k = 0; k < clean.records.size(); ++k) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -28,7 +29,8 @@ double peakResidentMegabytes() {
 
 std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRecord>& records,
                               const std::optional<RunAccuracy>& acc, double peak_rss_mb,
-                              const std::optional<GpsComparison>& gps) {
+                              const std::optional<GpsComparison>& gps,
+                              const std::optional<WheelTimeOffset>& offset) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3);
   const EstimatorCounters& c = s.counters;
@@ -82,6 +84,15 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << "| health | " << c.imu_out_of_range << " IMU and " << c.wheel_out_of_range
       << " wheel samples beyond their physical range dropped, " << c.estimate_jumps << " estimate jumps, "
       << c.divergence_recoveries << " divergence recoveries |\n\n";
+  if (offset) {
+    // The measurement is on the recorded stamps: it should equal the config's offset.
+    const bool differs = offset->reliable && std::abs(offset->measured_s - offset->configured_s) > 0.05;
+    out << "## Wheel-IMU time offset\n\n| | |\n| --- | --- |\n"
+        << "| from the yaw rates (gyro vs wheels) | " << offset->measured_s << " s, correlation "
+        << offset->correlation << (offset->reliable ? "" : " (not reliable: too little turning or agreement)")
+        << " |\n| wheels.time_offset_s of the run | " << offset->configured_s << " s"
+        << (differs ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)" : "") << " |\n\n";
+  }
   if (!s.events.empty()) {
     out << "## Events (first " << s.events.size() << ")\n\n";
     for (const HealthEvent& e : s.events) out << "- " << toSeconds(e.t_ns) << " s: " << e.what << "\n";

@@ -5,6 +5,7 @@
 
 #include "tools/run/dataset_runner.h"
 #include "tools/run/gps_comparison.h"
+#include "tools/run/wheel_time_offset.h"
 #include "tools/run/run_evaluation.h"
 
 namespace skidvio {
@@ -15,7 +16,8 @@ namespace skidvio {
 /// with the dead-reckoning baselines when the dataset has GPS.
 std::string runReportMarkdown(const RunSummary& summary, const std::vector<KeyframeRecord>& records,
                               const std::optional<RunAccuracy>& accuracy, double peak_rss_mb,
-                              const std::optional<GpsComparison>& gps = std::nullopt);
+                              const std::optional<GpsComparison>& gps = std::nullopt,
+                              const std::optional<WheelTimeOffset>& wheel_time_offset = std::nullopt);
 
 /// Peak resident memory of this process, MB (from /proc/self/status; 0 if unknown).
 double peakResidentMegabytes();

@@ -55,7 +55,9 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   outputs.close();
   r.accuracy = evaluateRun(outputs.records(), dataset.string());
   r.gps = compareWithGps(outputs.records(), dataset.string(), config);
-  r.report_markdown = runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps);
+  if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(dataset.string(), config);
+  r.report_markdown =
+      runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps, r.wheel_time_offset);
   std::ofstream(out_dir / "report.md") << r.report_markdown;
   if (r.accuracy) std::ofstream(out_dir / "report.json") << evaluationReportJson(r.accuracy->report);
   if (r.gps) std::ofstream(out_dir / "gps_comparison.json") << gpsComparisonJson(*r.gps);

@@ -10,6 +10,7 @@
 
 #include "tools/run/dataset_runner.h"
 #include "tools/run/gps_comparison.h"
+#include "tools/run/wheel_time_offset.h"
 #include "tools/run/run_evaluation.h"
 
 namespace skidvio {
@@ -38,6 +39,7 @@ struct VariantResult {
   RunSummary summary;
   std::optional<RunAccuracy> accuracy;
   std::optional<GpsComparison> gps;  ///< with gps0: the run and the dead-reckoning baselines
+  std::optional<WheelTimeOffset> wheel_time_offset;  ///< what the yaw rates say, beside the config's
   std::string report_markdown;  ///< what report.md holds
 };
 

@@ -1,0 +1,35 @@
+#include "tools/run/wheel_time_offset.h"
+
+#include <stdexcept>
+
+#include "core/dataset.h"
+#include "tools/doctor/yaw_rate_alignment.h"
+
+namespace skidvio {
+
+std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::string& dataset_dir, const RunConfig& config) {
+  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
+  const std::vector<ImuSample> imu = dataset.openImu().readAll();
+  const std::vector<WheelSample> wheels = dataset.openWheels().readAll();
+  const RobotConfig& robot = config.base.robot;
+  const Xi& xi = robot.kinematics.xi_prior;
+  // O's z in I; the bias is unknown here and a constant does not move the
+  // correlation's peak.
+  const Vec3 yaw_axis_I = robot.T_I_O.R.col(2);
+  YawRateAlignment a;
+  try {
+    a = alignYawRates(imu, wheels, yaw_axis_I, Vec3::Zero(), xi(XiIndex::Y_l) - xi(XiIndex::Y_r));
+  } catch (const std::invalid_argument&) {
+    return std::nullopt;  // the streams overlap too little
+  }
+  if (a.grid_samples == 0) return std::nullopt;
+  WheelTimeOffset out;
+  out.measured_s = a.suggestedTimeOffsetS();
+  out.correlation = a.raw.correlation;
+  out.configured_s = robot.wheels.time_offset_s;
+  constexpr double kMinYawRateStd = 0.02;  // rad/s: below it the robot barely turned
+  out.reliable = a.gyro_yaw_rate_std >= kMinYawRateStd && a.raw.correlation >= 0.5 && !a.raw.lag_at_limit;
+  return out;
+}
+
+}  // namespace skidvio

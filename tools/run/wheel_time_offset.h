@@ -1,0 +1,24 @@
+#pragma once
+/// The wheel-IMU time offset a run's data shows (issue 17): the gyro's yaw
+/// rate cross-correlated with the wheels' (tools/doctor/yaw_rate_alignment.h)
+/// on the raw stamps, set beside the config's wheels.time_offset_s in the run
+/// report, so a wrong or missing offset is seen on every run, not only by
+/// `skidvio doctor`.
+#include <optional>
+#include <string>
+
+#include "tools/run/run_config.h"
+
+namespace skidvio {
+
+struct WheelTimeOffset {
+  double measured_s = 0.0;    ///< to add to the wheel stamps (wheels.time_offset_s convention)
+  double correlation = 0.0;   ///< of the yaw rates at that offset
+  double configured_s = 0.0;  ///< wheels.time_offset_s of the run
+  bool reliable = false;      ///< the robot turned enough and the rates agree (correlation >= 0.5)
+};
+
+/// nullopt when the streams are too short or the robot never turned.
+std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::string& dataset_dir, const RunConfig& config);
+
+}  // namespace skidvio
