@@ -67,6 +67,18 @@ int run(const RunArgs& a) {
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   if (!a.quiet) std::cout << result.report_markdown;
   std::cout << "outputs in " << out.string() << "/\n";
+  // A run without one keyframe produced nothing to use: say why, exit 1.
+  const EstimatorCounters& c = result.summary.counters;
+  if (c.keyframes == 0) {
+    std::cerr << "skidvio: error: the run produced no keyframe (" << c.imu_samples << " IMU and " << c.wheel_samples
+              << " wheel samples read"
+              << (c.imu_samples < 2 || c.wheel_samples < 2
+                      ? "; the estimator needs both streams"
+                      : "; the estimator never initialized: the IMU and wheel streams must overlap by at least "
+                        "filter.init_window_s (check their stamps: skidvio check-dataset, skidvio doctor)")
+              << ")\n";
+    return 1;
+  }
   return 0;
 }
 
