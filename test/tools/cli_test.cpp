@@ -311,3 +311,16 @@ TEST_CASE("cli: doctor on a simulated dataset, and with a turned IMU in T_I_O", 
   CHECK(missing.exit_code == 2);
   CHECK_THAT(missing.output, Catch::Contains("no_such_dataset"));
 }
+
+TEST_CASE("cli: a run that produces no keyframe exits 1 and says why", "[cli]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+  // Five IMU rows: the estimator can never initialize.
+  std::vector<std::string> imu = readLines(data / "imu0" / "data.csv");
+  imu.resize(6);
+  writeLines(data / "imu0" / "data.csv", imu);
+  const Result r = runSkidvio("run --dataset data --out R --quiet", dir.path());
+  INFO(r.output);
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.output, Catch::Contains("no keyframe") && Catch::Contains("5 IMU"));
+}
