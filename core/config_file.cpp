@@ -1,5 +1,7 @@
 #include "core/config_file.h"
 
+#include "core/text_file.h"
+
 #include <fstream>
 #include <sstream>
 
@@ -73,12 +75,7 @@ std::string configToYaml(const SkidvioConfig& config) {
 }
 
 void writeConfigFile(const SkidvioConfig& config, const std::string& path) {
-  const std::string text = configToYaml(config);
-  std::ofstream out(path);
-  if (!out) throw InputError(path, "cannot write the config file");
-  out << text;
-  out.flush();
-  if (!out) throw InputError(path, "error while writing the config file");
+  writeTextFile(path, configToYaml(config));
 }
 
 }  // namespace skidvio

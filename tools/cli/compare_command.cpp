@@ -8,6 +8,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "core/text_file.h"
 #include "tools/cli/commands.h"
 #include "tools/run/parallel_jobs.h"
 #include "tools/run/variant_run.h"
@@ -61,8 +62,8 @@ int runCompare(const CompareArgs& a) {
   }
   std::filesystem::create_directories(a.out);
   const std::string table = driftTableMarkdown(done, names);
-  std::ofstream(std::filesystem::path(a.out) / "compare.md") << table;
-  std::ofstream(std::filesystem::path(a.out) / "compare.csv") << resultsCsv(done);
+  writeTextFile(std::filesystem::path(a.out) / "compare.md", table);
+  writeTextFile(std::filesystem::path(a.out) / "compare.csv", resultsCsv(done));
   std::cout << table << "\ntables: " << a.out << "/compare.md, " << a.out << "/compare.csv; runs in " << a.out
             << "/<dataset>/<variant>/\n";
   return failed > 0 ? 2 : 0;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/config_file.h"
+#include "core/text_file.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
 #include "tools/run/variant_run.h"
@@ -57,7 +58,7 @@ int runDemo(const DemoArgs& a) {
           << " | " << acc.ate_posyaw.translation_m.rmse << " | " << acc.nees_position << " / " << acc.nees_orientation
           << " | " << r.summary.cpu_s << " |\n";
   }
-  std::ofstream(out / "drift_table.md") << table.str();
+  writeTextFile(out / "drift_table.md", table.str());
   std::cout << "\n" << table.str() << "\n"
             << "dataset:         " << data.string() << "/\n";
   for (const VariantResult& r : results)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text_file.h"
 #include "tools/eval/evaluation_report_format.h"
 #include "tools/run/run_report.h"
 #include "tools/run/xi_init_offset.h"
@@ -40,9 +41,16 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
                             const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s,
                             bool imu_rate_trajectory) {
   Dataset(dataset, config.base.dataset.timestamp_policy);  // a missing folder or file throws before any output exists
+  // One folder, one run: the files of an earlier run into it go first, and
+  // INCOMPLETE stays until every output of this one is written, so an
+  // interrupted or failed run never looks like a finished one.
+  for (const char* name : kRunOutputFiles) std::filesystem::remove(out_dir / name);
+  std::filesystem::create_directories(out_dir);
+  writeTextFile(out_dir / kIncompleteMarker,
+                "skidvio run: started, not finished (interrupted or failed); the files here are partial\n");
   RunOutputs outputs(out_dir, imu_rate_trajectory);
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
-  std::ofstream(out_dir / "config_used.yaml") << runConfigToYaml(effective);
+  writeTextFile(out_dir / "config_used.yaml", runConfigToYaml(effective));
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
   if (imu_rate_trajectory) callbacks.on_imu_pose = [&](const StampedPose& T_G_O) { outputs.writeImuPose(T_G_O); };
@@ -58,9 +66,10 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(dataset.string(), config);
   r.report_markdown =
       runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps, r.wheel_time_offset);
-  std::ofstream(out_dir / "report.md") << r.report_markdown;
-  if (r.accuracy) std::ofstream(out_dir / "report.json") << evaluationReportJson(r.accuracy->report);
-  if (r.gps) std::ofstream(out_dir / "gps_comparison.json") << gpsComparisonJson(*r.gps);
+  writeTextFile(out_dir / "report.md", r.report_markdown);
+  if (r.accuracy) writeTextFile(out_dir / "report.json", evaluationReportJson(r.accuracy->report));
+  if (r.gps) writeTextFile(out_dir / "gps_comparison.json", gpsComparisonJson(*r.gps));
+  std::filesystem::remove(out_dir / kIncompleteMarker);
   return r;
 }
 

@@ -32,6 +32,14 @@ Variant builtinVariant(const std::string& name);
 /// ("runs/data/" -> "data"): output folders and tables are named after it.
 std::string datasetName(const std::filesystem::path& dataset);
 
+/// Every file a run may write into its folder (removed before a new run).
+inline constexpr const char* kRunOutputFiles[] = {
+    "trajectory.tum", "trajectory_imu.tum", "xi.csv",      "pose_cov.csv",        "timing.csv",
+    "imu_state.csv",  "config_used.yaml",   "report.md",   "report.json",         "gps_comparison.json",
+    "INCOMPLETE"};
+/// Present while a run is writing its folder; removed when it has finished.
+inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
+
 struct VariantResult {
   std::string dataset;  ///< folder name
   std::string variant;
