@@ -1,7 +1,5 @@
 #include "core/config_file.h"
 
-#include "core/text_file.h"
-
 #include <fstream>
 #include <sstream>
 
@@ -75,7 +73,12 @@ std::string configToYaml(const SkidvioConfig& config) {
 }
 
 void writeConfigFile(const SkidvioConfig& config, const std::string& path) {
-  writeTextFile(path, configToYaml(config));
+  const std::string text = configToYaml(config);
+  std::ofstream out(path);
+  if (!out) throw InputError(path, "cannot write the config file");
+  out << text;
+  out.flush();
+  if (!out) throw InputError(path, "error while writing the config file");
 }
 
 }  // namespace skidvio
