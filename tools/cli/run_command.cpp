@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <csignal>
 #include <iostream>
 
 #include "core/error.h"
@@ -25,6 +26,10 @@ struct RunArgs {
   bool no_manifold = false;
   bool imu_rate = false;
 };
+
+// Set by SIGINT/SIGTERM: the run stops between samples and writes what it has.
+volatile std::sig_atomic_t g_stop_requested = 0;
+extern "C" void requestStop(int) { g_stop_requested = 1; }
 
 std::string defaultConfig(const std::string& dataset) {
   std::error_code ec;
@@ -63,10 +68,20 @@ int run(const RunArgs& a) {
         std::fprintf(stderr, "  data %.1f s, %.1fx real time, %ld keyframes\n", p.data_elapsed_s, speed, p.keyframes);
     };
   }
-  const VariantResult result = runIntoFolder(a.dataset, config, source, out, on_progress, tty ? 0.2 : 10.0, a.imu_rate);
+  std::signal(SIGINT, requestStop);
+  std::signal(SIGTERM, requestStop);
+  const VariantResult result = runIntoFolder(a.dataset, config, source, out, on_progress, tty ? 0.2 : 10.0, a.imu_rate,
+                                             [] { return g_stop_requested != 0; });
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (tty && !a.quiet) std::fprintf(stderr, "\n");
   if (!a.quiet) std::cout << result.report_markdown;
   std::cout << "outputs in " << out.string() << "/\n";
+  if (result.summary.interrupted) {
+    std::cerr << "skidvio: interrupted after " << result.summary.data_duration_s
+              << " s of data; the outputs are consistent up to there (" << out.string() << "/INTERRUPTED)\n";
+    return 130;
+  }
   // A run without one keyframe produced nothing to use: say why, exit 1.
   const EstimatorCounters& c = result.summary.counters;
   if (c.keyframes == 0) {

@@ -150,6 +150,10 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
     }
   };
   while (imu.has_next || wheels.has_next || camera.t() != std::numeric_limits<TimeNs>::max()) {
+    if (callbacks.should_stop && callbacks.should_stop()) {
+      summary.interrupted = true;
+      break;
+    }
     // Merge by time; at equal stamps IMU first, then wheels, then the camera,
     // so a frame finds the motion data up to its own time.
     const TimeNs t = std::min({imu.t(), wheels.t(), camera.t()});

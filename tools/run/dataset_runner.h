@@ -30,6 +30,9 @@ struct RunProgress {
 
 struct RunSummary {
   CameraSource camera_used = CameraSource::kNone;
+  /// RunCallbacks::should_stop ended the run early: the outputs cover the
+  /// data up to data_duration_s only.
+  bool interrupted = false;
   double data_duration_s = 0.0;
   double wall_s = 0.0;
   double cpu_s = 0.0;            ///< CPU time of the run's thread (thread_cpu_clock.h)
@@ -50,6 +53,8 @@ struct RunCallbacks {
   /// Called about every progress_interval_s of wall time.
   std::function<void(const RunProgress&)> on_progress;
   double progress_interval_s = 1.0;
+  /// Asked between samples; true ends the run cleanly there (SIGINT/SIGTERM).
+  std::function<bool()> should_stop;
 };
 
 /// Runs `config` over the dataset at `dataset_dir`. Throws InputError for an

@@ -37,7 +37,11 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
   const char* camera = s.camera_used == CameraSource::kTracks   ? "cam0/tracks.csv"
                        : s.camera_used == CameraSource::kImages ? "cam0 images (frontend)"
                                                                 : "none (wheel-inertial)";
-  out << "# skidvio run report\n\n## Data\n\n"
+  out << "# skidvio run report\n\n";
+  if (s.interrupted)
+    out << "**Interrupted** after " << s.data_duration_s
+        << " s of data (SIGINT/SIGTERM): every file covers the data up to there, no further.\n\n";
+  out << "## Data\n\n"
       << "| | |\n| --- | --- |\n"
       << "| duration | " << s.data_duration_s << " s |\n"
       << "| camera input | " << camera << " |\n"

@@ -39,7 +39,7 @@ std::string datasetName(const std::filesystem::path& dataset) {
 VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
                             const std::filesystem::path& out_dir,
                             const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s,
-                            bool imu_rate_trajectory) {
+                            bool imu_rate_trajectory, const std::function<bool()>& should_stop) {
   Dataset(dataset, config.base.dataset.timestamp_policy);  // a missing folder or file throws before any output exists
   // One folder, one run: the files of an earlier run into it go first, and
   // INCOMPLETE stays until every output of this one is written, so an
@@ -56,6 +56,7 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   if (imu_rate_trajectory) callbacks.on_imu_pose = [&](const StampedPose& T_G_O) { outputs.writeImuPose(T_G_O); };
   callbacks.on_progress = on_progress;
   callbacks.progress_interval_s = progress_interval_s;
+  callbacks.should_stop = should_stop;
   VariantResult r;
   r.dataset = datasetName(dataset);
   r.out_dir = out_dir;
@@ -69,6 +70,10 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   writeTextFile(out_dir / "report.md", r.report_markdown);
   if (r.accuracy) writeTextFile(out_dir / "report.json", evaluationReportJson(r.accuracy->report));
   if (r.gps) writeTextFile(out_dir / "gps_comparison.json", gpsComparisonJson(*r.gps));
+  if (r.summary.interrupted)
+    writeTextFile(out_dir / kInterruptedMarker, "skidvio run: interrupted after " +
+                                                    std::to_string(r.summary.data_duration_s) +
+                                                    " s of data; the files are consistent but partial\n");
   std::filesystem::remove(out_dir / kIncompleteMarker);
   return r;
 }

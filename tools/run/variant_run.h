@@ -36,9 +36,11 @@ std::string datasetName(const std::filesystem::path& dataset);
 inline constexpr const char* kRunOutputFiles[] = {
     "trajectory.tum", "trajectory_imu.tum", "xi.csv",      "pose_cov.csv",        "timing.csv",
     "imu_state.csv",  "config_used.yaml",   "report.md",   "report.json",         "gps_comparison.json",
-    "INCOMPLETE"};
+    "INCOMPLETE",     "INTERRUPTED"};
 /// Present while a run is writing its folder; removed when it has finished.
 inline constexpr const char* kIncompleteMarker = "INCOMPLETE";
+/// Left by a run that was stopped early (its files are consistent, but partial).
+inline constexpr const char* kInterruptedMarker = "INTERRUPTED";
 
 struct VariantResult {
   std::string dataset;  ///< folder name
@@ -55,11 +57,14 @@ struct VariantResult {
 /// pose_cov.csv, timing.csv, config_used.yaml, report.md and (with ground
 /// truth) report.json into out_dir: what `skidvio run` does. With
 /// imu_rate_trajectory also trajectory_imu.tum (`run --imu-rate`); the
-/// report evaluates the keyframe trajectory either way.
+/// report evaluates the keyframe trajectory either way. The folder holds
+/// INCOMPLETE while the run writes it; a run that should_stop ends early
+/// leaves INTERRUPTED and a report that says so, its files consistent.
 VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfig& config, CameraSource source,
                             const std::filesystem::path& out_dir,
                             const std::function<void(const RunProgress&)>& on_progress = {},
-                            double progress_interval_s = 1.0, bool imu_rate_trajectory = false);
+                            double progress_interval_s = 1.0, bool imu_rate_trajectory = false,
+                            const std::function<bool()>& should_stop = {});
 
 /// runIntoFolder for `variant`, with `config_path` (empty: the dataset's
 /// config.yaml), the variant's overrides and its xi_init_offset.
