@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,7 @@
 #include "core/tum_file.h"
 #include "tools/sim/path.h"
 #include "tools/sim/robot_motion.h"
+#include "tools/sim/wheel_smoothing.h"
 
 namespace skidvio::sim {
 
@@ -127,6 +129,15 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   const double sigma_bg = robot.imu.gyroscope_random_walk * std::sqrt(imu_dt);
   const double sigma_ba = robot.imu.accelerometer_random_walk * std::sqrt(imu_dt);
   const double sigma_wheel = robot.wheels.speedSigmaPerSample();
+  // Controller odometry: the wheel stream is a moving average of the true speeds, fed every integration step.
+  std::optional<CausalMovingAverage> wheel_smoother;
+  if (o.sensors.wheel_smoothing_s > 0.0) wheel_smoother.emplace(o.sensors.wheel_smoothing_s);
+  const auto feedWheelSmoother = [&](TimeNs t_ns) {
+    if (!wheel_smoother) return;
+    double o_l = 0.0, o_r = 0.0;
+    command.eval(toSeconds(t_ns), o_l, o_r);
+    wheel_smoother->push(t_ns, Vec2(o_l, o_r));
+  };
   Vec3 b_g = noise ? o.sensors.initial_gyro_bias : Vec3::Zero();
   Vec3 b_a = noise ? o.sensors.initial_accel_bias : Vec3::Zero();
 
@@ -146,6 +157,7 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   Vec2 desired(0.0, 0.0);  // [v, w] of the last knot
   std::vector<TerrainType> visited = {map.typeAt(0.0, 0.0)};
   double last_progress = 0.0;
+  feedWheelSmoother(t_cur);
 
   while (true) {
     TimeNs t = std::numeric_limits<TimeNs>::max();
@@ -157,6 +169,7 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
       const PlanarState before = state;
       state = motion.step(state, toSeconds(t_cur), toSeconds(h));
       t_cur += h;
+      feedWheelSmoother(t_cur);
       const TerrainType here = map.typeAt(state.x, state.y);
       xi.setTerrain(here, toSeconds(t_cur));
       if (std::find(visited.begin(), visited.end(), here) == visited.end()) visited.push_back(here);
@@ -177,12 +190,13 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
       const DriveTarget target = driver.update(in);
       if (target.finished) end_ns = std::min(end_ns, t);
       // Acceleration limits on the body speeds, then the nominal inverse ICR
-      // model of the terrain under the robot (a well-tuned controller).
+      // model of the terrain under the robot (a well-tuned controller: it knows
+      // the robot's alpha_scale, so a drawn robot drives the same path).
       const double dv_max = o.motion.max_linear_acc * o.motion.knot_period_s;
       const double dw_max = o.motion.max_angular_acc * o.motion.knot_period_s;
       desired.x() += std::clamp(target.v - desired.x(), -dv_max, dv_max);
       desired.y() += std::clamp(target.w - desired.y(), -dw_max, dw_max);
-      const Xi nom = nominalXi(map.typeAt(state.x, state.y));
+      const Xi nom = nominalXi(map.typeAt(state.x, state.y), o.xi.alpha_scale);
       Vec2 wheels((desired.x() - nom(XiIndex::Y_l) * desired.y()) / nom(XiIndex::alpha_l),
                   (desired.x() - nom(XiIndex::Y_r) * desired.y()) / nom(XiIndex::alpha_r));
       const double peak = wheels.cwiseAbs().maxCoeff();
@@ -223,6 +237,11 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
       WheelSample w{t, kin.o_l, kin.o_r};
       out.wheels_true.push_back(w);
       out.wheel_slip.push_back(xi.slipActive(ts));
+      if (wheel_smoother) {
+        const Vec2 smoothed = wheel_smoother->average();
+        w.v_left = smoothed.x();
+        w.v_right = smoothed.y();
+      }
       if (noise) {
         w.v_left += sigma_wheel * n01(wheel_rng);
         w.v_right += sigma_wheel * n01(wheel_rng);

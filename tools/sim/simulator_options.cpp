@@ -136,6 +136,7 @@ void readXi(ConfigReader in, XiProcessOptions& x) {
   in.readPositive("random_walk_knot_s", x.random_walk_knot_s);
   in.readPositive("random_walk_time_constant_s", x.random_walk_time_constant_s);
   in.readNonNegative("random_walk_sigma", x.random_walk_sigma);
+  in.readInRange("alpha_scale", x.alpha_scale, 0.1, 10.0);
 }
 
 void readSlip(ConfigReader in, SlipOptions& s) {
@@ -195,6 +196,7 @@ void readSensors(ConfigReader in, SensorSimOptions& s) {
   in.readNonNegative("gps_noise_m", s.gps_noise_m);
   in.readNonNegative("groundtruth_rate_hz", s.groundtruth_rate_hz);
   in.readNonNegative("xi_truth_rate_hz", s.xi_truth_rate_hz);
+  in.readInRange("wheel_smoothing_s", s.wheel_smoothing_s, 0.0, 10.0);
 }
 
 }  // namespace
@@ -278,6 +280,7 @@ void writeSimulatorOptions(ConfigWriter& out, const SimulatorOptions& o) {
   out.write("random_walk_knot_s", o.xi.random_walk_knot_s, "s");
   out.write("random_walk_time_constant_s", o.xi.random_walk_time_constant_s, "s");
   out.write("random_walk_sigma", o.xi.random_walk_sigma, "[m, m, m, -, -]");
+  out.write("alpha_scale", o.xi.alpha_scale, "-, times the nominal alphas of every terrain");
   out.endSection();
 
   out.beginSection("slip");
@@ -334,6 +337,7 @@ void writeSimulatorOptions(ConfigWriter& out, const SimulatorOptions& o) {
   out.write("gps_noise_m", o.sensors.gps_noise_m, "m");
   out.write("groundtruth_rate_hz", o.sensors.groundtruth_rate_hz, "Hz, 0 = IMU rate");
   out.write("xi_truth_rate_hz", o.sensors.xi_truth_rate_hz, "Hz, 0 = wheel rate");
+  out.write("wheel_smoothing_s", o.sensors.wheel_smoothing_s, "s, moving-average window of the wheel stream, 0 = none");
   out.endSection();
 }
 

@@ -43,6 +43,10 @@ struct SensorSimOptions {
   double gps_noise_m = 0.02;       ///< m, per axis
   double groundtruth_rate_hz = 0.0;  ///< Hz; 0: the IMU rate
   double xi_truth_rate_hz = 0.0;     ///< Hz; 0: the wheel rate
+  /// Window of the causal moving average of the true track speeds that the
+  /// wheel stream carries (controller odometry; its lag is about half the
+  /// window), s; 0: the true speeds (wheel_smoothing.h).
+  double wheel_smoothing_s = 0.0;
 };
 
 struct SimulatorOptions {

@@ -25,7 +25,7 @@ std::string terrainTypeName(TerrainType type) {
   return "unknown";
 }
 
-Xi nominalXi(TerrainType type) {
+Xi nominalXi(TerrainType type, double alpha_scale) {
   Xi xi;
   switch (type) {
     case TerrainType::kLawn: xi << 0.030, 0.340, -0.320, 0.880, 0.900; break;
@@ -37,6 +37,8 @@ Xi nominalXi(TerrainType type) {
     case TerrainType::kCarpet: xi << 0.020, 0.330, -0.340, 0.920, 0.900; break;
     case TerrainType::kWoodenFloor: xi << -0.015, 0.250, -0.270, 0.990, 0.970; break;
   }
+  xi(XiIndex::alpha_l) *= alpha_scale;
+  xi(XiIndex::alpha_r) *= alpha_scale;
   return xi;
 }
 

@@ -30,8 +30,9 @@ std::string terrainTypeName(TerrainType type);
 
 /// The nominal true xi [X_v, Y_l, Y_r, alpha_l, alpha_r] (m, m, m, -, -) on a
 /// terrain: asymmetric, |X_v| < 0.05 m, Y_l ~ -Y_r in 0.25-0.35 m, alpha in
-/// 0.85-1.0.
-Xi nominalXi(TerrainType type);
+/// 0.85-1.0. alpha_scale multiplies both alphas: a drawn robot's tracks
+/// transmit less of their speed than the paper's Jackal (drawn_robot.h).
+Xi nominalXi(TerrainType type, double alpha_scale = 1.0);
 
 /// One region seed: every point nearer to (x, y) than to any other seed has
 /// this terrain type.

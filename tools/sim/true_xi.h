@@ -4,7 +4,8 @@
 ///   xi(t) = blend of the nominal xi of the terrain types crossed (each change
 ///           of terrain blends over transition_s with a C3 smoothstep)
 ///         + a slow random walk (a uniform cubic B-spline whose control points
-///           follow an Ornstein-Uhlenbeck process, starting at zero)
+///           follow an Ornstein-Uhlenbeck process, starting at zero),
+///           with both alphas then times alpha_scale (a drawn robot)
 ///
 /// and short slip events, smooth bumps of extra lateral velocity and yaw rate
 /// in O that the ICR model does not explain. Everything is at least C2 in time and is
@@ -25,6 +26,11 @@ struct XiProcessOptions {
   double random_walk_knot_s = 2.0;   ///< B-spline knot spacing, s
   double random_walk_time_constant_s = 30.0;  ///< OU correlation time, s
   Vec5 random_walk_sigma = (Vec5() << 0.004, 0.008, 0.008, 0.008, 0.008).finished();  ///< stationary std (m, m, m, -, -)
+  /// Multiplies the true alphas (the terrain's nominal ones with their random
+  /// walk): 1 for the paper's robot, 0.8-1.0 for a drawn one (drawn_robot.h),
+  /// whose tracks then transmit that share of the paper's robot's speed on
+  /// every terrain at every instant.
+  double alpha_scale = 1.0;
 };
 
 struct SlipOptions {
@@ -121,6 +127,8 @@ Xi5<T> TrueXi::xi(const T& t) const {
     const Xi c0 = point(j), c1 = point(j + 1), c2 = point(j + 2), c3 = point(j + 3);
     for (int i = 0; i < 5; ++i) out[i] += b0 * c0(i) + b1 * c1(i) + b2 * c2(i) + b3 * c3(i);
   }
+  out[XiIndex::alpha_l] = out[XiIndex::alpha_l] * xo_.alpha_scale;  // x 1.0 is exact: the fixed robot is unchanged
+  out[XiIndex::alpha_r] = out[XiIndex::alpha_r] * xo_.alpha_scale;
   return out;
 }
 
