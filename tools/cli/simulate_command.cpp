@@ -1,8 +1,8 @@
 // skidvio simulate --scenario NAME --seed N --out DIR [--config robot.yaml]
-// [--scenario-file scenario.yaml] [--force] [--render [--render-every N]
-// [--render-threads N]]: write a simulated dataset folder with ground truth,
-// optionally with rendered camera images (docs/simulator.md). Progress on
-// stderr, a summary on stdout.
+// [--scenario-file scenario.yaml] [--robot-draw] [--force] [--render
+// [--render-every N] [--render-threads N]]: write a simulated dataset folder
+// with ground truth, optionally with rendered camera images and a robot drawn
+// from the seed (docs/simulator.md). Progress on stderr, a summary on stdout.
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -34,6 +34,7 @@ struct SimulateArgs {
   std::string config;
   std::string scenario_file;
   bool force = false;
+  bool robot_draw = false;
   bool render = false;
   int render_every = 1;
   int render_threads = 2;
@@ -41,7 +42,7 @@ struct SimulateArgs {
 
 int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   const std::string config_path = a.config.empty() ? shippedConfigPath("sim_robot.yaml") : a.config;
-  const SkidvioConfig config = loadConfigFile(config_path);
+  const SkidvioConfig base = loadConfigFile(config_path);
   sim::SimulatorOptions options;
   std::uint64_t seed = a.seed;
   if (!a.scenario_file.empty()) {
@@ -75,10 +76,21 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   const std::filesystem::path out(a.out);
   if (std::filesystem::exists(out) && !std::filesystem::is_empty(out) && !a.force)
     throw InputError(out.string(), "output folder exists and is not empty (use --force to overwrite)");
+  // --robot-draw: the simulator gets the drawn (true) robot, config.yaml the estimator's view of it.
+  std::optional<sim::DrawnRobot> drawn;
+  RobotConfig robot = base.robot;
+  SkidvioConfig config = base;
+  if (a.robot_draw) {
+    drawn = sim::drawRobot(seed);
+    robot = sim::simulatedRobot(base.robot, *drawn);
+    config = sim::estimatorConfig(base, *drawn);
+    options = sim::applyDrawnRobot(options, *drawn);
+  }
 
   const auto start = std::chrono::steady_clock::now();
-  std::cerr << "simulate: scenario " << options.scenario << ", seed " << seed << ", robot " << config_path << "\n";
-  const sim::SimulatedData data = sim::simulate(config.robot, options, seed, [](double t) {
+  std::cerr << "simulate: scenario " << options.scenario << ", seed " << seed << ", robot " << config_path
+            << (drawn ? " (drawn from the seed)" : "") << "\n";
+  const sim::SimulatedData data = sim::simulate(robot, options, seed, [](double t) {
     if (t < 0) {
       std::cerr << "simulate: camera tracks...\n";
     } else {
@@ -88,9 +100,10 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   std::cerr << "simulate: writing " << out.string() << "\n";
   sim::writeSimulatedDataset(data, out);
   sim::writeSimulationConfig(config, options, seed, out);
+  if (drawn) sim::writeDrawnRobot(base.robot, *drawn, out);
   std::optional<sim::ImageExportStats> rendered;
   if (a.render) {
-    const std::unique_ptr<CameraModel> camera = makeCamera(config.robot.camera.intrinsics);
+    const std::unique_ptr<CameraModel> camera = makeCamera(robot.camera.intrinsics);
     std::vector<Vec3> path_G;
     std::vector<TimeNs> stamps;
     for (const Pose& T_G_C : data.camera_poses) path_G.push_back(T_G_C.p);
@@ -128,6 +141,12 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
             << "camera       " << data.frames.size() << " frames, " << s.observations << " observations, "
             << s.tracks << " tracks, " << s.landmarks << " landmarks\n"
             << "groundtruth  " << data.groundtruth.size() << " poses, gps " << data.gps.size() << "\n";
+  if (drawn)
+    std::cout << std::setprecision(3) << "robot        drawn: IMU noise x" << drawn->imu_noise_factor << " at "
+              << drawn->imu_rate_hz << " Hz, wheels " << drawn->wheel_rate_hz << " Hz smoothed "
+              << drawn->wheel_smoothing_s << " s, f " << drawn->focal_px << " px, track width x"
+              << drawn->track_width_error << ", alpha x" << drawn->alpha_scale << " (truth/robot.yaml)\n"
+              << std::setprecision(2);
   if (rendered) {
     const double n = static_cast<double>(std::max<std::size_t>(rendered->images, 1));
     std::cout << "images       " << rendered->images << " PNG, " << std::setprecision(1)
@@ -155,6 +174,9 @@ void addSimulateCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--config", args->config, "robot config (default config/sim_robot.yaml)");
   sub->add_option("--scenario-file", args->scenario_file,
                   "YAML with simulator options over the scenario (e.g. a dataset's simulator.yaml)");
+  sub->add_flag("--robot-draw", args->robot_draw,
+                "draw the robot from the seed: IMU grade and rate, wheel rate and smoothing, camera, a wrong nominal "
+                "track width in config.yaml (docs/simulator.md \"Drawn robots\")");
   sub->add_flag("--force", args->force, "write into a non-empty output folder");
   sub->add_flag("--render", args->render, "also render camera images: cam0/data.csv and cam0/data/<ns>.png");
   sub->add_option("--render-every", args->render_every, "render every N-th camera frame (default 1)")

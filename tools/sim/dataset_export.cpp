@@ -37,4 +37,13 @@ void writeSimulationConfig(const SkidvioConfig& config, const SimulatorOptions& 
   if (!f) throw InputError(path, "cannot write the simulator options");
 }
 
+void writeDrawnRobot(const RobotConfig& base, const DrawnRobot& drawn, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir / "truth");
+  const std::string path = (dir / "truth" / "robot.yaml").string();
+  std::ofstream f(path);
+  f << drawnRobotYaml(base, drawn);
+  f.close();
+  if (!f) throw InputError(path, "cannot write the drawn robot");
+}
+
 }  // namespace skidvio::sim

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/config_file.h"
+#include "tools/sim/drawn_robot.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio::sim {
@@ -23,5 +24,9 @@ std::string simulatorOptionsYaml(const SimulatorOptions& options, std::uint64_t 
 /// Writes config.yaml and simulator.yaml into dir.
 void writeSimulationConfig(const SkidvioConfig& config, const SimulatorOptions& options, std::uint64_t seed,
                            const std::filesystem::path& dir);
+
+/// Writes truth/robot.yaml (drawnRobotYaml) into dir: what was drawn for a
+/// `--robots drawn` / `--robot-draw` dataset, beside truth/xi.csv.
+void writeDrawnRobot(const RobotConfig& base, const DrawnRobot& drawn, const std::filesystem::path& dir);
 
 }  // namespace skidvio::sim
