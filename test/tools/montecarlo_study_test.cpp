@@ -1,8 +1,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
+#include "core/config_reader.h"
 #include "core/error.h"
 #include "core/xi_file.h"
 #include "support/temp_dir.h"
@@ -107,4 +109,52 @@ TEST_CASE("a study checks its options before simulating anything", "[study][mont
   o.xi_init_offset = (Vec5() << 0.0, -0.3, 0.3, 0.0, 0.0).finished();  // Y_l below Y_r
   CHECK_THROWS_WITH(runMonteCarloStudy(o), Catch::Contains("--xi-init-offset"));
   CHECK_FALSE(std::filesystem::exists(o.out));
+}
+
+TEST_CASE("a study with drawn robots records each seed's robot in montecarlo.csv and runs/<seed>/robot.yaml",
+          "[study][montecarlo][drawn_robot]") {
+  const test::TempDir dir;
+  MonteCarloOptions o = shortStudy(dir);
+  o.seeds = 1;
+  o.first_seed = 12;
+  o.draw_robots = true;
+  o.keep_datasets = true;
+  const MonteCarloStudy study = runMonteCarloStudy(o);
+  REQUIRE(study.failed() == 0);
+  REQUIRE(study.robots.size() == 1);
+  const sim::DrawnRobot drawn = sim::drawRobot(12);
+  CHECK(study.robots[0].imu_noise_factor == drawn.imu_noise_factor);
+
+  std::stringstream csv(dir.read("study/montecarlo.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  const auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::stringstream l(line);
+    for (std::string f; std::getline(l, f, ',');) out.push_back(f);
+    return out;
+  };
+  const std::vector<std::string> names = fields(header), values = fields(row);
+  REQUIRE(names.size() == values.size());
+  std::map<std::string, std::string> by_name;
+  for (std::size_t i = 0; i < names.size(); ++i) by_name[names[i]] = values[i];
+  CHECK(std::stod(by_name.at("imu_noise_factor")) == Approx(drawn.imu_noise_factor));
+  CHECK(std::stod(by_name.at("imu_rate_hz")) == drawn.imu_rate_hz);
+  CHECK(std::stod(by_name.at("wheel_rate_hz")) == drawn.wheel_rate_hz);
+  CHECK(std::stod(by_name.at("wheel_smoothing_s")) == Approx(drawn.wheel_smoothing_s));
+  CHECK(std::stod(by_name.at("track_width_error")) == Approx(drawn.track_width_error));
+  CHECK(std::stod(by_name.at("alpha_scale")) == Approx(drawn.alpha_scale));
+  CHECK(std::stol(by_name.at("estimate_jumps")) >= 0);
+  CHECK(std::stol(by_name.at("divergence_recoveries")) >= 0);
+  CHECK(names[4 + studyMetricIndex("cpu_s")] == "cpu_s");  // the metric columns keep their places
+
+  // The dataset is the drawn robot's: its rates in config.yaml, what was drawn beside the truth.
+  const std::string config = dir.read("study/data/short-12/config.yaml");
+  CHECK_THAT(config, Catch::Contains("rate_hz: " + ConfigWriter::formatNumber(drawn.imu_rate_hz)));
+  CHECK_THAT(config, Catch::Contains("track_width: " + ConfigWriter::formatNumber(0.376 * drawn.track_width_error)));
+  CHECK_THAT(dir.read("study/data/short-12/truth/robot.yaml"), Catch::Contains("alpha_scale:"));
+  CHECK(dir.read("study/runs/short-12/robot.yaml") == dir.read("study/data/short-12/truth/robot.yaml"));
+  CHECK_THAT(study.markdown, Catch::Contains("## Drawn robots"));
+  CHECK_THAT(study.markdown, Catch::Contains("Health of `xi`"));
 }

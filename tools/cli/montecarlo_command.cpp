@@ -1,5 +1,6 @@
 // skidvio montecarlo --scenario NAME --seeds N [--first-seed S]
-// [--variants xi,ordinary,...] [--config FILE] [--set key=value]...
+// [--variants xi,ordinary,...] [--robot FILE] [--robots fixed|drawn]
+// [--config FILE] [--set key=value]...
 // [--xi-init-offset dXv,dYl,dYr,dal,dar] [--out DIR] [--jobs N]
 // [--keep-datasets]: a seeded multi-run study (docs/studies.md).
 // Simulates each seed, runs every variant on it, writes montecarlo.csv (one
@@ -22,6 +23,7 @@ struct MonteCarloArgs {
   MonteCarloOptions options;
   std::string variants = "xi,ordinary", out;
   std::string robot_config, xi_offset;
+  std::string robots = "fixed";
 };
 
 int runMonteCarlo(MonteCarloArgs a) {
@@ -32,6 +34,7 @@ int runMonteCarlo(MonteCarloArgs a) {
   for (std::string name; std::getline(list, name, ',');)
     if (!name.empty()) o.variants.push_back(name);
   o.robot_config = a.robot_config.empty() ? shippedConfigPath("sim_robot.yaml") : a.robot_config;
+  o.draw_robots = a.robots == "drawn";
   o.out = a.out.empty() ? std::filesystem::path("runs") / ("montecarlo-" + o.scenario) : std::filesystem::path(a.out);
 
   const MonteCarloStudy study = runMonteCarloStudy(o, [](const MonteCarloProgress& p) {
@@ -68,6 +71,10 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
                   "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt (default "
                   "xi,ordinary; the first is the reference of the drift ratio)");
   sub->add_option("--robot", args->robot_config, "robot config the simulator uses (default config/sim_robot.yaml)");
+  sub->add_option("--robots", args->robots,
+                  "fixed: every seed simulates the --robot config (default); drawn: each seed its own robot drawn from "
+                  "the seed around it (docs/simulator.md \"Drawn robots\")")
+      ->check(CLI::IsMember({"fixed", "drawn"}));
   sub->add_option("--config", args->options.run_config, "config of the runs (default: each dataset's config.yaml)");
   sub->add_option("--set", args->options.overrides,
                   "override a config key of every run, e.g. filter.max_clones=15 (repeatable)");

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tools/run/study_statistics.h"
+#include "tools/sim/drawn_robot.h"
 
 namespace skidvio {
 
@@ -19,6 +20,10 @@ struct MonteCarloOptions {
   std::uint64_t first_seed = 1;            ///< seeds first_seed .. first_seed + seeds - 1
   std::vector<std::string> variants = {"xi", "ordinary"};  ///< builtinVariant names; the first is the reference
   std::string robot_config;                ///< skidvio config the simulator's robot comes from (required)
+  /// `--robots drawn`: each seed simulates its own robot drawn from the seed
+  /// around robot_config (sim::drawRobot), and its dataset's config.yaml is
+  /// the estimator's view of it (sim::estimatorConfig).
+  bool draw_robots = false;
   std::string run_config;                  ///< config of the runs; empty: each dataset's config.yaml
   std::vector<std::string> overrides;      ///< "key=value" for every run, applied before the variant's own
   Vec5 xi_init_offset = Vec5::Zero();      ///< added to every run's xi prior mean (`--xi-init-offset`)
@@ -37,8 +42,16 @@ struct MonteCarloProgress {
   double elapsed_s = 0.0;  ///< wall time since the study started
 };
 
+/// What the run report's health row counts (filter/divergence_monitor.h); -1: the run failed.
+struct StudyRunHealth {
+  long estimate_jumps = -1;
+  long divergence_recoveries = -1;
+};
+
 struct MonteCarloStudy {
   std::vector<StudyRun> runs;  ///< seed-major, variants in the order given
+  std::vector<StudyRunHealth> health;  ///< one per run
+  std::vector<sim::DrawnRobot> robots;  ///< with draw_robots: one per seed, in seed order
   std::vector<VariantSummary> summaries;
   std::filesystem::path csv_path, markdown_path;
   std::string markdown;  ///< what montecarlo.md holds
@@ -46,7 +59,11 @@ struct MonteCarloStudy {
 };
 
 /// Runs the study and writes out/montecarlo.csv (one row per seed x variant,
-/// studyCsv) and out/montecarlo.md (studyMarkdown); each run's own outputs go
+/// studyCsv, then the health columns estimate_jumps and divergence_recoveries,
+/// then with draw_robots the drawn robot's imu_noise_factor, imu_rate_hz,
+/// wheel_rate_hz, wheel_smoothing_s, track_width_error and alpha_scale) and
+/// out/montecarlo.md (studyMarkdown, with draw_robots a table of the robot and
+/// the first variant's numbers per seed); each run's own outputs go
 /// to out/runs/<scenario>-<seed>/<variant>/ and the datasets to
 /// out/data/<scenario>-<seed>/. Options are checked before anything runs:
 /// an unknown scenario or variant, seeds < 1, a config that does not load,
