@@ -230,3 +230,27 @@ TEST_CASE("A drawn robot drives the scenario's path, at its own rates, with its 
   CHECK(worst_average < 1e-3);
   CHECK(worst_raw > 0.05);  // and they are not the true speeds
 }
+
+TEST_CASE("A drawn robot's dataset replays byte for byte from its config.yaml and simulator.yaml", "[sim][drawn_robot]") {
+  const SkidvioConfig base = simRobotConfig();
+  const DrawnRobot d = drawRobot(104);
+  SimulatorOptions o = applyDrawnRobot(builtinScenario("short"), d);
+  o.max_duration_s = 6.0;
+  const test::TempDir dir;
+  const auto first = dir.path() / "first", replay = dir.path() / "replay";
+  writeSimulatedDataset(simulate(simulatedRobot(base.robot, d), o, 104), first);
+  writeSimulationConfig(estimatorConfig(base, d), o, 104, first);
+  // What `simulate --config first/config.yaml --scenario-file first/simulator.yaml` does.
+  const RobotConfig robot = loadConfigFile((first / "config.yaml").string()).robot;
+  YAML::Node doc = loadYamlFile((first / "simulator.yaml").string(), "scenario");
+  ConfigReader root(doc, "simulator.yaml");
+  const SimulatorOptions back = readSimulatorOptions(root, "short");
+  CHECK(back.xi.alpha_scale == d.alpha_scale);
+  CHECK(back.sensors.wheel_smoothing_s == d.wheel_smoothing_s);
+  writeSimulatedDataset(simulate(robot, back, 104), replay);
+  for (const char* f : {"imu0/data.csv", "wheel0/data.csv", "cam0/tracks.csv", "groundtruth/data.csv",
+                        "gps0/data.csv", "truth/xi.csv"}) {
+    CAPTURE(f);
+    CHECK(dir.read(std::string("first/") + f) == dir.read(std::string("replay/") + f));
+  }
+}

@@ -62,7 +62,10 @@ Mat3 drawnCameraRotation(const DrawnRobot& d) {
   return R_O_Cmount * R_O_Cforward;
 }
 
-RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& d) {
+/// The true robot as computed, before it passes through a config file.
+namespace {
+
+RobotConfig drawnRobotConfig(const RobotConfig& base, const DrawnRobot& d) {
   RobotConfig r = base;
   r.imu.rate_hz = d.imu_rate_hz;
   r.imu.gyroscope_noise_density *= d.imu_noise_factor;
@@ -78,6 +81,16 @@ RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& d) {
   return r;
 }
 
+}  // namespace
+
+RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& d) {
+  // Through the text of config.yaml (T_cam_imu is inverted on the way in and out), so that simulating
+  // with the written config.yaml gives the same bytes to the last digit.
+  SkidvioConfig c;
+  c.robot = drawnRobotConfig(base, d);
+  return parseConfig(configToYaml(c), "drawn robot").robot;
+}
+
 SimulatorOptions applyDrawnRobot(SimulatorOptions options, const DrawnRobot& d) {
   options.xi.alpha_scale = d.alpha_scale;
   options.sensors.wheel_smoothing_s = d.wheel_smoothing_s;
@@ -90,7 +103,7 @@ double nominalTrackWidth(const RobotConfig& base, const DrawnRobot& d) {
 
 SkidvioConfig estimatorConfig(const SkidvioConfig& base, const DrawnRobot& d) {
   SkidvioConfig c = base;
-  c.robot = simulatedRobot(base.robot, d);
+  c.robot = drawnRobotConfig(base.robot, d);  // written as is: simulatedRobot is what reading it gives
   c.robot.kinematics.track_width = nominalTrackWidth(base.robot, d);
   // Y = (base's Y / b) * wrong b: the skid factor of base's prior applied to the wrong geometry.
   c.robot.kinematics.xi_prior(XiIndex::Y_l) *= d.track_width_error;

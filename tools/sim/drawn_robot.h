@@ -50,7 +50,10 @@ Mat3 drawnCameraRotation(const DrawnRobot& drawn);
 /// bias random walks times imu_noise_factor, the drawn IMU and wheel rates,
 /// fx = fy = focal_px, the principal point at the image centre plus the
 /// offset, and T_I_C = T_I_O * T_O_C from the drawn mounting (T_I_O as in
-/// base). Kinematics stay base's: its track width is the true one.
+/// base). Kinematics stay base's: its track width is the true one. Returned
+/// as config.yaml gives it back (estimatorConfig written and read), so that
+/// `simulate --config DIR/config.yaml --scenario-file DIR/simulator.yaml`
+/// reproduces a drawn robot's dataset byte for byte.
 RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& drawn);
 
 /// `options` with the drawn alpha_scale and wheel smoothing.
