@@ -580,6 +580,19 @@ std::optional<PlanarVelocity> Estimator::wheelVelocity(TimeNs t_ns, double windo
 }
 
 void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry) {
+  // An xi outside the ICR model's valid region (Y_l <= Y_r, an alpha <= 0)
+  // turns every wheel reading into nonsense, and a recovery through it would
+  // take its velocity from that nonsense (a drawn robot reached 329 m/s):
+  // back to the prior, with the prior's uncertainty added.
+  const std::string xi_problem = xiProblem(state_->xi());
+  if (!xi_problem.empty() && options_.kinematics.mode == KinematicsMode::kXi) {
+    VecX dx = VecX::Zero(state_->dim());
+    dx.segment<StateLayout::kXiDim>(StateLayout::kXiOffset) = options_.kinematics.xi_prior - state_->xi();
+    state_->boxplusInPlace(dx);
+    state_->addProcessNoise(State::xiBlock(), options_.kinematics.xi_prior_sigma.array().square().matrix());
+    ++counters_.xi_resets;
+    event(t_ns, "xi left its valid region (" + xi_problem + "): reset to the prior");
+  }
   const ImuState& x = state_->imu();
   const Mat3 R_G_O = x.R_G_I * calib_.T_I_O.R;
   // Velocity of O: v_G_O = v_G_I + R_G_I (w_I x p_I_O), w_I from the latest gyro sample.

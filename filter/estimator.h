@@ -89,6 +89,7 @@ struct EstimatorCounters {
   long imu_gaps = 0;             ///< IMU data gaps longer than the gap limit (from the data), each counted once
   long update_failures = 0, covariance_resets = 0;
   long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
+  long xi_resets = 0;  ///< xi left the ICR model's valid region and was put back to its prior
   long estimate_jumps = 0;  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
   long divergence_recoveries = 0;  ///< velocity re-initialized from the wheels (divergence_monitor.h)
 };
