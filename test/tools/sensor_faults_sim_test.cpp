@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/config_file.h"
+#include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
 #include "tools/run/run_evaluation.h"
@@ -13,11 +14,8 @@ using namespace skidvio;
 
 namespace {
 
-struct Run {
-  RunSummary summary;
-  std::optional<RunAccuracy> accuracy;
-  double path_m = 0.0;  ///< planar path of the keyframe estimates
-};
+using Run = test::SimulatedRun;
+using test::eventsContaining;
 
 Run runData(const sim::SimulatedData& data, const test::TempDir& dir, const std::string& name,
             const std::vector<std::string>& overrides = {}) {
@@ -25,28 +23,12 @@ Run runData(const sim::SimulatedData& data, const test::TempDir& dir, const std:
   const std::filesystem::path dataset = dir.path() / name;
   sim::writeSimulatedDataset(data, dataset);
   sim::writeSimulationConfig(robot, sim::builtinScenario("short"), 1, dataset);
-  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
-  Run out;
-  std::vector<KeyframeRecord> records;
-  RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
-    if (!records.empty()) out.path_m += (e.T_G_O.p - records.back().T_G_O.p).head<2>().norm();
-    records.push_back(keyframeRecord(e));
-  };
-  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
-  out.accuracy = evaluateRun(records, dataset.string());
-  return out;
+  return test::runDatasetFolder(dataset, overrides);
 }
 
 sim::SimulatedData simulateShort() {
   const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   return sim::simulate(robot.robot, sim::builtinScenario("short"), 1);
-}
-
-long eventsContaining(const RunSummary& s, const std::string& text) {
-  long n = 0;
-  for (const HealthEvent& e : s.events) n += e.what.find(text) != std::string::npos;
-  return n;
 }
 
 }  // namespace

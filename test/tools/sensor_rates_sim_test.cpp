@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/config_file.h"
+#include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
 #include "tools/run/run_evaluation.h"
@@ -15,27 +16,13 @@ using namespace skidvio;
 
 namespace {
 
-struct Run {
-  RunSummary summary;
-  std::vector<KeyframeRecord> records;
-  std::optional<RunAccuracy> accuracy;
-};
+using Run = test::SimulatedRun;
 
 Run runDatasetWith(const std::filesystem::path& dataset, const std::vector<std::string>& overrides) {
-  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
-  Run out;
-  RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { out.records.push_back(keyframeRecord(e)); };
-  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
-  out.accuracy = evaluateRun(out.records, dataset.string());
-  return out;
+  return test::runDatasetFolder(dataset, overrides);
 }
 
-bool hasEvent(const RunSummary& s, const std::string& text) {
-  for (const HealthEvent& e : s.events)
-    if (e.what.find(text) != std::string::npos) return true;
-  return false;
-}
+bool hasEvent(const RunSummary& s, const std::string& text) { return test::eventsContaining(s, text) > 0; }
 
 // `short` seed 1 of the simulated robot with its IMU and wheels at the given
 // rates, written with the config the simulator used.

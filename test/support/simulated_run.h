@@ -1,0 +1,42 @@
+#pragma once
+/// A dataset folder run end to end as `skidvio run` runs it (the dataset's
+/// config.yaml with overrides, the keyframes kept, the accuracy against its
+/// ground truth), for the simulator-based tests.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tools/run/dataset_runner.h"
+#include "tools/run/run_evaluation.h"
+
+namespace skidvio::test {
+
+struct SimulatedRun {
+  RunSummary summary;
+  std::vector<KeyframeRecord> records;
+  std::optional<RunAccuracy> accuracy;
+  double path_m = 0.0;  ///< planar path of the keyframe estimates
+};
+
+inline SimulatedRun runDatasetFolder(const std::filesystem::path& dataset, const std::vector<std::string>& overrides = {}) {
+  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
+  SimulatedRun out;
+  RunCallbacks callbacks;
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
+    if (!out.records.empty()) out.path_m += (e.T_G_O.p - out.records.back().T_G_O.p).head<2>().norm();
+    out.records.push_back(keyframeRecord(e));
+  };
+  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
+  out.accuracy = evaluateRun(out.records, dataset.string());
+  return out;
+}
+
+/// How many of the run's events contain `text`.
+inline long eventsContaining(const RunSummary& s, const std::string& text) {
+  long n = 0;
+  for (const HealthEvent& e : s.events) n += e.what.find(text) != std::string::npos;
+  return n;
+}
+
+}  // namespace skidvio::test
