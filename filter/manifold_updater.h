@@ -55,8 +55,11 @@ struct ManifoldOptions {
   /// Random walk of m per time (units of m per sqrt(s)), added before each
   /// clone's update for the time since the last clone used (m is constant
   /// between clones, so the propagator adds none), scalable by adaptive_walk;
-  /// zero = off. YAML `random_walk_per_sqrt_s`.
-  Vec6 sigma_rw_per_sqrt_s = Vec6::Constant(1e-3);
+  /// zero = off. YAML `random_walk_per_sqrt_s`. 1e-2 (was 1e-3): real ground
+  /// is no quadric held for minutes. On the Husky bag 1e-3 cost 6 m against
+  /// GPS (8.8 m, 3.4 m with 1e-2); on 60 untuned simulated seeds it is neutral
+  /// (docs/ground_manifold.md "Walk on real ground").
+  Vec6 sigma_rw_per_sqrt_s = Vec6::Constant(1e-2);
   /// Scales the curvature and slope rows (a1..a3, b1, b2) of both walks by
   /// ManifoldAdaptiveWalk::scale(): min_scale on plane-like ground, 1 where
   /// the innovations show the terrain changing (issue #6). c's walk is not

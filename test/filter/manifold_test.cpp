@@ -332,6 +332,8 @@ TEST_CASE("manifold updates pull noisy clones onto a tilted plane, a pose 1 m of
   options.prior_sigma_curvature = 0.02;
   options.prior_sigma_offset_m = 0.3;
   options.reanchor_distance_m = 2.0;
+  // This is about the update pulling clones onto the plane: no walk between them.
+  options.sigma_rw_per_sqrt_s.setZero();
   ManifoldUpdater updater(options);
 
   std::mt19937 rng(2024);
@@ -499,6 +501,8 @@ TEST_CASE("manifold release: a change of slope is absorbed, not locked out, a li
   const auto run = [&](bool release, const Vec3& offset, ManifoldUpdateStats& stats, Vec6& var_m_added) {
     ManifoldOptions options;
     options.release_on_terrain_change = release;
+    // m's covariance may grow by the release alone: no per-time walk.
+    options.sigma_rw_per_sqrt_s.setZero();
     ManifoldUpdater updater(options);
     ManifoldPrior prior = updater.initialize(Pose());
     prior.P_m = Vec6(1e-4, 1e-4, 1e-4, 1e-6, 1e-6, 1e-6).asDiagonal();  // m known from many clones
