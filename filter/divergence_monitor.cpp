@@ -29,8 +29,12 @@ std::string DivergenceMonitor::observe(const DivergenceInput& in) {
           << " m, " << jump_streak_ << " keyframes in a row";
     }
   }
-  if (why.str().empty() && options_.rejection_streak > 0 && rejection_streak_ >= options_.rejection_streak)
-    why << rejection_streak_ << " wheel intervals rejected in a row";
+  // A streak of rejections alone is reported, not repaired: a model that is
+  // wrong (the ordinary model's track in every turn) is rejected as steadily
+  // as a diverged state, and re-initializing its velocity through that model
+  // made the demo's ordinary run worse (0.47 -> 0.76 %).
+  rejection_streak_reached_ = options_.rejection_streak > 0 && rejection_streak_ >= options_.rejection_streak;
+  if (rejection_streak_reached_) rejection_streak_ = 0;
   if (!why.str().empty()) reset();
   return why.str();
 }

@@ -1,8 +1,8 @@
 #pragma once
 /// Divergence detection from what the filter can see (issue 17, docs/health.md):
-/// the filter's speed against the wheels', its estimate jumping further
-/// between keyframes than the wheels moved, and a streak of rejected wheel
-/// intervals. Either means the IMU-propagated velocity (or a bias or the
+/// the filter's speed against the wheels' and its estimate jumping further
+/// between keyframes than the wheels moved; a streak of rejected wheel
+/// intervals is reported beside them. Either means the IMU-propagated velocity (or a bias or the
 /// attitude behind it) has left what the wheels allow, and the chi-square
 /// gate then keeps rejecting the one measurement that could bring it back:
 /// the estimator repairs the state instead (Estimator::recoverFromDivergence).
@@ -27,7 +27,8 @@ struct DivergenceOptions {
   /// ... either at this many consecutive keyframes (one is a slip or a jolt).
   int speed_keyframes = 3;
   /// This many wheel intervals rejected in a row (slips last a few; the xi
-  /// release acts after release_xi_after_rejections).
+  /// release acts after release_xi_after_rejections) is reported, and
+  /// repaired only with one of the signs above.
   int rejection_streak = 15;
 };
 
@@ -53,6 +54,8 @@ class DivergenceMonitor {
   void reset() { speed_streak_ = rejection_streak_ = jump_streak_ = 0; }
   /// Whether the last observe() saw a jump (reported even when no recovery follows).
   bool jumped() const { return jumped_; }
+  /// Whether the last observe() completed a streak of rejection_streak rejections.
+  bool rejectionStreakReached() const { return rejection_streak_reached_; }
 
  private:
   DivergenceOptions options_;
@@ -60,6 +63,7 @@ class DivergenceMonitor {
   int rejection_streak_ = 0;
   int jump_streak_ = 0;
   bool jumped_ = false;
+  bool rejection_streak_reached_ = false;
 };
 
 }  // namespace skidvio

@@ -623,6 +623,13 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
         << in.wheel_distance_m << " m";
     event(t_ns, msg.str());
   }
+  if (divergence_.rejectionStreakReached()) {
+    ++counters_.rejection_streaks;
+    std::ostringstream msg;
+    msg << "wheels rejected " << options_.divergence.rejection_streak
+        << " intervals in a row (a model that does not fit, or a diverging state)";
+    event(t_ns, msg.str());
+  }
   if (why.empty() || !wheels) return;
   if (!options_.divergence.enabled) {
     event(t_ns, "divergence: " + why + " (recovery disabled: filter.health.divergence_recovery)");

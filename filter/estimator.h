@@ -90,7 +90,8 @@ struct EstimatorCounters {
   long update_failures = 0, covariance_resets = 0;
   long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
   long xi_resets = 0;  ///< xi left the ICR model's valid region and was put back to its prior
-  long estimate_jumps = 0;  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
+  long estimate_jumps = 0;
+  long rejection_streaks = 0;  ///< runs of DivergenceOptions::rejection_streak rejected wheel intervals (reported)  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
   long divergence_recoveries = 0;  ///< velocity re-initialized from the wheels (divergence_monitor.h)
 };
 

@@ -212,7 +212,7 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("jump_abs_m", o.divergence.jump_abs_m, "m the estimate may move beyond the wheels' distance between keyframes");
   out.write("jump_rel", o.divergence.jump_rel, "the same as a share of the wheels' distance (the larger applies)");
   out.write("divergence_rejection_streak", o.divergence.rejection_streak,
-            "consecutive rejected wheel intervals before a recovery; 0 = never");
+            "consecutive rejected wheel intervals reported as an event (no repair); 0 = never");
   out.write("max_gyro_rad_s", o.sample_range.max_gyro_rad_s, "rad/s per axis; beyond: the sample is dropped");
   out.write("max_accel_m_s2", o.sample_range.max_accel_m_s2, "m/s^2 per axis; beyond: the sample is dropped");
   out.write("max_wheel_speed_m_s", o.sample_range.max_wheel_speed_m_s, "m/s per track; beyond: the sample is dropped");
