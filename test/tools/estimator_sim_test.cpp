@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/config_file.h"
+#include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
 #include "tools/run/run_evaluation.h"
@@ -11,11 +12,7 @@ using namespace skidvio;
 
 namespace {
 
-struct EndToEnd {
-  RunSummary summary;
-  std::vector<KeyframeRecord> records;
-  std::optional<RunAccuracy> accuracy;
-};
+using EndToEnd = test::SimulatedRun;
 
 // Simulates `short` (60 s, 37 m, three terrains, slopes, slip) with seed 1,
 // optionally drops the camera frames in [blackout_begin_s, blackout_end_s)
@@ -42,13 +39,7 @@ EndToEnd runShort(const test::TempDir& dir, double blackout_begin_s = -1.0, doub
   sim::writeSimulatedDataset(data, dataset);
   sim::writeSimulationConfig(robot, options, 1, dataset);
 
-  const RunConfig config = loadRunConfig((dataset / "config.yaml").string());
-  EndToEnd out;
-  RunCallbacks callbacks;
-  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { out.records.push_back(keyframeRecord(e)); };
-  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
-  out.accuracy = evaluateRun(out.records, dataset.string());
-  return out;
+  return test::runDatasetFolder(dataset);
 }
 
 }  // namespace
