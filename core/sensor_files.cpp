@@ -1,5 +1,7 @@
 #include "core/sensor_files.h"
 
+#include <filesystem>
+
 #include "core/pose_fields.h"
 
 namespace skidvio {
@@ -56,6 +58,13 @@ ImageEntry ImageListCsvFormat::parse(const CsvRow& row) {
   ImageEntry s;
   s.t_ns = row.timestampNs(0);
   s.filename = row.text(1, "filename");
+  // Images live in cam0/data/: a name that is absolute or climbs out with
+  // ".." would open files elsewhere on the machine.
+  const std::filesystem::path name(s.filename);
+  bool climbs = name.is_absolute();
+  for (const std::filesystem::path& part : name) climbs = climbs || part == "..";
+  if (climbs)
+    row.fail("filename '" + s.filename + "' leaves cam0/data/ (absolute or with '..'); give a name inside it");
   return s;
 }
 

@@ -266,3 +266,18 @@ TEST_CASE("Ground-truth quaternions slightly off unit norm are normalized", "[da
   CHECK((poses[0].T.R.transpose() * poses[0].T.R - Mat3::Identity()).norm() < 1e-12);
   CHECK(poses[0].T.R(1, 0) == Approx(1.0));  // 90 deg about z
 }
+
+TEST_CASE("An image name that leaves cam0/data/ is an error naming the line", "[dataset]") {
+  TempDir dir;
+  for (const std::string& name : {std::string("../../etc/hostname"), std::string("/etc/hostname"),
+                                  std::string("sub/../../x.png")}) {
+    INFO(name);
+    CHECK_THROWS_WITH(
+        ImageListReader(dir.write("cam0/data.csv", "#timestamp [ns],filename\n1,a.png\n2," + name + "\n")).readAll(),
+        Contains("cam0/data.csv:3") && Contains("leaves cam0/data/"));
+  }
+  // Names inside it, also in subfolders, are fine.
+  const auto ok = ImageListReader(dir.write("cam0/data.csv", "#timestamp [ns],filename\n1,a.png\n2,left/b.png\n"))
+                      .readAll();
+  CHECK(ok.size() == 2);
+}
