@@ -12,7 +12,9 @@ SampleSpacing::SampleSpacing(double configured_rate_hz) : configured_rate_hz_(co
   spacing_s_ = 1.0 / configured_rate_hz;
 }
 
-void SampleSpacing::add(TimeNs t_ns) {
+bool SampleSpacing::add(TimeNs t_ns) {
+  const double spacing_before = spacing_s_;
+  const bool measured_before = measured();
   if (has_last_ && t_ns > last_ns_) {
     intervals_[next_] = toSeconds(t_ns - last_ns_);
     next_ = (next_ + 1) % kWindow;
@@ -29,6 +31,7 @@ void SampleSpacing::add(TimeNs t_ns) {
   }
   last_ns_ = t_ns;
   has_last_ = true;
+  return spacing_s_ != spacing_before || measured() != measured_before;
 }
 
 double SampleSpacing::rateMismatch() const {

@@ -22,7 +22,9 @@ class SampleSpacing {
   explicit SampleSpacing(double configured_rate_hz);
 
   /// A sample at t_ns; stamps must increase (the estimator drops others first).
-  void add(TimeNs t_ns);
+  /// True when spacingS() or measured() changed, so callers redo what
+  /// depends on them only then (at most every 8 samples), not per sample.
+  bool add(TimeNs t_ns);
   /// Median interval of the recent samples (s), or 1 / configured rate before
   /// kMinIntervals intervals.
   double spacingS() const { return spacing_s_; }

@@ -122,8 +122,7 @@ void Estimator::addImu(const ImuSample& s) {
     return;
   }
   imu_.push_back(s);
-  imu_spacing_.add(s.t_ns);
-  updateSamplingLimits(s.t_ns);
+  if (imu_spacing_.add(s.t_ns)) updateSamplingLimits(s.t_ns);
   if (!initialized()) {
     tryInitialize();
     return;
@@ -146,8 +145,7 @@ void Estimator::addWheel(const WheelSample& s) {
     return;
   }
   wheels_.push_back(s);
-  wheel_spacing_.add(s.t_ns);
-  updateSamplingLimits(s.t_ns);
+  if (wheel_spacing_.add(s.t_ns)) updateSamplingLimits(s.t_ns);
   if (!initialized()) return;
 
   // Observability of xi from the motion: wheel speeds and the gyro's yaw rate of O.

@@ -39,3 +39,14 @@ TEST_CASE("sample spacing ignores repeated stamps and rejects a non-positive rat
   CHECK(s.spacingS() == Approx(0.05));
   CHECK_THROWS_AS(SampleSpacing(0.0), std::invalid_argument);
 }
+
+TEST_CASE("sample spacing says when its answer changed, so limits are not redone per sample", "[sampling]") {
+  SampleSpacing s(100.0);
+  int changes = 0;
+  for (int k = 0; k < 200; ++k) changes += s.add(k * 10'000'000LL) ? 1 : 0;
+  // Once: when the first median (equal to the configured spacing) makes it measured.
+  CHECK(changes == 1);
+  for (int k = 200; k < 400; ++k) changes += s.add(k * 20'000'000LL) ? 1 : 0;
+  CHECK(changes >= 2);
+  CHECK(s.spacingS() == Approx(0.02));
+}
