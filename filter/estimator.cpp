@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/sample_window.h"
+
 namespace skidvio {
 namespace {
 
@@ -32,15 +34,6 @@ OdometryUpdateOptions odometryForMode(OdometryUpdateOptions o, KinematicsMode mo
 PropagatorParams forMode(const PropagatorParams& p, KinematicsMode mode) {
   // The ordinary baselines keep xi fixed (or b constant): no random walk.
   return mode == KinematicsMode::kXi ? p : withoutXiWalk(p);
-}
-
-template <class Sample>
-std::vector<Sample> window(const std::vector<Sample>& samples, TimeNs t0, TimeNs t1) {
-  const auto first = std::lower_bound(samples.begin(), samples.end(), t0,
-                                      [](const Sample& s, TimeNs t) { return s.t_ns < t; });
-  const auto last = std::upper_bound(samples.begin(), samples.end(), t1,
-                                     [](TimeNs t, const Sample& s) { return t < s.t_ns; });
-  return std::vector<Sample>(first, last);
 }
 
 // Planar ICR direction of the track width b in xi: xi = [0, b/2, -b/2, 1, 1].
@@ -261,8 +254,8 @@ void Estimator::tryInitialize() {
   const TimeNs t = imu_.back().t_ns;
   const TimeNs t0 = t - fromSeconds(init_window_s_);
   if (imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return;  // not enough data yet
-  const std::vector<ImuSample> imu = window(imu_, t0, t);
-  const std::vector<WheelSample> wheels = window(wheels_, t0, t);
+  const std::vector<ImuSample> imu = samplesBetween(imu_, t0, t);
+  const std::vector<WheelSample> wheels = samplesBetween(wheels_, t0, t);
   if (imu.size() < 2 || wheels.size() < 2) return;
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
@@ -333,7 +326,7 @@ MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns, bool still) cons
 bool Estimator::isStill(TimeNs t_ns) const {
   const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
   if (imu_.empty() || wheels_.empty() || imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return false;
-  return detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), still_).still;
+  return detectStill(samplesBetween(imu_, t0, t_ns), samplesBetween(wheels_, t0, t_ns), still_).still;
 }
 
 KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
@@ -381,7 +374,7 @@ void Estimator::processStill(TimeNs t_ns) {
   if (t_ns <= state_->timeNs()) return;
   propagateTo(t_ns);
   const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
-  const StillStats still = detectStill(window(imu_, t0, t_ns), window(wheels_, t0, t_ns), still_);
+  const StillStats still = detectStill(samplesBetween(imu_, t0, t_ns), samplesBetween(wheels_, t0, t_ns), still_);
   if (!zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt).ok()) {
     ++counters_.update_failures;
     event(t_ns, "zero-velocity update failed");

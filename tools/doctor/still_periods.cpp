@@ -4,20 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#include "core/sample_window.h"
 #include "tools/doctor/sample_statistics.h"
 
 namespace skidvio {
 namespace {
-
-/// The samples of `stream` with begin_ns <= t_ns <= end_ns.
-template <typename Sample>
-std::vector<Sample> window(const std::vector<Sample>& stream, TimeNs begin_ns, TimeNs end_ns) {
-  const auto by_time = [](const Sample& s, TimeNs t) { return s.t_ns < t; };
-  const auto first = std::lower_bound(stream.begin(), stream.end(), begin_ns, by_time);
-  auto last = first;
-  while (last != stream.end() && last->t_ns <= end_ns) ++last;
-  return std::vector<Sample>(first, last);
-}
 
 /// rms of |a_m - mean a_m| over the samples.
 double accelSpread(const std::vector<ImuSample>& imu) {
@@ -56,8 +47,8 @@ std::vector<StillPeriod> findStillPeriods(const std::vector<ImuSample>& imu, con
   std::vector<WindowTest> tests;
   std::vector<double> moving_spread;
   for (TimeNs t = begin_ns; t + window_ns <= end_ns; t += step_ns) {
-    const std::vector<ImuSample> imu_window = window(imu, t, t + window_ns);
-    const std::vector<WheelSample> wheel_window = window(wheels, t, t + window_ns);
+    const std::vector<ImuSample> imu_window = samplesBetween(imu, t, t + window_ns);
+    const std::vector<WheelSample> wheel_window = samplesBetween(wheels, t, t + window_ns);
     WindowTest test;
     test.begin_ns = t;
     test.wheels_still = detectStill(imu_window, wheel_window, wheels_only).still;
