@@ -146,6 +146,22 @@ def nearest_index(times, t, start):
     return k, k
 
 
+def fit_posyaw(est_xy, target_xy):
+    """(cos yaw, sin yaw, tx, ty) of the least-squares 2-D rotation + translation
+    moving est_xy onto target_xy (equal-length lists of (x, y))."""
+    n = float(len(est_xy))
+    me = [sum(e[i] for e in est_xy) / n for i in range(2)]
+    mg = [sum(g[i] for g in target_xy) / n for i in range(2)]
+    a = b = 0.0
+    for e, g in zip(est_xy, target_xy):
+        ex, ey, gx, gy = e[0] - me[0], e[1] - me[1], g[0] - mg[0], g[1] - mg[1]
+        a += ex * gx + ey * gy
+        b += ex * gy - ey * gx
+    yaw = math.atan2(b, a)
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c, s, mg[0] - (c * me[0] - s * me[1]), mg[1] - (s * me[0] + c * me[1])
+
+
 def position_errors(est, gt, align, max_diff_s=0.01):
     """[(t_s, |p_gt - T p_est|)] at the estimate stamps with a truth pose within max_diff_s."""
     gt_t = [t for t, _ in gt]
@@ -158,18 +174,8 @@ def position_errors(est, gt, align, max_diff_s=0.01):
         return []
     c, s, tx, ty = 1.0, 0.0, 0.0, 0.0
     if align == "posyaw" and len(pairs) >= 2:
-        n = float(len(pairs))
-        me = [sum(q[1][i] for q in pairs) / n for i in range(3)]
-        mg = [sum(q[2][i] for q in pairs) / n for i in range(3)]
-        a = b = 0.0
-        for _, e, g in pairs:
-            ex, ey, gx, gy = e[0] - me[0], e[1] - me[1], g[0] - mg[0], g[1] - mg[1]
-            a += ex * gx + ey * gy
-            b += ex * gy - ey * gx
-        yaw = math.atan2(b, a)
-        c, s = math.cos(yaw), math.sin(yaw)
-        tx, ty = mg[0] - (c * me[0] - s * me[1]), mg[1] - (s * me[0] + c * me[1])
-        tz = mg[2] - me[2]
+        c, s, tx, ty = fit_posyaw([q[1] for q in pairs], [q[2] for q in pairs])
+        tz = sum(q[2][2] - q[1][2] for q in pairs) / len(pairs)
     else:
         tz = 0.0
     out = []
@@ -201,14 +207,7 @@ def fit_to_gps(est, gps):
     pairs = [(t, q, g) for t, g in gps for q in [interpolate(est, t)] if q is not None]
     if len(pairs) < 2:
         return []
-    n = float(len(pairs))
-    me = [sum(q[1][i] for q in pairs) / n for i in range(2)]
-    mg = [sum(q[2][i] for q in pairs) / n for i in range(2)]
-    a = sum((e[0] - me[0]) * (g[0] - mg[0]) + (e[1] - me[1]) * (g[1] - mg[1]) for _, e, g in pairs)
-    b = sum((e[0] - me[0]) * (g[1] - mg[1]) - (e[1] - me[1]) * (g[0] - mg[0]) for _, e, g in pairs)
-    yaw = math.atan2(b, a)
-    c, s = math.cos(yaw), math.sin(yaw)
-    tx, ty = mg[0] - (c * me[0] - s * me[1]), mg[1] - (s * me[0] + c * me[1])
+    c, s, tx, ty = fit_posyaw([q[1] for q in pairs], [q[2] for q in pairs])
     return [(t, (c * e[0] - s * e[1] + tx, s * e[0] + c * e[1] + ty), (g[0], g[1])) for t, e, g in pairs]
 
 
@@ -226,14 +225,7 @@ def plot_gps(plt, runs, gps, t0, track_path, residual_path):
         rmse = math.sqrt(sum((q[0] - g[0]) ** 2 + (q[1] - g[1]) ** 2 for _, q, g in pairs) / len(pairs))
         ax.plot([q[0] for _, q, _ in pairs], [q[1] for _, q, _ in pairs], color=color, ls=style, lw=1.3,
                 label="%s (RMSE %.2f m)" % (label, rmse))
-    ax.set_xlabel("east [m]")
-    ax.set_ylabel("north [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Runs fitted onto the GPS track (2-D position + yaw)")
-    fig.tight_layout()
-    fig.savefig(track_path, dpi=120)
+    finish_map(fig, ax, "east [m]", "north [m]", "Runs fitted onto the GPS track (2-D position + yaw)", track_path)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -272,6 +264,18 @@ def dataset_of(run_dir):
 
 # ------------------------------------------------------------------- plots
 
+def finish_map(fig, ax, xlabel, ylabel, title, out_path):
+    """Equal-scale map axes with grid and legend, saved and closed."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best")
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(out_path, dpi=120)
+
+
 def plot_top_view(plt, runs, gt, out_path):
     fig, ax = plt.subplots(figsize=(7, 6))
     if gt:
@@ -282,14 +286,7 @@ def plot_top_view(plt, runs, gt, out_path):
     first = runs[0][1][0][1] if runs and runs[0][1] else (gt[0][1] if gt else None)
     if first:
         ax.plot([first[0]], [first[1]], marker="o", color="green", ls="none", label="start")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_aspect("equal", adjustable="datalim")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best")
-    ax.set_title("Top view (T_G_O)")
-    fig.tight_layout()
-    fig.savefig(out_path, dpi=120)
+    finish_map(fig, ax, "x [m]", "y [m]", "Top view (T_G_O)", out_path)
     plt.close(fig)
 
 
