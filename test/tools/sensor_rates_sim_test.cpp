@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "core/config_file.h"
+#include "core/dataset.h"
 #include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
@@ -78,8 +79,9 @@ TEST_CASE("a wheel stream stamped 0.3 s late and wheels.time_offset_s = -0.3 giv
 
   const Run late = runDatasetWith(dataset, {});
   // The run report measures the lag from the yaw rates on the recorded stamps.
-  const std::optional<WheelTimeOffset> measured =
-      measureWheelTimeOffset(dataset.string(), loadRunConfig((dataset / "config.yaml").string()));
+  const Dataset recorded(dataset);
+  const std::optional<WheelTimeOffset> measured = measureWheelTimeOffset(
+      recorded.openImu().readAll(), recorded.openWheels().readAll(), loadRunConfig((dataset / "config.yaml").string()));
   REQUIRE(measured);
   CHECK(measured->reliable);
   CHECK(measured->measured_s == Approx(-0.3).margin(0.03));

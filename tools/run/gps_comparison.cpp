@@ -2,7 +2,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/dataset.h"
 #include "tools/eval/dead_reckoning.h"
 #include "tools/eval/gps_error.h"
 
@@ -37,13 +36,10 @@ std::string gpsComparisonJson(const GpsComparison& c) {
   return j.dump(2) + "\n";
 }
 
-std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records, const std::string& dataset_dir,
-                                            const RunConfig& config) {
-  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
-  if (!dataset.has(DatasetFile::kGps) || records.empty()) return std::nullopt;
-  const std::vector<GpsSample> gps = dataset.openGps().readAll();
-  const std::vector<ImuSample> imu = dataset.openImu().readAll();
-  const std::vector<WheelSample> wheels = dataset.openWheels().readAll();
+std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records,
+                                            const std::vector<GpsSample>& gps, const std::vector<ImuSample>& imu,
+                                            const std::vector<WheelSample>& wheels, const RunConfig& config) {
+  if (gps.empty() || records.empty()) return std::nullopt;
   const RobotConfig& robot = config.base.robot;
 
   std::vector<StampedPose> estimate;

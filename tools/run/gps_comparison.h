@@ -32,8 +32,10 @@ struct GpsComparison {
 /// rmse_horizontal_m and path_m.
 std::string gpsComparisonJson(const GpsComparison& c);
 
-/// nullopt when the dataset has no gps0 or the run no keyframes.
-std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records, const std::string& dataset_dir,
-                                            const RunConfig& config);
+/// nullopt when `gps` or the run's records are empty. imu and wheels: the
+/// dataset's streams, as read once for the end-of-run checks.
+std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records,
+                                            const std::vector<GpsSample>& gps, const std::vector<ImuSample>& imu,
+                                            const std::vector<WheelSample>& wheels, const RunConfig& config);
 
 }  // namespace skidvio

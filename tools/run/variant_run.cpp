@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/dataset.h"
 #include "core/error.h"
 #include "core/text_file.h"
 #include "tools/eval/evaluation_report_format.h"
@@ -63,8 +64,15 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   r.summary = runDataset(dataset.string(), config, source, callbacks);
   outputs.close();
   r.accuracy = evaluateRun(outputs.records(), dataset.string());
-  r.gps = compareWithGps(outputs.records(), dataset.string(), config);
-  if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(dataset.string(), config);
+  {
+    // The end-of-run checks read the motion streams once, for both.
+    const Dataset data(dataset, config.base.dataset.timestamp_policy);
+    const std::vector<ImuSample> imu = data.openImu().readAll();
+    const std::vector<WheelSample> wheels = data.openWheels().readAll();
+    if (data.has(DatasetFile::kGps))
+      r.gps = compareWithGps(outputs.records(), data.openGps().readAll(), imu, wheels, config);
+    if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
+  }
   r.report_markdown =
       runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps, r.wheel_time_offset);
   writeTextFile(out_dir / "report.md", r.report_markdown);

@@ -2,15 +2,12 @@
 
 #include <stdexcept>
 
-#include "core/dataset.h"
 #include "tools/doctor/yaw_rate_alignment.h"
 
 namespace skidvio {
 
-std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::string& dataset_dir, const RunConfig& config) {
-  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
-  const std::vector<ImuSample> imu = dataset.openImu().readAll();
-  const std::vector<WheelSample> wheels = dataset.openWheels().readAll();
+std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::vector<ImuSample>& imu,
+                                                      const std::vector<WheelSample>& wheels, const RunConfig& config) {
   const RobotConfig& robot = config.base.robot;
   const Xi& xi = robot.kinematics.xi_prior;
   // O's z in I; the bias is unknown here and a constant does not move the

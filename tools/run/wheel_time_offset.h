@@ -5,7 +5,9 @@
 /// report, so a wrong or missing offset is seen on every run, not only by
 /// `skidvio doctor`.
 #include <optional>
-#include <string>
+#include <vector>
+
+#include "core/sensor_data.h"
 
 #include "tools/run/run_config.h"
 
@@ -19,6 +21,7 @@ struct WheelTimeOffset {
 };
 
 /// nullopt when the streams are too short or the robot never turned.
-std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::string& dataset_dir, const RunConfig& config);
+std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::vector<ImuSample>& imu,
+                                                      const std::vector<WheelSample>& wheels, const RunConfig& config);
 
 }  // namespace skidvio
