@@ -139,6 +139,7 @@ void Estimator::addWheel(const WheelSample& s) {
   }
   wheels_.push_back(s);
   if (wheel_spacing_.add(s.t_ns)) updateSamplingLimits(s.t_ns);
+  wheel_noise_.add(s);
   if (!initialized()) return;
 
   // Observability of xi from the motion: wheel speeds and the gyro's yaw rate of O.
@@ -402,6 +403,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   Clock::time_point t_stage = Clock::now();
   OdometryUpdateStats odo;
   if (options_.use_wheels && previous >= 0) {
+    if (const std::optional<double> density = wheel_noise_.density()) odometry_.setMeasuredSpeedDensity(*density);
     odo = odometry_.update(*state_, wheels_, previous, t,
                            over_imu_gap ? options_.imu_gap.odometry_roll_pitch_per_sqrt_m : 0.0);
     switch (odo.outcome) {

@@ -31,6 +31,7 @@
 #include "filter/imu_rate_predictor.h"
 #include "filter/initializer.h"
 #include "filter/state.h"
+#include "filter/wheel_noise_meter.h"
 #include "filter/xi_observability.h"
 
 namespace skidvio {
@@ -184,6 +185,7 @@ class Estimator {
   ImuPropagator propagator_;
   ImuPropagator propagator_xi_held_;
   OdometryUpdater odometry_;
+  WheelNoiseMeter wheel_noise_;  ///< white speed noise in the stream, for the odometry update
   ManifoldUpdater manifold_;
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;

@@ -48,6 +48,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.readInRange("release_xi_after_rejections", o.odometry.release_xi_after_rejections, 0, 1000);
     w.readNonNegative("xi_release_sigma", o.odometry.xi_release_sigma);
     w.read("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian);
+    w.read("common_mode_bias_compensation", o.odometry.common_mode_bias_compensation);
     ConfigReader st = w.child("xi_step");
     XiStepDetectorOptions& x = o.odometry.xi_step;
     st.readNonNegative("window_s", x.window_s);
@@ -182,6 +183,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("xi_release_sigma", o.odometry.xi_release_sigma, "added to xi's sigma on a terrain change");
   out.write("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian,
             "d/dxi at constant speeds turning by the clones' yaw, not at the noisy ones");
+  out.write("common_mode_bias_compensation", o.odometry.common_mode_bias_compensation,
+            "remove the update's first-order bias from the mean-speed noise in d/dxi");
   out.beginSection("xi_step");
   const XiStepDetectorOptions& x = o.odometry.xi_step;
   out.write("window_s", x.window_s, "s, window of the terrain-step detector on the planar rows; 0 = off");

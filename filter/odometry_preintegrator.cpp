@@ -180,20 +180,31 @@ Vec2 yawMatchingSpeedOffset(const OdometryIncrement& increment, double target_ya
   return Vec2(-d, d);
 }
 
-Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
-                      double target_yaw_rad) {
+Vec2 denoisedSpeeds(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
+                    double target_yaw_rad) {
   const double duration_s = toSeconds(increment.t_end_ns - increment.t_begin_ns);
-  if (!(duration_s > 0.0)) return increment.d_pose_d_xi;
   // The interval's mean speeds, over the same steps as preintegrateWheels.
   Vec2 integral = Vec2::Zero();
   forEachSpeedStep(samples, increment.t_begin_ns, increment.t_end_ns,
                    [&](double dt_s, const Vec2& o) { integral += o * dt_s; });
   // Yaw is linear in the speeds, so the mean speeds turn by increment.yaw_rad
   // and the yaw-matching offset applies to them unchanged.
-  const Vec2 o = integral / duration_s + yawMatchingSpeedOffset(increment, target_yaw_rad);
+  return integral / duration_s + yawMatchingSpeedOffset(increment, target_yaw_rad);
+}
+
+OdometryIncrement constantSpeedIncrement(const OdometryIncrement& increment, const Vec2& o) {
   OdometryPreintegrator integrator(increment.xi_lin, OdometryNoise{});
-  integrator.integrate(duration_s, o(0), o(1));
-  return integrator.result().d_pose_d_xi;
+  integrator.integrate(toSeconds(increment.t_end_ns - increment.t_begin_ns), o(0), o(1));
+  OdometryIncrement out = integrator.result();
+  out.t_begin_ns = increment.t_begin_ns;
+  out.t_end_ns = increment.t_end_ns;
+  return out;
+}
+
+Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
+                         double target_yaw_rad) {
+  if (!(increment.t_end_ns > increment.t_begin_ns)) return increment.d_pose_d_xi;
+  return constantSpeedIncrement(increment, denoisedSpeeds(samples, increment, target_yaw_rad)).d_pose_d_xi;
 }
 
 }  // namespace skidvio

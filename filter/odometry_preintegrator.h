@@ -100,6 +100,15 @@ Vec2 yawMatchingSpeedOffset(const OdometryIncrement& increment, double target_ya
 Mat65 denoisedXiJacobian(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
                       double target_yaw_rad);
 
+/// The constant speeds (o_l, o_r) denoisedXiJacobian evaluates at. The
+/// interval must not be empty.
+Vec2 denoisedSpeeds(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
+                    double target_yaw_rad);
+
+/// The increment's interval driven at constant speeds o with its xi_lin:
+/// the relative pose and d/dxi (no noise, no roughness).
+OdometryIncrement constantSpeedIncrement(const OdometryIncrement& increment, const Vec2& o);
+
 /// Planar arc integration of a constant body velocity over one step: the
 /// displacement in the step's start frame is V(theta) [v_x, v_y] dt with
 /// theta = w_z dt and V = [a -b; b a], a = sin(theta)/theta,

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include "core/so3.h"
+#include "filter/common_mode_speed_bias.h"
 #include "filter/odometry_residual.h"
 
 namespace skidvio {
@@ -25,11 +28,16 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   }
   const Clone& c0 = state.clone(t0);
   const Clone& c1 = state.clone(t1);
+  std::optional<CommonModeSpeedNoise> common_mode;
   if (options_.denoised_xi_jacobian) {
     // The clones' yaw (gyro-integrated, far less noisy than the wheel yaw)
     // replaces the wheel yaw in d/dxi (docs/odometry_constraint.md).
     const Mat3 R_O0_O1 = (c0.T_G_I.R * T_I_O_.R).transpose() * (c1.T_G_I.R * T_I_O_.R);
-    inc.d_pose_d_xi = denoisedXiJacobian(wheels, inc, Log(R_O0_O1)(2));
+    const double clone_yaw = Log(R_O0_O1)(2);
+    inc.d_pose_d_xi = denoisedXiJacobian(wheels, inc, clone_yaw);
+    if (options_.common_mode_bias_compensation && inc.t_end_ns > inc.t_begin_ns)
+      common_mode = commonModeSpeedNoise(inc, denoisedSpeeds(wheels, inc, clone_yaw),
+                                         std::min(noise.speed_density, measured_speed_density_));
   }
   OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi(), !options_.use_fej);
   if (options_.use_fej) {
@@ -107,7 +115,14 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   // section 6: predicted from the clones minus measured by the wheels) and H
   // is its derivative, so the update gets -r.
   const VecX r = -res.r;
-  stats.outcome = !state.update(H, blocks, r, R).ok() ? OdometryUpdateOutcome::kUpdateFailed
+  // Taken from P and S before the update, applied after it.
+  const VecX bias_correction =
+      common_mode ? commonModeBiasCorrection(
+                        state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim), S, *common_mode)
+                  : VecX();
+  const bool updated = state.update(H, blocks, r, R).ok();
+  if (updated && common_mode) state.boxplusInPlace(bias_correction);
+  stats.outcome = !updated                            ? OdometryUpdateOutcome::kUpdateFailed
                   : released                          ? OdometryUpdateOutcome::kAppliedAfterXiRelease
                                                       : OdometryUpdateOutcome::kApplied;
   return stats;

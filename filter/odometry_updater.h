@@ -4,6 +4,7 @@
 /// with the current xi, compare with the clones' relative pose through T_I_O,
 /// chi-square gate (a slip burst is rejected, not absorbed), update clones and
 /// xi together.
+#include <limits>
 #include <vector>
 
 #include "filter/chi_square.h"
@@ -38,6 +39,11 @@ struct OdometryUpdateOptions {
   /// (odometry_preintegrator.h denoisedXiJacobian): without it wheel noise
   /// biases xi (errors in variables; docs/odometry_constraint.md).
   bool denoised_xi_jacobian = true;
+  /// With the denoised Jacobian: remove from each update the bias that the
+  /// interval's mean-speed noise, shared by d/dxi and the residual, gives it
+  /// to first order (common_mode_speed_bias.h): without it the track scales
+  /// alpha shrink wherever little else pins them.
+  bool common_mode_bias_compensation = true;
   /// Windowed terrain-step detector on the planar rows (xi_step_detector.h):
   /// a shift of xi that persists over the window, not a slip burst, inflates
   /// xi's covariance before the interval that completes the window is gated.
@@ -67,6 +73,12 @@ class OdometryUpdater {
  public:
   OdometryUpdater(const OdometryUpdateOptions& options, const Pose& T_I_O);
 
+  /// The white speed noise density measured in the wheel stream
+  /// (wheel_noise_meter.h), m/s/sqrt(Hz): the common-mode compensation uses
+  /// the smaller of it and the configured one, so that a density raised to
+  /// cover smoothing or slip (not white noise) does not overcorrect.
+  void setMeasuredSpeedDensity(double density) { measured_speed_density_ = density; }
+
   /// The wheel-sample spacing above which an interval is not used (s): the
   /// estimator sets it from the measured spacing.
   void setMaxSampleGapS(double max_gap_s) { options_.max_sample_gap_s = max_gap_s; }
@@ -83,6 +95,7 @@ class OdometryUpdater {
                              double roll_pitch_per_sqrt_m_floor = 0.0);
 
  private:
+  double measured_speed_density_ = std::numeric_limits<double>::infinity();
   int consecutive_rejections_ = 0;
   OdometryUpdateOptions options_;
   XiStepDetector xi_step_;

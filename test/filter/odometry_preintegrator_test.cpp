@@ -289,7 +289,8 @@ TEST_CASE("denoised xi Jacobian: constant speeds at the target yaw, blind to the
   INFO("denoised - clean\n" << error_denoised << "\nnoisy - clean\n" << error_noisy);
   // What the differential noise drives (yaw row: X_v, Y_l, Y_r; lateral row:
   // X_v, Y_l, Y_r) is clean; the alpha columns keep the common-mode noise of
-  // the mean speeds (relative 1e-2 here, harmless).
+  // the mean speeds (relative 1e-2 here; its bias on the update is what
+  // common_mode_speed_bias.h compensates).
   const int yaw_row = kPoseRotOffset + 2, lateral_row = kPosePosOffset + 1;
   CHECK(error_denoised.block<1, 3>(yaw_row, 0).norm() < 1e-12);
   CHECK(error_denoised.block<1, 3>(lateral_row, 0).norm() < 0.1 * error_noisy.block<1, 3>(lateral_row, 0).norm());
