@@ -20,12 +20,13 @@ struct ReadStats {
   std::size_t duplicated = 0;         ///< rows dropped: timestamp equal to the previous sample's
   std::size_t out_of_order = 0;       ///< rows dropped: timestamp before the previous sample's
   std::size_t duplicate_ids = 0;      ///< tracks.csv rows dropped: feature_id repeated within one frame
+  std::size_t jumps = 0;              ///< rows dropped: stamped far ahead of the rows before and after it (timestamp_jump.h)
   TimeNs first_t_ns = 0;              ///< first delivered sample (valid when samples > 0)
   TimeNs last_t_ns = 0;               ///< last delivered sample
   std::size_t warning_count = 0;      ///< all warnings, kept or not
   std::vector<std::string> warnings;  ///< the first kMaxWarnings, each "file:line: ..."
 
-  std::size_t dropped() const { return duplicated + out_of_order + duplicate_ids; }
+  std::size_t dropped() const { return duplicated + out_of_order + duplicate_ids + jumps; }
 
   /// Time from the first to the last delivered sample, ns.
   TimeNs spanNs() const { return samples > 0 ? last_t_ns - first_t_ns : 0; }

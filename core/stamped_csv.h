@@ -9,7 +9,9 @@
 ///   static void format(const Sample& s, CsvWriter& out);  // the fields of one row
 ///
 /// The reader streams: it holds one line, never the file.
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -18,7 +20,9 @@
 #include "core/csv_reader.h"
 #include "core/csv_writer.h"
 #include "core/read_stats.h"
+#include "core/error.h"
 #include "core/timestamp_check.h"
+#include "core/timestamp_jump.h"
 #include "core/timestamp_policy.h"
 
 namespace skidvio {
@@ -34,16 +38,46 @@ class StampedCsvReader {
 
   /// The next sample in strictly increasing time, or false at the end of the
   /// file. Rows with a duplicated or out-of-order timestamp are dropped and
-  /// counted in stats() (kDropAndWarn) or throw (kError); any malformed row,
-  /// and a file without data rows, throws InputError "file:line: ...".
+  /// counted in stats() (kDropAndWarn) or throw (kError); so is a row stamped
+  /// far ahead of both the row before and the row after it (timestamp_jump.h),
+  /// which is held until the next row shows whether it was a gap. Any
+  /// malformed row, and a file without data rows, throws InputError
+  /// "file:line: ...".
   bool next(Sample& sample) {
+    if (ready_) return deliver(sample);
     while (const CsvRow* row = csv_.next()) {
       ++stats_.data_rows;
       Sample parsed = Format::parse(*row);
+      if (held_ && parsed.t_ns > check_.lastNs()) {
+        if (parsed.t_ns > held_->sample.t_ns) {
+          // A real gap: the held row is kept, this one follows it.
+          check_.acceptConfirmed(held_->sample.t_ns, held_->line);
+          ready_ = std::move(held_->sample);
+          held_.reset();
+          if (check_.accept(parsed.t_ns, *row, stats_)) pending_after_ready_ = std::move(parsed);
+          return deliver(sample);
+        }
+        dropHeld(row->line());
+      }
+      if (!held_ && check_.hasLast() && parsed.t_ns > check_.lastNs() && jump_.isJump(check_.lastNs(), parsed.t_ns)) {
+        held_ = Held{std::move(parsed), row->line()};
+        continue;
+      }
       if (!check_.accept(parsed.t_ns, *row, stats_)) continue;
-      stats_.noteSample(parsed.t_ns);
-      sample = std::move(parsed);
-      return true;
+      ready_ = std::move(parsed);
+      return deliver(sample);
+    }
+    if (held_) {
+      // The last row jumped and no row tells what it was: kept unless the
+      // jump is longer than both the data before it and an hour.
+      const double jump_s = (static_cast<double>(held_->sample.t_ns) - static_cast<double>(check_.lastNs())) * 1e-9;
+      if (jump_s <= std::max(toSeconds(stats_.spanNs()), TimestampJumpLimit::kMaxFinalJumpS)) {
+        check_.acceptConfirmed(held_->sample.t_ns, held_->line);
+        ready_ = std::move(held_->sample);
+        held_.reset();
+        return deliver(sample);
+      }
+      dropHeld(0);
     }
     return false;
   }
@@ -60,9 +94,41 @@ class StampedCsvReader {
   const std::string& file() const { return csv_.file(); }
 
  private:
+  struct Held {
+    Sample sample;
+    std::size_t line = 0;
+  };
+
+  bool deliver(Sample& sample) {
+    stats_.noteSample(ready_->t_ns);
+    jump_.add(ready_->t_ns);
+    sample = std::move(*ready_);
+    ready_ = std::move(pending_after_ready_);
+    pending_after_ready_.reset();
+    return true;
+  }
+
+  /// The held row was a glitch: the row at next_line (0: end of file) came
+  /// back to the stream's time.
+  void dropHeld(std::size_t next_line) {
+    const std::string problem =
+        "timestamp " + std::to_string(held_->sample.t_ns) + " ns jumps ahead of the row before it (line " +
+        std::to_string(check_.lastLine()) + ", " + std::to_string(check_.lastNs()) + " ns) and " +
+        (next_line > 0 ? "the row after it (line " + std::to_string(next_line) + ")" : std::string("the data's span")) +
+        " does not follow it";
+    const InputError error(csv_.file(), held_->line, problem + "; row dropped");
+    held_.reset();
+    if (check_.policy() == TimestampPolicy::kError) throw InputError(error.file(), error.line(), problem);
+    ++stats_.jumps;
+    stats_.warn(error.what());
+  }
+
   CsvReader csv_;
   TimestampCheck check_;
+  TimestampJumpLimit jump_;
   ReadStats stats_;
+  std::optional<Held> held_;
+  std::optional<Sample> ready_, pending_after_ready_;
 };
 
 template <typename Format>

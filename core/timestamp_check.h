@@ -21,6 +21,16 @@ class TimestampCheck {
   bool accept(TimeNs t_ns, const CsvRow& row, ReadStats& stats);
 
   TimestampPolicy policy() const { return policy_; }
+  bool hasLast() const { return has_last_; }
+  TimeNs lastNs() const { return last_t_ns_; }
+  std::size_t lastLine() const { return last_line_; }
+  /// Accepts a sample known to be after the last one (a held row confirmed
+  /// by the row after it, timestamp_jump.h).
+  void acceptConfirmed(TimeNs t_ns, std::size_t line) {
+    has_last_ = true;
+    last_t_ns_ = t_ns;
+    last_line_ = line;
+  }
 
  private:
   TimestampPolicy policy_;

@@ -172,7 +172,7 @@ TEST_CASE("cli: time jumps and repeated or out-of-order samples are survived and
   REQUIRE(run.exit_code == 0);
   const std::string report = dir.read("R/report.md");
   INFO(report);
-  CHECK_THAT(report, Catch::Contains("| dropped by the readers (dup./out of order) | 2 IMU, 0 wheel"));
+  CHECK_THAT(report, Catch::Contains("| dropped by the readers (dup./out of order/jumped ahead) | 2 IMU, 0 wheel"));
   // The IMU gap is bridged (at each keyframe inside it) and counted; the
   // odometry interval over the wheel gap is skipped.
   CHECK_THAT(report, Catch::Contains("s: IMU gap of") && Catch::Contains("s bridged"));

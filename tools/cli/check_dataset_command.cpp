@@ -45,7 +45,8 @@ void printStats(DatasetFile file, const FileReport& report) {
   std::cout << "  " << datasetFileName(file) << ": " << s.samples << (tracks ? " frames" : " rows");
   if (tracks) std::cout << " (" << s.data_rows - s.dropped() << " observations)";
   std::cout << ", " << s.first_t_ns << " .. " << s.last_t_ns << " ns (" << formatSeconds(s.spanNs()) << "), " << rate
-            << ", dropped " << s.dropped() << " (duplicated " << s.duplicated << ", out of order " << s.out_of_order;
+            << ", dropped " << s.dropped() << " (duplicated " << s.duplicated << ", out of order " << s.out_of_order
+            << ", jumped ahead " << s.jumps;
   if (tracks) std::cout << ", duplicate feature ids " << s.duplicate_ids;
   std::cout << ")\n";
   for (const std::string& w : s.warnings) std::cout << "    warning: " << w << "\n";

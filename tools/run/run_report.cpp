@@ -46,7 +46,7 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << "| duration | " << s.data_duration_s << " s |\n"
       << "| camera input | " << camera << " |\n"
       << "| IMU / wheel / camera samples | " << c.imu_samples << " / " << c.wheel_samples << " / " << c.frames << " |\n"
-      << "| dropped by the readers (dup./out of order) | " << s.imu_stats.dropped() << " IMU, " << s.wheel_stats.dropped()
+      << "| dropped by the readers (dup./out of order/jumped ahead) | " << s.imu_stats.dropped() << " IMU, " << s.wheel_stats.dropped()
       << " wheel, " << s.camera_stats.dropped() << " camera |\n"
       << "| dropped by the estimator (non-finite/order) | " << c.imu_dropped << " IMU, " << c.wheel_dropped << " wheel, "
       << c.frames_dropped << " frames |\n\n";
