@@ -258,6 +258,22 @@ void Estimator::tryInitialize() {
   const std::vector<ImuSample> imu = samplesBetween(imu_, t0, t);
   const std::vector<WheelSample> wheels = samplesBetween(wheels_, t0, t);
   if (imu.size() < 2 || wheels.size() < 2) return;
+  // No gravity in the accelerometer (a dead sensor, readings in g): no
+  // attitude can come from it, so no start; said once, retried on later windows.
+  double sum_norm = 0.0;
+  for (const ImuSample& s : imu) sum_norm += s.a_m.norm();
+  const double mean_norm = sum_norm / static_cast<double>(imu.size());
+  const double gravity = options_.initialization.gravity;
+  if (std::abs(mean_norm / gravity - 1.0) > InitializerOptions::kMaxGravityMismatch) {
+    if (!gravity_refusal_reported_) {
+      std::ostringstream msg;
+      msg << "not initialized: the accelerometer's mean magnitude over the start window is " << mean_norm
+          << " m/s^2, not gravity (" << gravity << "): a dead accelerometer or readings not in m/s^2";
+      event(t, msg.str());
+      gravity_refusal_reported_ = true;
+    }
+    return;
+  }
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
   InitializerOptions init_options = options_.initialization;

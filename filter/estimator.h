@@ -185,7 +185,8 @@ class Estimator {
   ImuPropagator propagator_;
   ImuPropagator propagator_xi_held_;
   OdometryUpdater odometry_;
-  WheelNoiseMeter wheel_noise_;  ///< white speed noise in the stream, for the odometry update
+  WheelNoiseMeter wheel_noise_;
+  bool gravity_refusal_reported_ = false;  ///< "no gravity" said once (tryInitialize)  ///< white speed noise in the stream, for the odometry update
   ManifoldUpdater manifold_;
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;

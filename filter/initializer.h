@@ -19,6 +19,11 @@
 namespace skidvio {
 
 struct InitializerOptions {
+  /// The estimator does not start while the mean |a_m| of the start window
+  /// is off gravity by more than this fraction (a robot's mean acceleration
+  /// over the window is a small part of g; a dead accelerometer or readings
+  /// in g are not).
+  static constexpr double kMaxGravityMismatch = 0.3;
   StillDetectorOptions still;
   double gravity = 9.81;          ///< m/s^2
   double sigma_roll_pitch = 0.01;  ///< rad, 1-sigma of the gravity-derived tilt

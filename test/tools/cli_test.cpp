@@ -324,3 +324,25 @@ TEST_CASE("cli: a run that produces no keyframe exits 1 and says why", "[cli]") 
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.output, Catch::Contains("no keyframe") && Catch::Contains("5 IMU"));
 }
+
+TEST_CASE("cli: an accelerometer without gravity is refused by check-dataset and by run", "[cli]") {
+  const TempDir dir;
+  const fs::path data = simulateShort(dir);
+  // Every accelerometer reading zeroed (a dead sensor), gyro kept.
+  std::vector<std::string> imu = readLines(data / "imu0" / "data.csv");
+  for (std::size_t i = 1; i < imu.size(); ++i) {
+    std::string& row = imu[i];
+    std::size_t comma = 0;
+    for (int k = 0; k < 4; ++k) comma = row.find(',', comma + 1);
+    row = row.substr(0, comma) + ",0,0,0";
+  }
+  writeLines(data / "imu0" / "data.csv", imu);
+  const Result check = runSkidvio("check-dataset data", dir.path());
+  INFO(check.output);
+  CHECK(check.exit_code == 2);
+  CHECK_THAT(check.output, Catch::Contains("imu0/data.csv") && Catch::Contains("not gravity"));
+  const Result run = runSkidvio("run --dataset data --out R --quiet", dir.path());
+  INFO(run.output);
+  CHECK(run.exit_code == 1);
+  CHECK_THAT(run.output, Catch::Contains("no keyframe") && Catch::Contains("not gravity"));
+}

@@ -3,6 +3,7 @@
 // rate, dropped samples and the first warnings (docs/dataset_format.md).
 // Exit 0 when the dataset is usable, 2 otherwise (the errors are printed).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -12,6 +13,8 @@
 
 #include "core/dataset.h"
 #include "core/error.h"
+#include "core/sensor_files.h"
+#include "filter/estimator_options.h"
 #include "tools/cli/commands.h"
 
 namespace skidvio::cli {
@@ -21,7 +24,17 @@ struct FileReport {
   ReadStats stats;
   std::size_t missing_images = 0;
   std::string first_missing_image;
+  /// IMU and wheel rows beyond SampleRangeOptions (the estimator drops them).
+  std::size_t out_of_range = 0;
+  /// IMU: mean |a_m| over the file, m/s^2 (a robot's mean acceleration over
+  /// a recording is ~0, so this is ~gravity for an accelerometer in m/s^2).
+  double mean_accel_norm = 0.0;
 };
+
+/// Mean |a_m| outside [1 - kGravityTolerance, 1 + kGravityTolerance] x g is
+/// no gravity: a dead accelerometer, g units, or not an accelerometer.
+constexpr double kGravityTolerance = 0.3;
+constexpr double kGravity = 9.81;
 
 /// Reads every sample of reader; its stats.
 template <typename Reader, typename Sample>
@@ -62,12 +75,29 @@ void printStats(DatasetFile file, const FileReport& report) {
 FileReport checkFile(const Dataset& dataset, DatasetFile file) {
   FileReport report;
   switch (file) {
-    case DatasetFile::kImu:
-      report.stats = drain(dataset.openImu(), ImuSample{});
+    case DatasetFile::kImu: {
+      const SampleRangeOptions range;
+      ImuReader reader = dataset.openImu();
+      ImuSample s;
+      double sum_norm = 0.0;
+      while (reader.next(s)) {
+        sum_norm += s.a_m.norm();
+        if (s.w_m.cwiseAbs().maxCoeff() > range.max_gyro_rad_s || s.a_m.cwiseAbs().maxCoeff() > range.max_accel_m_s2)
+          ++report.out_of_range;
+      }
+      report.stats = reader.stats();
+      if (report.stats.samples > 0) report.mean_accel_norm = sum_norm / static_cast<double>(report.stats.samples);
       break;
-    case DatasetFile::kWheels:
-      report.stats = drain(dataset.openWheels(), WheelSample{});
+    }
+    case DatasetFile::kWheels: {
+      const SampleRangeOptions range;
+      WheelReader reader = dataset.openWheels();
+      WheelSample s;
+      while (reader.next(s))
+        if (std::max(std::abs(s.v_left), std::abs(s.v_right)) > range.max_wheel_speed_m_s) ++report.out_of_range;
+      report.stats = reader.stats();
       break;
+    }
     case DatasetFile::kTracks:
       report.stats = drain(dataset.openTracks(), FeatureFrame{});
       break;
@@ -113,6 +143,18 @@ int checkDataset(const std::string& dir, bool strict) {
       if (file == DatasetFile::kImu) imu = report.stats;
       if (file == DatasetFile::kWheels) wheels = report.stats;
       if (strict && report.missing_images > 0) ++errors;
+      if (report.out_of_range > 0) {
+        std::cout << "    warning: " << report.out_of_range
+                  << " rows beyond the physical range (|w| > 10 rad/s, |a| > 100 m/s^2, |speed| > 10 m/s per axis"
+                     " or track): the estimator drops them\n";
+      }
+      if (file == DatasetFile::kImu && report.stats.samples > 0 &&
+          std::abs(report.mean_accel_norm / kGravity - 1.0) > kGravityTolerance) {
+        std::cout << "  error: " << datasetFileName(file) << ": the mean accelerometer magnitude is "
+                  << report.mean_accel_norm << " m/s^2, not gravity (~" << kGravity
+                  << "): a dead accelerometer, readings in g instead of m/s^2, or not accelerometer columns\n";
+        ++errors;
+      }
     } catch (const std::exception& e) {
       std::cout << "  " << datasetFileName(file) << ": error: " << e.what() << "\n";
       ++errors;

@@ -85,13 +85,15 @@ int run(const RunArgs& a) {
   // A run without one keyframe produced nothing to use: say why, exit 1.
   const EstimatorCounters& c = result.summary.counters;
   if (c.keyframes == 0) {
+    // The estimator's own reason when it gave one (e.g. no gravity), else the usual cause.
+    std::string reason = c.imu_samples < 2 || c.wheel_samples < 2
+                             ? "the estimator needs both streams"
+                             : "the estimator never initialized: the IMU and wheel streams must overlap by at least "
+                               "filter.init_window_s (check their stamps: skidvio check-dataset, skidvio doctor)";
+    for (const HealthEvent& e : result.summary.events)
+      if (e.what.rfind("not initialized", 0) == 0) reason = e.what;
     std::cerr << "skidvio: error: the run produced no keyframe (" << c.imu_samples << " IMU and " << c.wheel_samples
-              << " wheel samples read"
-              << (c.imu_samples < 2 || c.wheel_samples < 2
-                      ? "; the estimator needs both streams"
-                      : "; the estimator never initialized: the IMU and wheel streams must overlap by at least "
-                        "filter.init_window_s (check their stamps: skidvio check-dataset, skidvio doctor)")
-              << ")\n";
+              << " wheel samples read; " << reason << ")\n";
     return 1;
   }
   return 0;
