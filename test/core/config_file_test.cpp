@@ -10,6 +10,7 @@
 #include "config_test_support.h"
 #include "core/config_file.h"
 #include "core/so3.h"
+#include "support/temp_dir.h"
 
 using namespace skidvio;
 using skidvio::test::insertAfter;
@@ -187,11 +188,10 @@ TEST_CASE("config: write -> load gives the same config", "[config]") {
 
 TEST_CASE("config: writeConfigFile writes a file loadConfigFile reads back", "[config]") {
   const SkidvioConfig a = loadConfigFile(sourceDir() + "/config/jackal.yaml");
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / "skidvio_config_file_test_effective.yaml";
+  const skidvio::test::TempDir tmp;  // not a fixed name: two test runs at once must not share it
+  const std::filesystem::path path = tmp.path() / "effective.yaml";
   writeConfigFile(a, path.string());
   const SkidvioConfig b = loadConfigFile(path.string());
-  std::filesystem::remove(path);
   requireSameConfig(a, b, 0.0);
   CHECK_THROWS_AS(writeConfigFile(a, "/nonexistent/dir/x.yaml"), InputError);
 }

@@ -17,6 +17,7 @@
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/robot_motion.h"
 #include "tools/sim/simulator.h"
+#include "support/temp_dir.h"
 
 using namespace skidvio;
 using namespace skidvio::sim;
@@ -365,8 +366,9 @@ TEST_CASE("Same seed, same bytes, different seeds differ", "[sim]") {
   const SkidvioConfig config = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   SimulatorOptions o = builtinScenario("short");
   o.max_duration_s = 8.0;
-  const auto root = std::filesystem::temp_directory_path() / "skidvio_sim_determinism";
-  std::filesystem::remove_all(root);
+  // A folder of its own: two test runs at once (two build trees) must not share one.
+  const skidvio::test::TempDir tmp;
+  const auto root = tmp.path();
   auto run = [&](std::uint64_t seed, const std::string& name) {
     const auto dir = root / name;
     writeSimulatedDataset(simulate(config.robot, o, seed), dir);
@@ -381,7 +383,6 @@ TEST_CASE("Same seed, same bytes, different seeds differ", "[sim]") {
   for (const char* f : {"imu0/data.csv", "wheel0/data.csv", "cam0/tracks.csv", "groundtruth/data.csv",
                         "gps0/data.csv", "truth/xi.csv", "config.yaml", "simulator.yaml"})
     CHECK(std::filesystem::exists(root / "a" / f));
-  std::filesystem::remove_all(root);
 }
 
 TEST_CASE("Simulator options round-trip through YAML", "[sim]") {
