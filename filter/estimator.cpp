@@ -250,24 +250,21 @@ std::vector<KeyframeEstimate> Estimator::takeEstimates() {
 // --- initialization -----------------------------------------------------------
 
 void Estimator::tryInitialize() {
-  if (imu_.size() < 2 || wheels_.size() < 2) return;
-  const TimeNs t = imu_.back().t_ns;
-  const TimeNs t0 = t - fromSeconds(init_window_s_);
-  if (imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return;  // not enough data yet
-  const std::vector<ImuSample> imu = samplesBetween(imu_, t0, t);
-  const std::vector<WheelSample> wheels = samplesBetween(wheels_, t0, t);
-  if (imu.size() < 2 || wheels.size() < 2) return;
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
   InitializerOptions init_options = options_.initialization;
   init_options.still = still_;  // with the trailing part sized for the measured rates
-  const InitialState init = initializeState(imu, wheels, calib_.T_I_O, xi, init_options);
+  const std::optional<InitialState> recent =
+      initializeFromRecent(imu_, wheels_, init_window_s_, calib_.T_I_O, xi, init_options);
+  if (!recent) return;  // not enough data yet
+  const InitialState& init = *recent;
+  const std::size_t imu_used = init.stats.imu_samples;
   initial_ = makeStateInit(init);
   state_ = std::make_unique<State>(initial_);
   last_keyframe_ns_ = init.t_ns;
   last_still_update_ns_ = init.t_ns;
   std::ostringstream msg;
-  msg << "initialized " << (init.from_motion ? "in motion" : "at rest") << " from " << imu.size() << " IMU samples";
+  msg << "initialized " << (init.from_motion ? "in motion" : "at rest") << " from " << imu_used << " IMU samples";
   event(init.t_ns, msg.str());
   trimBuffers();
 }

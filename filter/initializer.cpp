@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/sample_window.h"
+
 namespace skidvio {
 
 Mat3 zeroYawAttitudeFromUp(const Vec3& up_O) {
@@ -58,6 +60,19 @@ InitialState initializeState(const std::vector<ImuSample>& imu, const std::vecto
   init.P.block<3, 3>(ImuErr::kBg, ImuErr::kBg).diagonal().setConstant(sigma_bg * sigma_bg);
   init.P.block<3, 3>(ImuErr::kBa, ImuErr::kBa).diagonal().setConstant(options.sigma_accel_bias * options.sigma_accel_bias);
   return init;
+}
+
+std::optional<InitialState> initializeFromRecent(const std::vector<ImuSample>& imu_buffer,
+                                                 const std::vector<WheelSample>& wheel_buffer, double window_s,
+                                                 const Pose& T_I_O, const Xi& xi, const InitializerOptions& options) {
+  if (imu_buffer.size() < 2 || wheel_buffer.size() < 2) return std::nullopt;
+  const TimeNs t = imu_buffer.back().t_ns;
+  const TimeNs t0 = t - fromSeconds(window_s);
+  if (imu_buffer.front().t_ns > t0 || wheel_buffer.front().t_ns > t0) return std::nullopt;  // not enough data yet
+  const std::vector<ImuSample> imu = samplesBetween(imu_buffer, t0, t);
+  const std::vector<WheelSample> wheels = samplesBetween(wheel_buffer, t0, t);
+  if (imu.size() < 2 || wheels.size() < 2) return std::nullopt;
+  return initializeState(imu, wheels, T_I_O, xi, options);
 }
 
 }  // namespace skidvio

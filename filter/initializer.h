@@ -8,6 +8,7 @@
 /// - From motion: the wheel speeds through the ICR model give O's velocity
 ///   and acceleration; the specific force minus that acceleration gives the
 ///   gravity direction; gyro bias unknown (larger initial sigma).
+#include <optional>
 #include <vector>
 
 #include "core/icr_model.h"
@@ -52,5 +53,12 @@ Mat3 zeroYawAttitudeFromUp(const Vec3& up_O);
 /// T_I_O: odometer frame in the IMU frame; xi: the kinematic prior.
 InitialState initializeState(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
                              const Pose& T_I_O, const Xi& xi, const InitializerOptions& options);
+
+/// initializeState over the last window_s of the buffers (ending at the last
+/// IMU sample), once both cover that window; nullopt before. The filter and
+/// the BA (tools/ba) start this way.
+std::optional<InitialState> initializeFromRecent(const std::vector<ImuSample>& imu_buffer,
+                                                 const std::vector<WheelSample>& wheel_buffer, double window_s,
+                                                 const Pose& T_I_O, const Xi& xi, const InitializerOptions& options);
 
 }  // namespace skidvio

@@ -12,6 +12,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev 
           libbenchmark-dev
           # evaluation reports as JSON (tools/eval); plots (scripts/plot_run.py)
           nlohmann-json3-dev python3-matplotlib
+          # the sliding-window BA (tools/ba, docs/ba.md); optional: skidvio builds without it
+          libceres-dev
           # ROS1 bag import (docs/bag_import.md); optional: skidvio builds without them
           librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev)
 

@@ -4,7 +4,10 @@ file(GLOB tool_lib_sources CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/doctor/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/run/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ba/ba_config.cpp)
+# The sliding-window BA (tools/ba, docs/ba.md): only when Ceres is found.
+add_subdirectory(ba)
 if(tool_lib_sources)
   add_library(skidvio_tools STATIC ${tool_lib_sources})
   target_include_directories(skidvio_tools PUBLIC ${PROJECT_SOURCE_DIR})
@@ -15,6 +18,9 @@ if(tool_lib_sources)
   # compare, montecarlo and the image renderer run worker threads.
   find_package(Threads REQUIRED)
   target_link_libraries(skidvio_tools PUBLIC Threads::Threads)
+  if(TARGET skidvio_ba)
+    target_link_libraries(skidvio_tools PUBLIC skidvio_ba)
+  endif()
   skidvio_warnings(skidvio_tools)
 else()
   add_library(skidvio_tools INTERFACE)

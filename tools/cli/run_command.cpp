@@ -1,6 +1,7 @@
 // skidvio run --dataset DIR [--config FILE] [--out DIR] [--set key=value]...
 // [--mode xi|ordinary|ordinary-b] [--camera auto|tracks|images|none]
 // [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--imu-rate] [--quiet]
+// [--estimator filter|ba]
 // Runs the estimator over a dataset and writes the trajectory, xi, timing,
 // the effective config and a report into the output folder (docs/outputs.md).
 #include <unistd.h>
@@ -20,7 +21,7 @@ namespace skidvio::cli {
 namespace {
 
 struct RunArgs {
-  std::string dataset, config, out, mode, camera = "auto", xi_offset;
+  std::string dataset, config, out, mode, camera = "auto", xi_offset, estimator;
   std::vector<std::string> overrides;
   bool quiet = false;
   bool no_manifold = false;
@@ -49,6 +50,7 @@ int run(const RunArgs& a) {
     if (!found) throw InputError("--mode", "expected xi, ordinary or ordinary-b, got '" + a.mode + "'");
   }
   if (a.no_manifold) config.filter.manifold.enabled = false;
+  if (!a.estimator.empty()) config.estimator = a.estimator == "ba" ? EstimatorKind::kBa : EstimatorKind::kFilter;
   if (!a.xi_offset.empty()) applyXiInitOffset(parseXiInitOffset(a.xi_offset), config);
   const CameraSource source = a.camera == "tracks" ? CameraSource::kTracks
                               : a.camera == "images" ? CameraSource::kImages
@@ -107,6 +109,10 @@ void addRunCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--out", args->out, "output folder (default: runs/<dataset name>)");
   sub->add_option("--set", args->overrides, "override a config key, e.g. filter.max_clones=15 (repeatable)");
   sub->add_option("--mode", args->mode, "kinematics: xi (estimated), ordinary (fixed differential drive), ordinary-b");
+  sub->add_option("--estimator", args->estimator,
+                  "filter (the EKF, default) or ba (the sliding-window bundle adjustment, docs/ba.md); "
+                  "overrides the config's `estimator`")
+      ->check(CLI::IsMember({"filter", "ba"}));
   sub->add_option("--camera", args->camera, "camera input: auto, tracks, images, none")
       ->check(CLI::IsMember({"auto", "tracks", "images", "none"}));
   sub->add_option("--xi-init-offset", args->xi_offset, "add dXv,dYl,dYr,dal,dar to the xi prior mean");

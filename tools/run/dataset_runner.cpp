@@ -6,10 +6,22 @@
 #include "frontend/feature_tracker.h"
 #include "frontend/gyro_rotation_integrator.h"
 #include "frontend/image_loader.h"
+#include "core/error.h"
 #include "tools/run/thread_cpu_clock.h"
+#ifdef SKIDVIO_HAVE_CERES
+#include "tools/ba/ba_estimator.h"
+#endif
 
 namespace skidvio {
 namespace {
+
+// The gyro bias the frontend's rotation-aided KLT uses, from either estimator.
+Vec3 gyroBiasOf(const Estimator& estimator) {
+  return estimator.state() ? estimator.state()->imu().b_g : Vec3::Zero();
+}
+#ifdef SKIDVIO_HAVE_CERES
+Vec3 gyroBiasOf(const ba::BaEstimator& estimator) { return estimator.gyroBias(); }
+#endif
 
 using Clock = std::chrono::steady_clock;
 
@@ -56,14 +68,16 @@ class CameraInput {
   TimeNs t() const { return has_next_ ? t_next_ : std::numeric_limits<TimeNs>::max(); }
 
   /// The gyro between two tracked images, for the frontend's rotation-aided
-  /// KLT (bias from the filter once it has one).
-  void addImu(const ImuSample& sample, const Estimator& estimator) {
+  /// KLT (bias from the estimator once it has one).
+  template <class AnyEstimator>
+  void addImu(const ImuSample& sample, const AnyEstimator& estimator) {
     if (!images_) return;
-    gyro_.add(sample, estimator.state() ? estimator.state()->imu().b_g : Vec3::Zero());
+    gyro_.add(sample, gyroBiasOf(estimator));
   }
 
   /// Feeds the next frame to the estimator (decoding only wanted images).
-  void feed(Estimator& estimator, RunSummary& summary) {
+  template <class AnyEstimator>
+  void feed(AnyEstimator& estimator, RunSummary& summary) {
     if (tracks_) {
       estimator.addFrame(frame_);
     } else if (images_) {
@@ -119,14 +133,11 @@ class CameraInput {
   TimeNs offset_ns_ = 0;
 };
 
-}  // namespace
-
-RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,
-                      const RunCallbacks& callbacks) {
-  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
-  const Calibration calib = calibrationFromRobot(config.base.robot);
-  Estimator estimator(config.filter, calib);
-
+// The run itself, for the filter (Estimator) or the BA (ba::BaEstimator):
+// both take the samples in time order and hand out keyframe estimates.
+template <class AnyEstimator>
+RunSummary runWith(AnyEstimator& estimator, const Dataset& dataset, const Calibration& calib, const RunConfig& config,
+                   CameraSource source, const RunCallbacks& callbacks) {
   Stream<ImuReader, ImuSample> imu;
   imu.reader.emplace(dataset.openImu());
   imu.advance();
@@ -196,6 +207,25 @@ RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, C
   summary.wheel_stats = wheels.reader->stats();
   summary.camera_stats = camera.stats();
   return summary;
+}
+
+}  // namespace
+
+RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,
+                      const RunCallbacks& callbacks) {
+  const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
+  const Calibration calib = calibrationFromRobot(config.base.robot);
+  if (config.estimator == EstimatorKind::kBa) {
+#ifdef SKIDVIO_HAVE_CERES
+    ba::BaEstimator estimator(config.filter, config.ba, calib);
+    return runWith(estimator, dataset, calib, config, source, callbacks);
+#else
+    throw InputError("estimator", "skidvio was built without the BA: install Ceres (apt-get install libceres-dev) "
+                                  "and rebuild (docs/ba.md)");
+#endif
+  }
+  Estimator estimator(config.filter, calib);
+  return runWith(estimator, dataset, calib, config, source, callbacks);
 }
 
 }  // namespace skidvio

@@ -7,6 +7,14 @@ std::vector<ConfigSection> runConfigSections(RunConfig& config) {
   std::vector<ConfigSection> sections = configSections(config.base);
   sections.push_back(sectionOf("filter", config.filter, readEstimatorOptions, writeEstimatorOptions));
   sections.push_back(sectionOf("frontend", config.frontend, readFrontendOptions, writeFrontendOptions));
+  ConfigSection estimator;
+  estimator.name = "estimator";
+  estimator.read = [&config](ConfigReader& root) { root.readEnum("estimator", config.estimator, estimatorKindNames()); };
+  estimator.write = [&config](ConfigWriter& root) {
+    root.writeEnum("estimator", config.estimator, estimatorKindNames(), "filter | ba (docs/ba.md)");
+  };
+  sections.push_back(estimator);
+  sections.push_back(sectionOf("ba", config.ba, readBaOptions, writeBaOptions));
   return sections;
 }
 

@@ -1,0 +1,46 @@
+#include "tools/ba/ba_config.h"
+
+namespace skidvio {
+
+const EnumNames<EstimatorKind>& estimatorKindNames() {
+  static const EnumNames<EstimatorKind> names = {{"filter", EstimatorKind::kFilter}, {"ba", EstimatorKind::kBa}};
+  return names;
+}
+
+const EnumNames<ba::RobustLoss>& robustLossNames() {
+  static const EnumNames<ba::RobustLoss> names = {
+      {"none", ba::RobustLoss::kNone}, {"huber", ba::RobustLoss::kHuber}, {"cauchy", ba::RobustLoss::kCauchy}};
+  return names;
+}
+
+void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
+  in.readInRange("window_keyframes", o.window_keyframes, 2, 1000);
+  in.readInRange("max_iterations", o.max_iterations, 1, 1000);
+  in.readEnum("reprojection_loss", o.reprojection_loss, robustLossNames());
+  in.readPositive("reprojection_loss_px", o.reprojection_loss_px);
+  in.readEnum("odometry_loss", o.odometry_loss, robustLossNames());
+  in.readPositive("odometry_loss_sigma", o.odometry_loss_sigma);
+  in.readInRange("min_observations", o.min_observations, 2, 1000);
+  in.readPositive("max_reprojection_error_px", o.max_reprojection_error_px);
+  in.readPositive("relinearize_gyro_bias", o.relinearize_gyro_bias);
+  in.readPositive("relinearize_accel_bias", o.relinearize_accel_bias);
+  in.readPositive("relinearize_xi", o.relinearize_xi);
+  in.read("covariance", o.covariance);
+}
+
+void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
+  out.write("window_keyframes", o.window_keyframes, "keyframes in the sliding window");
+  out.write("max_iterations", o.max_iterations, "Levenberg-Marquardt iterations per keyframe");
+  out.writeEnum("reprojection_loss", o.reprojection_loss, robustLossNames(), "none | huber | cauchy");
+  out.write("reprojection_loss_px", o.reprojection_loss_px, "px");
+  out.writeEnum("odometry_loss", o.odometry_loss, robustLossNames(), "none | huber | cauchy");
+  out.write("odometry_loss_sigma", o.odometry_loss_sigma, "sigmas of the whitened residual");
+  out.write("min_observations", o.min_observations, "keyframe observations before a track is a landmark");
+  out.write("max_reprojection_error_px", o.max_reprojection_error_px, "px; larger errors are removed after a solve");
+  out.write("relinearize_gyro_bias", o.relinearize_gyro_bias, "rad/s");
+  out.write("relinearize_accel_bias", o.relinearize_accel_bias, "m/s^2");
+  out.write("relinearize_xi", o.relinearize_xi, "max |xi - xi_lin| before an odometry factor is re-preintegrated");
+  out.write("covariance", o.covariance, "newest keyframe's pose and xi covariance after every solve");
+}
+
+}  // namespace skidvio

@@ -1,0 +1,39 @@
+#pragma once
+/// The sliding-window BA's own knobs (config section `ba:`, docs/config.md and
+/// docs/ba.md). Everything it shares with the filter (noises, xi prior and
+/// walk, keyframe policy, manifold, zero-velocity sigmas, modes) comes from
+/// the `filter:` section, so one config drives both estimators.
+/// No Ceres here: the config layer reads these without the BA being built.
+namespace skidvio::ba {
+
+enum class RobustLoss { kNone, kHuber, kCauchy };
+
+struct BaOptions {
+  /// Keyframes in the window; beyond it the oldest is marginalized into the prior.
+  int window_keyframes = 10;
+  /// Levenberg-Marquardt iterations per keyframe (the solve stops earlier when converged).
+  int max_iterations = 10;
+  /// Robust loss of the reprojection factors and its scale in pixels.
+  RobustLoss reprojection_loss = RobustLoss::kHuber;
+  double reprojection_loss_px = 1.0;
+  /// Robust loss of the odometry factors, scale in sigmas of the whitened
+  /// 6-dof residual (a slip burst is down-weighted, as the filter's gate rejects it).
+  RobustLoss odometry_loss = RobustLoss::kHuber;
+  double odometry_loss_sigma = 3.0;
+  /// A track becomes a landmark once it has this many keyframe observations
+  /// and triangulates (the filter's triangulation and its checks).
+  int min_observations = 3;
+  /// After a solve, an observation whose reprojection error exceeds this is removed (px).
+  double max_reprojection_error_px = 4.0;
+  /// Re-preintegrate an IMU factor when its start biases moved from the
+  /// linearization biases by more than these (rad/s, m/s^2), and an odometry
+  /// factor when its xi moved by more than this (max over the components).
+  double relinearize_gyro_bias = 2e-3;
+  double relinearize_accel_bias = 2e-2;
+  double relinearize_xi = 1e-3;
+  /// Compute the newest keyframe's pose and xi covariance (pose_cov.csv, xi
+  /// sigma) from the window's information after every solve.
+  bool covariance = true;
+};
+
+}  // namespace skidvio::ba

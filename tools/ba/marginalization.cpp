@@ -1,0 +1,180 @@
+#include "tools/ba/marginalization.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <stdexcept>
+
+namespace skidvio::ba {
+namespace {
+
+using RowMajorMatX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+VecX tangentMinus(const ParameterBlock& b, const double* y, const double* x) {
+  VecX d(b.tangentSize());
+  if (b.constant) return d;
+  if (b.manifold) {
+    b.manifold->Minus(y, x, d.data());
+  } else {
+    for (int k = 0; k < b.ambient_size; ++k) d(k) = y[k] - x[k];
+  }
+  return d;
+}
+
+MatX symmetricPseudoInverse(const MatX& A, double relative_threshold) {
+  const Eigen::SelfAdjointEigenSolver<MatX> es(0.5 * (A + A.transpose()));
+  const VecX& ev = es.eigenvalues();
+  const double limit = relative_threshold * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
+  VecX inv = VecX::Zero(ev.size());
+  for (int i = 0; i < ev.size(); ++i)
+    if (ev(i) > limit) inv(i) = 1.0 / ev(i);
+  return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+}
+
+}  // namespace
+
+int LinearSystem::indexOf(const double* x) const {
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    if (blocks[i].x == x) return static_cast<int>(i);
+  return -1;
+}
+
+LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector<double*>& first,
+                       const LinearizationPointOf& lin_point) {
+  LinearSystem sys;
+  auto add_block = [&](const ParameterBlock& b) {
+    if (sys.indexOf(b.x) >= 0) return;
+    sys.blocks.push_back(b);
+    sys.offsets.push_back(sys.dim);
+    sys.dim += b.tangentSize();
+  };
+  for (double* x : first) {
+    bool found = false;
+    for (const ResidualTerm& t : terms)
+      for (const ParameterBlock& b : t.blocks)
+        if (!found && b.x == x) add_block(b), found = true;
+    if (!found) throw std::invalid_argument("linearize: a block of `first` is in no term");
+  }
+  for (const ResidualTerm& t : terms)
+    for (const ParameterBlock& b : t.blocks) add_block(b);
+  sys.H = MatX::Zero(sys.dim, sys.dim);
+  sys.g = VecX::Zero(sys.dim);
+
+  for (const ResidualTerm& t : terms) {
+    const int m = t.cost->num_residuals();
+    const std::size_t nb = t.blocks.size();
+    std::vector<const double*> params(nb);
+    std::vector<RowMajorMatX> J_ambient(nb);
+    std::vector<double*> J_ptrs(nb);
+    for (std::size_t i = 0; i < nb; ++i) {
+      params[i] = t.blocks[i].x;
+      J_ambient[i].resize(m, t.blocks[i].ambient_size);
+      J_ptrs[i] = J_ambient[i].data();
+    }
+    VecX r(m);
+    if (!t.cost->Evaluate(params.data(), r.data(), J_ptrs.data()))
+      throw std::runtime_error("linearize: a factor failed to evaluate");
+    std::vector<MatX> J(nb);
+    for (std::size_t i = 0; i < nb; ++i) {
+      const ParameterBlock& b = t.blocks[i];
+      if (b.constant) {
+        J[i] = MatX(m, 0);
+      } else if (b.manifold) {
+        RowMajorMatX P(b.ambient_size, b.tangentSize());
+        b.manifold->PlusJacobian(b.x, P.data());
+        J[i] = J_ambient[i] * P;
+      } else {
+        J[i] = J_ambient[i];
+      }
+    }
+    if (t.loss) {
+      double rho[3];
+      t.loss->Evaluate(r.squaredNorm(), rho);
+      const double w = std::sqrt(std::max(rho[1], 0.0));
+      r *= w;
+      for (MatX& Ji : J) Ji *= w;
+    }
+    if (lin_point) {
+      for (std::size_t i = 0; i < nb; ++i)
+        if (const std::vector<double>* x_lin = lin_point(t.blocks[i].x))
+          r -= J[i] * tangentMinus(t.blocks[i], t.blocks[i].x, x_lin->data());
+    }
+    for (std::size_t i = 0; i < nb; ++i) {
+      const int oi = sys.offsets[sys.indexOf(t.blocks[i].x)];
+      const int ni = t.blocks[i].tangentSize();
+      sys.g.segment(oi, ni) += J[i].transpose() * r;
+      for (std::size_t k = 0; k < nb; ++k) {
+        const int ok = sys.offsets[sys.indexOf(t.blocks[k].x)];
+        sys.H.block(oi, ok, ni, t.blocks[k].tangentSize()) += J[i].transpose() * J[k];
+      }
+    }
+  }
+  return sys;
+}
+
+void schurComplement(const MatX& H, const VecX& g, int n, MatX* H_kept, VecX* g_kept) {
+  const int k = static_cast<int>(H.rows()) - n;
+  const MatX H_mm_inv = symmetricPseudoInverse(H.topLeftCorner(n, n), 1e-10);
+  const MatX H_km_Hinv = H.bottomLeftCorner(k, n) * H_mm_inv;
+  *H_kept = H.bottomRightCorner(k, k) - H_km_Hinv * H.topRightCorner(n, k);
+  *H_kept = 0.5 * (*H_kept + H_kept->transpose());
+  *g_kept = g.tail(k) - H_km_Hinv * g.head(n);
+}
+
+std::unique_ptr<LinearPrior> marginalize(const std::vector<ResidualTerm>& terms,
+                                         const std::vector<double*>& marginalized, const LinearPrior* old_prior) {
+  LinearizationPointOf lin_point = [old_prior](const double* x) -> const std::vector<double>* {
+    return old_prior ? old_prior->linearizationPointOf(x) : nullptr;
+  };
+  const LinearSystem sys = linearize(terms, marginalized, lin_point);
+  int n_marg = 0;
+  for (double* x : marginalized) n_marg += sys.blocks[sys.indexOf(x)].tangentSize();
+  MatX H;
+  VecX g;
+  schurComplement(sys.H, sys.g, n_marg, &H, &g);
+
+  // H = V S V^T over the eigenvalues that carry information: J = S^1/2 V^T,
+  // r0 = S^-1/2 V^T g, so J^T J = H and J^T r0 = g.
+  const Eigen::SelfAdjointEigenSolver<MatX> es(H);
+  const VecX& ev = es.eigenvalues();
+  const double limit = 1e-10 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
+  std::vector<int> keep;
+  for (int i = 0; i < ev.size(); ++i)
+    if (ev(i) > limit) keep.push_back(i);
+  MatX J(keep.size(), H.cols());
+  VecX r0(keep.size());
+  for (std::size_t row = 0; row < keep.size(); ++row) {
+    const int i = keep[row];
+    const double s = std::sqrt(ev(i));
+    J.row(row) = s * es.eigenvectors().col(i).transpose();
+    r0(row) = es.eigenvectors().col(i).dot(g) / s;
+  }
+
+  // Constant blocks have no columns: the prior leaves them out.
+  std::vector<ParameterBlock> kept;
+  for (auto it = sys.blocks.begin() + static_cast<long>(marginalized.size()); it != sys.blocks.end(); ++it)
+    if (it->tangentSize() > 0) kept.push_back(*it);
+  std::vector<std::vector<double>> lin_points;
+  for (const ParameterBlock& b : kept) {
+    const std::vector<double>* old = lin_point(b.x);
+    lin_points.push_back(old ? *old : std::vector<double>(b.x, b.x + b.ambient_size));
+  }
+  return std::make_unique<LinearPrior>(std::move(kept), std::move(lin_points), std::move(J), std::move(r0));
+}
+
+MatX marginalCovariance(const std::vector<ResidualTerm>& terms, const std::vector<double*>& wanted) {
+  LinearSystem sys = linearize(terms, wanted);
+  int n_wanted = 0;
+  for (double* x : wanted) n_wanted += sys.blocks[sys.indexOf(x)].tangentSize();
+  // Move the wanted blocks last and eliminate the rest.
+  const int n_rest = sys.dim - n_wanted;
+  Eigen::PermutationMatrix<Eigen::Dynamic> perm(sys.dim);
+  for (int i = 0; i < sys.dim; ++i) perm.indices()(i) = i < n_wanted ? n_rest + i : i - n_wanted;
+  const MatX H = perm * sys.H * perm.transpose();
+  const VecX g = perm * sys.g;
+  MatX H_w;
+  VecX g_w;
+  schurComplement(H, g, n_rest, &H_w, &g_w);
+  return symmetricPseudoInverse(H_w, 1e-14);
+}
+
+}  // namespace skidvio::ba

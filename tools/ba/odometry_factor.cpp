@@ -1,0 +1,29 @@
+#include "tools/ba/odometry_factor.h"
+
+#include <Eigen/Cholesky>
+
+#include "tools/ba/ba_parameters.h"
+#include "tools/ba/factor_jacobians.h"
+
+namespace skidvio::ba {
+
+OdometryFactor::OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O)
+    : increment_(increment), T_I_O_(T_I_O) {
+  const Eigen::LLT<Mat6> llt(increment.covariance);
+  sqrt_information_ = llt.matrixL().solve(Mat6::Identity());
+}
+
+bool OdometryFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Pose T_G_I0 = poseFromParams(parameters[0]);
+  const Xi xi = Eigen::Map<const Xi>(parameters[1]);
+  const Pose T_G_I1 = poseFromParams(parameters[2]);
+  const OdometryResidual res = odometryResidual(T_G_I0, T_G_I1, T_I_O_, increment_, xi, jacobians != nullptr);
+  Eigen::Map<Vec6>{residuals} = sqrt_information_ * res.r;
+  if (!jacobians) return true;
+  setPoseJacobian<6>(jacobians[0], sqrt_information_ * res.H_clone0);
+  setJacobian<6, 5>(jacobians[1], sqrt_information_ * res.H_xi);
+  setPoseJacobian<6>(jacobians[2], sqrt_information_ * res.H_clone1);
+  return true;
+}
+
+}  // namespace skidvio::ba

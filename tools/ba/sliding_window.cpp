@@ -1,0 +1,410 @@
+#include "tools/ba/sliding_window.h"
+
+#include <ceres/ordered_groups.h>
+#include <ceres/problem.h>
+#include <ceres/solver.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "filter/manifold_anchor.h"
+#include "filter/triangulation.h"
+#include "tools/ba/marginalization.h"
+
+namespace skidvio::ba {
+namespace {
+
+std::unique_ptr<ceres::LossFunction> makeLoss(RobustLoss loss, double scale) {
+  switch (loss) {
+    case RobustLoss::kHuber: return std::make_unique<ceres::HuberLoss>(scale);
+    case RobustLoss::kCauchy: return std::make_unique<ceres::CauchyLoss>(scale);
+    case RobustLoss::kNone: break;
+  }
+  return nullptr;
+}
+
+// The samples covering [t0, t1] with one beyond each end (for interpolation there).
+template <class Sample>
+std::vector<Sample> samplesCovering(const std::vector<Sample>& buffer, TimeNs t0_ns, TimeNs t1_ns) {
+  auto first = std::lower_bound(buffer.begin(), buffer.end(), t0_ns,
+                                [](const Sample& s, TimeNs t) { return s.t_ns < t; });
+  if (first != buffer.begin()) --first;
+  auto last = std::upper_bound(first, buffer.end(), t1_ns, [](TimeNs t, const Sample& s) { return t < s.t_ns; });
+  if (last != buffer.end()) ++last;
+  return std::vector<Sample>(first, last);
+}
+
+}  // namespace
+
+SlidingWindow::SlidingWindow(const WindowOptions& options, const ImuPropagator& propagator, const Pose& T_I_O,
+                             const Pose& T_I_C)
+    : options_(options), propagator_(propagator), T_I_O_(T_I_O), T_I_C_(T_I_C) {
+  // The reprojection residual is whitened by the pixel sigma: its loss scale is in sigmas.
+  reprojection_loss_ = makeLoss(options.ba.reprojection_loss, options.ba.reprojection_loss_px / options.pixel_sigma);
+  odometry_loss_ = makeLoss(options.ba.odometry_loss, options.ba.odometry_loss_sigma);
+}
+
+SlidingWindow::~SlidingWindow() = default;
+
+Xi SlidingWindow::xiOf(const WindowKeyframe& kf) const {
+  return Eigen::Map<const Xi>(options_.mode == KinematicsMode::kXi ? kf.xi : shared_xi_);
+}
+
+ParameterBlock SlidingWindow::poseBlock(WindowKeyframe& kf) const { return {kf.pose, kPoseParamSize, &pose_manifold_}; }
+ParameterBlock SlidingWindow::speedBiasBlock(WindowKeyframe& kf) const { return {kf.speed_bias, SpeedBias::kSize}; }
+ParameterBlock SlidingWindow::manifoldBlock(WindowKeyframe& kf) const { return {kf.m, kManifoldSize}; }
+ParameterBlock SlidingWindow::rhoBlock(WindowLandmark& lm) { return {&lm.rho, 1}; }
+
+ParameterBlock SlidingWindow::xiBlock(WindowKeyframe& kf) const {
+  switch (options_.mode) {
+    case KinematicsMode::kXi: return {kf.xi, kXiSize};
+    case KinematicsMode::kOrdinaryB:
+      return {const_cast<double*>(shared_xi_), kXiSize, &xi_direction_manifold_};
+    case KinematicsMode::kOrdinary: break;
+  }
+  return {const_cast<double*>(shared_xi_), kXiSize, nullptr, true};
+}
+
+void SlidingWindow::start(TimeNs t_ns, const ImuState& x, const Mat15& P, const Xi& xi, const MatX& P_xi,
+                          const std::optional<ManifoldPrior>& manifold_prior) {
+  auto kf = std::make_unique<WindowKeyframe>();
+  kf->t_ns = t_ns;
+  imuStateToParams(x, kf->pose, kf->speed_bias);
+  Eigen::Map<Xi>(kf->xi) = xi;
+  Eigen::Map<Xi>{shared_xi_} = xi;
+  std::vector<ParameterBlock> blocks = {poseBlock(*kf), speedBiasBlock(*kf)};
+  std::vector<MatX> covariances = {P};
+  const ParameterBlock xi_block = xiBlock(*kf);
+  if (xi_block.tangentSize() > 0) {
+    blocks.push_back(xi_block);
+    covariances.push_back(P_xi);
+  }
+  if (options_.manifold.enabled && manifold_prior) {
+    kf->anchor = manifold_prior->anchor;
+    Eigen::Map<Vec6>(kf->m) = manifold_prior->m;
+    blocks.push_back(manifoldBlock(*kf));
+    covariances.push_back(manifold_prior->P_m);
+    kf->manifold = std::make_unique<ManifoldFactor>(T_I_O_, kf->anchor, options_.manifold.sigma_position_m,
+                                                    options_.manifold.sigma_normal_rad);
+  }
+  int n = 0;
+  for (const MatX& C : covariances) n += static_cast<int>(C.rows());
+  MatX C = MatX::Zero(n, n);
+  int offset = 0;
+  for (const MatX& Ci : covariances) {
+    C.block(offset, offset, Ci.rows(), Ci.cols()) = Ci;
+    offset += static_cast<int>(Ci.rows());
+  }
+  prior_ = gaussianPrior(std::move(blocks), C);
+  keyframes_.push_back(std::move(kf));
+}
+
+std::unique_ptr<ImuFactor> SlidingWindow::makeImuFactor(const WindowKeyframe& from, const WindowKeyframe& to) const {
+  const ImuState x = from.imuState();
+  return std::make_unique<ImuFactor>(preintegrateImu(propagator_, to.imu_samples, from.t_ns, to.t_ns, x.b_g, x.b_a),
+                                     propagator_.gravity());
+}
+
+std::unique_ptr<OdometryFactor> SlidingWindow::makeOdometryFactor(const WindowKeyframe& from,
+                                                                  const WindowKeyframe& to) const {
+  const std::vector<WheelSample>& w = to.wheel_samples;
+  if (w.size() < 2) return nullptr;
+  OdometryIncrement inc = preintegrateWheels(w, from.t_ns, to.t_ns, xiOf(from), options_.odometry_noise);
+  inc.t_begin_ns = from.t_ns;
+  inc.t_end_ns = to.t_ns;
+  if (inc.max_gap_s > options_.max_wheel_gap_s) return nullptr;
+  if (options_.denoised_xi_jacobian) {
+    // The yaw of the keyframes' estimates, not the wheels' (errors in variables,
+    // docs/odometry_constraint.md "Denoised xi Jacobian").
+    const Mat3 R_G_O0 = poseFromParams(from.pose).R * T_I_O_.R;
+    const Mat3 R_G_O1 = poseFromParams(to.pose).R * T_I_O_.R;
+    inc.d_pose_d_xi = denoisedXiJacobian(w, inc, Log(R_G_O0.transpose() * R_G_O1).z());
+  }
+  return std::make_unique<OdometryFactor>(inc, T_I_O_);
+}
+
+void SlidingWindow::addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels) {
+  WindowKeyframe& prev = *keyframes_.back();
+  auto kf = std::make_unique<WindowKeyframe>();
+  kf->t_ns = t_ns;
+  kf->imu_samples = samplesCovering(imu, prev.t_ns, t_ns);
+  kf->wheel_samples = samplesCovering(wheels, prev.t_ns, t_ns);
+  const ImuState x = propagator_.predictMean(prev.imuState(), kf->imu_samples, prev.t_ns, t_ns);
+  imuStateToParams(x, kf->pose, kf->speed_bias);
+  std::copy(prev.xi, prev.xi + kXiSize, kf->xi);
+  const double dt = toSeconds(t_ns - prev.t_ns);
+  kf->imu = makeImuFactor(prev, *kf);
+  kf->odometry = makeOdometryFactor(prev, *kf);
+  if (options_.mode == KinematicsMode::kXi) kf->xi_walk = std::make_unique<XiRandomWalkFactor>(options_.sigma_xi_rw, dt);
+  if (options_.manifold.enabled && prev.manifold) {
+    // The new anchor on the surface under the predicted odometer origin (c = 0
+    // there), m carried over exactly (filter/manifold_anchor.h).
+    const Vec3 p_G_O = (x.pose() * T_I_O_).p;
+    const ManifoldReanchoring re = reanchorManifold(Eigen::Map<const Vec6>(prev.m), prev.anchor, p_G_O.head<2>());
+    kf->anchor = re.anchor;
+    Eigen::Map<Vec6>(kf->m) = re.m;
+    const double distance = kf->odometry ? kf->odometry->increment().distance_m
+                                         : (p_G_O - (prev.imuState().pose() * T_I_O_).p).head<2>().norm();
+    const Vec6 var = options_.manifold.sigma_rw_per_sqrt_s.cwiseAbs2() * dt +
+                     options_.manifold.sigma_rw_per_sqrt_m.cwiseAbs2() * distance;
+    // A floor keeps the walk's whitening finite when both walks are off.
+    kf->m_walk = std::make_unique<ManifoldRandomWalkFactor>(kf->anchor.p_G_A - prev.anchor.p_G_A,
+                                                            var.cwiseMax(1e-16).cwiseSqrt());
+    kf->manifold = std::make_unique<ManifoldFactor>(T_I_O_, kf->anchor, options_.manifold.sigma_position_m,
+                                                    options_.manifold.sigma_normal_rad);
+  }
+  keyframes_.push_back(std::move(kf));
+}
+
+void SlidingWindow::addZeroVelocity(const Vec3& mean_w_m) {
+  keyframes_.back()->zero_velocity = std::make_unique<ZeroVelocityFactor>(
+      mean_w_m, options_.zero_velocity.sigma_velocity, options_.zero_velocity.sigma_gyro);
+}
+
+void SlidingWindow::addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations) {
+  WindowKeyframe& kf = *keyframes_.back();
+  const double sigma = options_.pixel_sigma / options_.focal_px;
+  for (const auto& [id, xy] : observations) {
+    kf.observations[id] = xy;
+    const auto lm = landmarks_.find(id);
+    if (lm != landmarks_.end()) {
+      WindowLandmark& l = *lm->second;
+      l.observations.push_back(
+          {&kf, std::make_unique<ReprojectionFactor>(l.host->observations.at(id), xy, T_I_C_, sigma)});
+      continue;
+    }
+    tracks_[id].push_back(&kf);
+  }
+  triangulateTracks();
+}
+
+void SlidingWindow::triangulateTracks() {
+  const double sigma = options_.pixel_sigma / options_.focal_px;
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    const std::vector<WindowKeyframe*>& track = it->second;
+    if (static_cast<int>(track.size()) < options_.ba.min_observations) {
+      ++it;
+      continue;
+    }
+    std::vector<CloneObservation> obs;
+    for (WindowKeyframe* kf : track) obs.push_back({poseFromParams(kf->pose), kf->observations.at(it->first)});
+    const TriangulationResult tri = triangulateFeature(obs, T_I_C_, options_.triangulation, 0);
+    if (!tri.ok() || tri.p_A_f.z() <= 0.0) {
+      ++it;
+      continue;
+    }
+    auto lm = std::make_unique<WindowLandmark>();
+    lm->id = it->first;
+    lm->host = track.front();
+    lm->rho = 1.0 / tri.p_A_f.z();
+    const Vec2& xy_host = lm->host->observations.at(lm->id);
+    for (std::size_t i = 1; i < track.size(); ++i)
+      lm->observations.push_back(
+          {track[i], std::make_unique<ReprojectionFactor>(xy_host, track[i]->observations.at(lm->id), T_I_C_, sigma)});
+    landmarks_[lm->id] = std::move(lm);
+    it = tracks_.erase(it);
+  }
+}
+
+void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>& out) const {
+  WindowKeyframe& kf = *keyframes_[k];
+  if (k > 0) {
+    WindowKeyframe& prev = *keyframes_[k - 1];
+    if (kf.imu) out.push_back({kf.imu.get(), nullptr, {poseBlock(prev), speedBiasBlock(prev), poseBlock(kf), speedBiasBlock(kf)}});
+    if (kf.odometry) out.push_back({kf.odometry.get(), odometry_loss_.get(), {poseBlock(prev), xiBlock(prev), poseBlock(kf)}});
+    if (kf.xi_walk) out.push_back({kf.xi_walk.get(), nullptr, {xiBlock(prev), xiBlock(kf)}});
+    if (kf.m_walk) out.push_back({kf.m_walk.get(), nullptr, {manifoldBlock(prev), manifoldBlock(kf)}});
+  }
+  if (kf.manifold) out.push_back({kf.manifold.get(), nullptr, {poseBlock(kf), manifoldBlock(kf)}});
+  if (kf.zero_velocity) out.push_back({kf.zero_velocity.get(), nullptr, {poseBlock(kf), speedBiasBlock(kf)}});
+}
+
+void SlidingWindow::appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const {
+  for (const WindowLandmark::Observation& o : lm.observations)
+    out.push_back({o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), rhoBlock(lm)}});
+}
+
+std::vector<ResidualTerm> SlidingWindow::terms() const {
+  std::vector<ResidualTerm> out;
+  if (prior_) out.push_back(prior_->term());
+  for (std::size_t k = 0; k < keyframes_.size(); ++k) appendKeyframeTerms(k, out);
+  for (const auto& [id, lm] : landmarks_) appendLandmarkTerms(*lm, out);
+  return out;
+}
+
+int SlidingWindow::relinearize() {
+  int count = 0;
+  for (std::size_t k = 1; k < keyframes_.size(); ++k) {
+    WindowKeyframe& prev = *keyframes_[k - 1];
+    WindowKeyframe& kf = *keyframes_[k];
+    const ImuState x = prev.imuState();
+    if (kf.imu) {
+      const ImuPreintegration& pre = kf.imu->preintegration();
+      if ((x.b_g - pre.b_g_lin).cwiseAbs().maxCoeff() > options_.ba.relinearize_gyro_bias ||
+          (x.b_a - pre.b_a_lin).cwiseAbs().maxCoeff() > options_.ba.relinearize_accel_bias) {
+        kf.imu = makeImuFactor(prev, kf);
+        ++count;
+      }
+    }
+    if (kf.odometry &&
+        (xiOf(prev) - kf.odometry->increment().xi_lin).cwiseAbs().maxCoeff() > options_.ba.relinearize_xi) {
+      kf.odometry = makeOdometryFactor(prev, kf);
+      ++count;
+    }
+  }
+  return count;
+}
+
+SolveReport SlidingWindow::solve() {
+  SolveReport report;
+  report.relinearized = relinearize();
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  const std::vector<ResidualTerm> all = terms();
+  for (const ResidualTerm& t : all) {
+    std::vector<double*> blocks;
+    for (const ParameterBlock& b : t.blocks) blocks.push_back(b.x);
+    problem.AddResidualBlock(const_cast<ceres::CostFunction*>(t.cost), const_cast<ceres::LossFunction*>(t.loss),
+                             blocks);
+  }
+  for (const ResidualTerm& t : all)
+    for (const ParameterBlock& b : t.blocks) {
+      if (b.constant) {
+        problem.SetParameterBlockConstant(b.x);
+      } else if (b.manifold && problem.GetManifold(b.x) == nullptr) {
+        problem.SetManifold(b.x, const_cast<ceres::Manifold*>(b.manifold));
+      }
+    }
+
+  ceres::Solver::Options solver;
+  solver.max_num_iterations = options_.ba.max_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  // Tight tolerances: the iteration count is the budget (ba.max_iterations).
+  solver.function_tolerance = 1e-12;
+  solver.gradient_tolerance = 1e-14;
+  solver.parameter_tolerance = 1e-12;
+  if (!landmarks_.empty()) {
+    // Landmarks first: the Schur complement eliminates them.
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (const auto& [id, lm] : landmarks_) ordering->AddElementToGroup(&lm->rho, 0);
+    for (const ResidualTerm& t : all)
+      for (const ParameterBlock& b : t.blocks)
+        if (!ordering->IsMember(b.x)) ordering->AddElementToGroup(b.x, 1);
+    solver.linear_solver_ordering = ordering;
+    solver.linear_solver_type = ceres::DENSE_SCHUR;
+  } else {
+    solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  }
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  report.iterations = static_cast<int>(summary.iterations.size());
+  report.initial_cost = summary.initial_cost;
+  report.final_cost = summary.final_cost;
+  report.converged = summary.termination_type == ceres::CONVERGENCE;
+  for (auto& kf : keyframes_) {
+    // Keep the stored quaternions unit length.
+    Eigen::Map<Eigen::Quaterniond>(kf->pose + kPoseQuatOffset).normalize();
+  }
+  report.outliers_removed = removeOutliers();
+  report.landmarks = static_cast<int>(landmarks_.size());
+  for (const auto& [id, lm] : landmarks_) report.reprojections += static_cast<int>(lm->observations.size());
+  return report;
+}
+
+int SlidingWindow::removeOutliers() {
+  const double limit = options_.ba.max_reprojection_error_px / options_.pixel_sigma;  // whitened
+  int removed = 0;
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) {
+    WindowLandmark& lm = *it->second;
+    auto& obs = lm.observations;
+    const auto bad = std::remove_if(obs.begin(), obs.end(), [&](const WindowLandmark::Observation& o) {
+      const double* params[3] = {lm.host->pose, o.keyframe->pose, &lm.rho};
+      Vec2 r;
+      o.factor->Evaluate(params, r.data(), nullptr);
+      return lm.rho <= 0.0 || o.factor->targetDepth(lm.host->pose, o.keyframe->pose, lm.rho) <= 0.0 ||
+             !r.allFinite() || r.norm() > limit;
+    });
+    removed += static_cast<int>(obs.end() - bad);
+    obs.erase(bad, obs.end());
+    if (obs.empty() || lm.rho <= 0.0) {
+      it = landmarks_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  return removed;
+}
+
+void SlidingWindow::marginalizeOldest() {
+  if (keyframes_.size() < 2) return;
+  WindowKeyframe& old = *keyframes_.front();
+  std::vector<ResidualTerm> terms;
+  if (prior_) terms.push_back(prior_->term());
+  appendKeyframeTerms(0, terms);
+  appendKeyframeTerms(1, terms);
+  // Keyframe 1's own factors (manifold, zero velocity) do not touch the old one.
+  WindowKeyframe& next = *keyframes_[1];
+  terms.erase(std::remove_if(terms.begin(), terms.end(),
+                             [&](const ResidualTerm& t) {
+                               return t.cost == next.manifold.get() || t.cost == next.zero_velocity.get();
+                             }),
+              terms.end());
+  std::vector<double*> marginalized = {old.pose, old.speed_bias};
+  if (options_.mode == KinematicsMode::kXi) marginalized.push_back(old.xi);
+  if (old.manifold) marginalized.push_back(old.m);
+  std::vector<std::int64_t> hosted;
+  for (auto& [id, lm] : landmarks_) {
+    if (lm->host != &old) continue;
+    hosted.push_back(id);
+    marginalized.push_back(&lm->rho);
+    appendLandmarkTerms(*lm, terms);
+  }
+  // Blocks of the list that no term touches (e.g. an unobserved block) cannot be marginalized.
+  marginalized.erase(std::remove_if(marginalized.begin(), marginalized.end(),
+                                    [&](double* x) {
+                                      for (const ResidualTerm& t : terms)
+                                        for (const ParameterBlock& b : t.blocks)
+                                          if (b.x == x) return false;
+                                      return true;
+                                    }),
+                     marginalized.end());
+  std::unique_ptr<LinearPrior> prior = marginalize(terms, marginalized, prior_.get());
+
+  // A hosted landmark goes with its host; the feature's later observations
+  // (after the newest keyframe) start a new track.
+  for (std::int64_t id : hosted) landmarks_.erase(id);
+  for (auto it = tracks_.begin(); it != tracks_.end();) {
+    std::vector<WindowKeyframe*>& track = it->second;
+    track.erase(std::remove(track.begin(), track.end(), &old), track.end());
+    it = track.empty() ? tracks_.erase(it) : std::next(it);
+  }
+  next.imu.reset();
+  next.odometry.reset();
+  next.xi_walk.reset();
+  next.m_walk.reset();
+  prior_ = std::move(prior);
+  keyframes_.pop_front();
+}
+
+void SlidingWindow::newestCovariance(Mat6* P_pose, Mat5* P_xi) const {
+  WindowKeyframe& kf = *keyframes_.back();
+  const ParameterBlock xi = xiBlock(kf);
+  std::vector<double*> wanted = {kf.pose};
+  if (xi.tangentSize() > 0) wanted.push_back(xi.x);
+  const MatX C = marginalCovariance(terms(), wanted);
+  *P_pose = C.topLeftCorner<6, 6>();
+  P_xi->setZero();
+  if (options_.mode == KinematicsMode::kXi) {
+    *P_xi = C.block<5, 5>(6, 6);
+  } else if (options_.mode == KinematicsMode::kOrdinaryB) {
+    const Vec5 d = XiDirectionManifold::direction();
+    *P_xi = d * C(6, 6) * d.transpose();
+  }
+}
+
+}  // namespace skidvio::ba

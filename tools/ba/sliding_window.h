@@ -1,0 +1,157 @@
+#pragma once
+/// The keyframe window of the BA and its optimization (docs/ba.md): the
+/// variables of every keyframe (pose, speed and biases, xi, manifold m),
+/// the landmarks in inverse depth, the factors between them, one
+/// Levenberg-Marquardt solve per keyframe (Ceres), and the marginalization of
+/// the oldest keyframe and its landmarks into a dense linear prior.
+///
+/// Per keyframe k (paper's formulation, DESIGN.md sections 3-8):
+///   IMU preintegration factor (k-1, k)       imu_factor.h
+///   ICR odometry factor (k-1, k) with xi_k-1  odometry_factor.h
+///   xi random walk (k-1, k)                  random_walk_factors.h (mode xi)
+///   manifold factor on k, m random walk      manifold_factor.h, random_walk_factors.h
+///   zero-velocity factor when parked         zero_velocity_factor.h
+///   reprojections of the landmarks seen      reprojection_factor.h
+/// In the ordinary modes xi is one block shared by the window: constant
+/// (ordinary) or moving along the track width (ordinary-b).
+#include <ceres/loss_function.h>
+
+#include <deque>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "filter/estimator_options.h"
+#include "filter/manifold_updater.h"
+#include "tools/ba/ba_options.h"
+#include "tools/ba/ba_parameters.h"
+#include "tools/ba/imu_factor.h"
+#include "tools/ba/linear_prior.h"
+#include "tools/ba/manifold_factor.h"
+#include "tools/ba/odometry_factor.h"
+#include "tools/ba/pose_manifold.h"
+#include "tools/ba/random_walk_factors.h"
+#include "tools/ba/reprojection_factor.h"
+#include "tools/ba/xi_direction_manifold.h"
+#include "tools/ba/zero_velocity_factor.h"
+
+namespace skidvio::ba {
+
+/// What the window needs from the configuration (the filter's options and the BA's).
+struct WindowOptions {
+  BaOptions ba;
+  KinematicsMode mode = KinematicsMode::kXi;
+  Vec5 sigma_xi_rw = Vec5::Constant(1e-3);  ///< per sqrt(s) (PropagatorParams::sigma_xi_rw)
+  OdometryNoise odometry_noise;
+  bool denoised_xi_jacobian = true;         ///< OdometryUpdateOptions::denoised_xi_jacobian
+  double max_wheel_gap_s = 0.1;             ///< a wheel-sample gap above this skips the odometry factor
+  ManifoldOptions manifold;                 ///< enabled, sigmas, random walk
+  ZeroVelocityOptions zero_velocity;
+  double pixel_sigma = 1.0;                 ///< px
+  double focal_px = 1.0;                    ///< converts px to normalized units
+  TriangulationOptions triangulation;
+};
+
+/// The variables and the factors to the previous keyframe of one keyframe.
+struct WindowKeyframe {
+  TimeNs t_ns = 0;
+  double pose[kPoseParamSize] = {0, 0, 0, 1, 0, 0, 0};
+  double speed_bias[SpeedBias::kSize] = {};
+  double xi[kXiSize] = {};  ///< used in mode xi (the ordinary modes share one block)
+  double m[kManifoldSize] = {};
+  ManifoldAnchor anchor;
+  std::unique_ptr<ImuFactor> imu;            ///< from the previous keyframe
+  std::vector<ImuSample> imu_samples;        ///< that interval's, for re-preintegration
+  std::unique_ptr<OdometryFactor> odometry;  ///< null without wheel data or across a wheel gap
+  std::vector<WheelSample> wheel_samples;
+  std::unique_ptr<XiRandomWalkFactor> xi_walk;
+  std::unique_ptr<ManifoldRandomWalkFactor> m_walk;
+  std::unique_ptr<ManifoldFactor> manifold;
+  std::unique_ptr<ZeroVelocityFactor> zero_velocity;
+  std::unordered_map<std::int64_t, Vec2> observations;  ///< undistorted normalized xy by feature id
+
+  ImuState imuState() const { return imuStateFromParams(pose, speed_bias); }
+};
+
+struct WindowLandmark {
+  std::int64_t id = 0;
+  WindowKeyframe* host = nullptr;
+  double rho = 1.0;  ///< inverse depth in the host camera, 1/m
+  struct Observation {
+    WindowKeyframe* keyframe = nullptr;
+    std::unique_ptr<ReprojectionFactor> factor;
+  };
+  std::vector<Observation> observations;  ///< the host's own is the fixed bearing, not a factor
+};
+
+struct SolveReport {
+  int iterations = 0;
+  double initial_cost = 0.0, final_cost = 0.0;
+  int landmarks = 0, reprojections = 0, outliers_removed = 0, relinearized = 0;
+  bool converged = false;
+};
+
+class SlidingWindow {
+ public:
+  SlidingWindow(const WindowOptions& options, const ImuPropagator& propagator, const Pose& T_I_O, const Pose& T_I_C);
+  ~SlidingWindow();
+
+  /// The first keyframe at t_ns with state x and its covariance P (ImuErr
+  /// order), xi with its tangent covariance (5x5 in mode xi, 1x1 in
+  /// ordinary-b, ignored in ordinary), and the manifold's prior if enabled.
+  void start(TimeNs t_ns, const ImuState& x, const Mat15& P, const Xi& xi, const MatX& P_xi,
+             const std::optional<ManifoldPrior>& manifold_prior);
+  /// A keyframe at t_ns after the newest: its state predicted by the IMU from
+  /// the newest, its factors to it. imu / wheels: the buffers covering the interval.
+  void addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels);
+  /// A zero-velocity factor on the newest keyframe (mean gyro reading over the still window).
+  void addZeroVelocity(const Vec3& mean_w_m);
+  /// Undistorted normalized observations of the newest keyframe.
+  void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations);
+  /// Re-preintegrates what drifted from its linearization point, solves, removes outliers.
+  SolveReport solve();
+  /// Marginalizes the oldest keyframe and the landmarks it hosts into the prior.
+  void marginalizeOldest();
+
+  std::size_t size() const { return keyframes_.size(); }
+  const WindowKeyframe& newest() const { return *keyframes_.back(); }
+  const WindowKeyframe& keyframe(std::size_t i) const { return *keyframes_[i]; }
+  Xi xiOf(const WindowKeyframe& kf) const;
+  /// Covariance of the newest keyframe's [dtheta; dp] (6x6) and xi (5x5).
+  void newestCovariance(Mat6* P_pose, Mat5* P_xi) const;
+  const LinearPrior* prior() const { return prior_.get(); }
+  std::size_t landmarkCount() const { return landmarks_.size(); }
+  /// Every residual term of the window (prior included), as the solver sees them.
+  std::vector<ResidualTerm> terms() const;
+
+ private:
+  ParameterBlock poseBlock(WindowKeyframe& kf) const;
+  ParameterBlock speedBiasBlock(WindowKeyframe& kf) const;
+  ParameterBlock xiBlock(WindowKeyframe& kf) const;
+  ParameterBlock manifoldBlock(WindowKeyframe& kf) const;
+  static ParameterBlock rhoBlock(WindowLandmark& lm);
+  /// The factors of keyframe k (k > 0) to k - 1 and its own.
+  void appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>& out) const;
+  void appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const;
+  std::unique_ptr<OdometryFactor> makeOdometryFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
+  std::unique_ptr<ImuFactor> makeImuFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
+  int relinearize();
+  void triangulateTracks();
+  int removeOutliers();
+
+  WindowOptions options_;
+  const ImuPropagator& propagator_;
+  Pose T_I_O_, T_I_C_;
+  PoseManifold pose_manifold_;
+  XiDirectionManifold xi_direction_manifold_;
+  std::unique_ptr<ceres::LossFunction> reprojection_loss_, odometry_loss_;
+  double shared_xi_[kXiSize] = {};  ///< the ordinary modes' xi
+  std::deque<std::unique_ptr<WindowKeyframe>> keyframes_;
+  std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>> landmarks_;
+  /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
+  std::unordered_map<std::int64_t, std::vector<WindowKeyframe*>> tracks_;
+  std::unique_ptr<LinearPrior> prior_;
+};
+
+}  // namespace skidvio::ba
