@@ -35,6 +35,10 @@ skidvio_test_suite(core skidvio::core)
 skidvio_test_suite(frontend skidvio::frontend)
 skidvio_test_suite(filter skidvio::filter skidvio_test_reference)
 skidvio_test_suite(tools skidvio_tools)
+# The BA's factors, marginalization and window (tools/ba): only when it is built.
+if(TARGET skidvio_ba)
+  skidvio_test_suite(ba skidvio_ba skidvio_tools)
+endif()
 # test/tools/cli_test.cpp runs the built executable.
 if(TARGET test_tools)
   target_compile_definitions(test_tools PRIVATE SKIDVIO_EXECUTABLE="$<TARGET_FILE:skidvio>")
@@ -60,7 +64,11 @@ endif()
 
 # Every Catch2 test case is exactly one ctest entry (scripts/check_test_registration.py).
 if(Python3_Interpreter_FOUND)
+  set(_registered_suites core frontend filter tools)
+  if(TARGET test_ba)
+    list(APPEND _registered_suites ba)
+  endif()
   add_test(NAME meta:every_test_case_is_a_ctest_entry
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_test_registration.py
-                   ${CMAKE_BINARY_DIR} core frontend filter tools)
+                   ${CMAKE_BINARY_DIR} ${_registered_suites})
 endif()
