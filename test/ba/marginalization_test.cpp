@@ -1,4 +1,4 @@
-#include <catch2/catch.hpp>
+#include "ba_test.h"
 
 #include <random>
 

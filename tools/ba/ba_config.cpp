@@ -20,6 +20,7 @@ void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readPositive("reprojection_loss_px", o.reprojection_loss_px);
   in.readEnum("odometry_loss", o.odometry_loss, robustLossNames());
   in.readPositive("odometry_loss_sigma", o.odometry_loss_sigma);
+  in.readNonNegative("odometry_floor_sigma", o.odometry_floor_sigma);
   in.readInRange("min_observations", o.min_observations, 2, 1000);
   in.readPositive("max_reprojection_error_px", o.max_reprojection_error_px);
   in.readPositive("relinearize_gyro_bias", o.relinearize_gyro_bias);
@@ -35,6 +36,7 @@ void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.write("reprojection_loss_px", o.reprojection_loss_px, "px");
   out.writeEnum("odometry_loss", o.odometry_loss, robustLossNames(), "none | huber | cauchy");
   out.write("odometry_loss_sigma", o.odometry_loss_sigma, "sigmas of the whitened residual");
+  out.write("odometry_floor_sigma", o.odometry_floor_sigma, "m and rad, added to every component of the odometry covariance");
   out.write("min_observations", o.min_observations, "keyframe observations before a track is a landmark");
   out.write("max_reprojection_error_px", o.max_reprojection_error_px, "px; larger errors are removed after a solve");
   out.write("relinearize_gyro_bias", o.relinearize_gyro_bias, "rad/s");

@@ -21,6 +21,8 @@ bool appendInOrder(std::vector<Sample>& buffer, const Sample& s, bool finite) {
   return true;
 }
 
+}  // namespace
+
 WindowOptions windowOptions(const EstimatorOptions& o, const BaOptions& ba, const Calibration& calib,
                             double max_wheel_gap_s) {
   WindowOptions w;
@@ -37,8 +39,6 @@ WindowOptions windowOptions(const EstimatorOptions& o, const BaOptions& ba, cons
   w.triangulation = o.msckf.triangulation;
   return w;
 }
-
-}  // namespace
 
 BaEstimator::BaEstimator(const EstimatorOptions& options, const BaOptions& ba, const Calibration& calibration)
     : options_(options), ba_(ba), calib_(calibration), propagator_(options.propagation) {

@@ -32,6 +32,12 @@
 namespace skidvio::ba {
 
 class SlidingWindow;
+struct WindowOptions;
+
+/// The window's options from the filter's and the BA's (max_wheel_gap_s: the
+/// wheel-sample gap above which an interval has no odometry factor).
+WindowOptions windowOptions(const EstimatorOptions& options, const BaOptions& ba, const Calibration& calibration,
+                            double max_wheel_gap_s);
 
 class BaEstimator {
  public:

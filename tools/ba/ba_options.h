@@ -20,6 +20,11 @@ struct BaOptions {
   /// 6-dof residual (a slip burst is down-weighted, as the filter's gate rejects it).
   RobustLoss odometry_loss = RobustLoss::kHuber;
   double odometry_loss_sigma = 3.0;
+  /// Floor of the odometry factor's covariance, 1 sigma on each component (m
+  /// and rad, added in quadrature): the wheel noise alone makes the planar
+  /// part rank-deficient (lateral and yaw share one noise source), and its
+  /// whitening then amplifies a 0.1 mm disagreement into 1000 sigmas.
+  double odometry_floor_sigma = 1e-3;
   /// A track becomes a landmark once it has this many keyframe observations
   /// and triangulates (the filter's triangulation and its checks).
   int min_observations = 3;

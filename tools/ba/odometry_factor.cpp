@@ -7,9 +7,9 @@
 
 namespace skidvio::ba {
 
-OdometryFactor::OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O)
+OdometryFactor::OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O, double floor_sigma)
     : increment_(increment), T_I_O_(T_I_O) {
-  const Eigen::LLT<Mat6> llt(increment.covariance);
+  const Eigen::LLT<Mat6> llt(increment.covariance + Mat6::Identity() * floor_sigma * floor_sigma);
   sqrt_information_ = llt.matrixL().solve(Mat6::Identity());
 }
 

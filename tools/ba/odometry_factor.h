@@ -16,7 +16,11 @@ namespace skidvio::ba {
 class OdometryFactor : public ceres::SizedCostFunction<6, 7, 5, 7> {
  public:
   /// increment.d_pose_d_xi is used as given (the caller may have denoised it).
-  OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O);
+  /// floor_sigma (rad and m) is added in quadrature to every component of the
+  /// increment's covariance before whitening: the wheel noise alone gives a
+  /// rank-deficient planar covariance (v_y = -X_v w_z: lateral and yaw share
+  /// one noise), singular for a robot parked or driving straight.
+  OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O, double floor_sigma = 0.0);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   const OdometryIncrement& increment() const { return increment_; }
 

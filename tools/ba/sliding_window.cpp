@@ -120,7 +120,7 @@ std::unique_ptr<OdometryFactor> SlidingWindow::makeOdometryFactor(const WindowKe
     const Mat3 R_G_O1 = poseFromParams(to.pose).R * T_I_O_.R;
     inc.d_pose_d_xi = denoisedXiJacobian(w, inc, Log(R_G_O0.transpose() * R_G_O1).z());
   }
-  return std::make_unique<OdometryFactor>(inc, T_I_O_);
+  return std::make_unique<OdometryFactor>(inc, T_I_O_, options_.ba.odometry_floor_sigma);
 }
 
 void SlidingWindow::addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels) {

@@ -116,6 +116,8 @@ class SlidingWindow {
 
   std::size_t size() const { return keyframes_.size(); }
   const WindowKeyframe& newest() const { return *keyframes_.back(); }
+  /// The newest keyframe's variables, e.g. to start a solve elsewhere (tests).
+  WindowKeyframe& newest() { return *keyframes_.back(); }
   const WindowKeyframe& keyframe(std::size_t i) const { return *keyframes_[i]; }
   Xi xiOf(const WindowKeyframe& kf) const;
   /// Covariance of the newest keyframe's [dtheta; dp] (6x6) and xi (5x5).
