@@ -24,6 +24,19 @@ std::vector<std::pair<std::int64_t, Vec2>> undistorted(const FeatureFrame& f, co
   return out;
 }
 
+// The samples in time order, a 10 Hz camera frame after the motion data up to its time.
+void feed(BaEstimator& estimator, const test::CircleDrive& drive, const std::vector<ImuSample>& imu,
+          const std::vector<WheelSample>& wheels, double duration_s) {
+  std::size_t i_imu = 0, i_wheel = 0;
+  for (int f = 0; f <= static_cast<int>(duration_s * 10.0); ++f) {
+    const TimeNs t = fromSeconds(f / 10.0);
+    while (i_imu < imu.size() && imu[i_imu].t_ns <= t) estimator.addImu(imu[i_imu++]);
+    while (i_wheel < wheels.size() && wheels[i_wheel].t_ns <= t) estimator.addWheel(wheels[i_wheel++]);
+    estimator.addFrame(drive.frame(f / 10.0));
+  }
+  estimator.finish();
+}
+
 }  // namespace
 
 TEST_CASE("BA window on noiseless data: every solve returns to the truth from a perturbed start (1e-6 m)",
@@ -93,14 +106,7 @@ TEST_CASE("BA estimator on noiseless data: the estimates stay within the initial
   const double duration = 8.0;
   const std::vector<ImuSample> imu = drive.imu(duration);
   const std::vector<WheelSample> wheels = drive.wheels(duration);
-  std::size_t i_imu = 0, i_wheel = 0;
-  for (int f = 0; f <= static_cast<int>(duration * 10.0); ++f) {
-    const TimeNs t = fromSeconds(f / 10.0);
-    while (i_imu < imu.size() && imu[i_imu].t_ns <= t) estimator.addImu(imu[i_imu++]);
-    while (i_wheel < wheels.size() && wheels[i_wheel].t_ns <= t) estimator.addWheel(wheels[i_wheel++]);
-    estimator.addFrame(drive.frame(f / 10.0));
-  }
-  estimator.finish();
+  feed(estimator, drive, imu, wheels, duration);
   const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
   REQUIRE(estimates.size() > 20);
   // G is O's pose at the initialization (yaw 0, origin at O).
@@ -134,14 +140,7 @@ TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the sto
   }
   const std::vector<WheelSample> wheels = drive.wheels(duration);
   BaEstimator estimator(options, BaOptions(), circleCalibration(drive));
-  std::size_t i_imu = 0, i_wheel = 0;
-  for (int f = 0; f <= static_cast<int>(duration * 10.0); ++f) {
-    const TimeNs t = fromSeconds(f / 10.0);
-    while (i_imu < imu.size() && imu[i_imu].t_ns <= t) estimator.addImu(imu[i_imu++]);
-    while (i_wheel < wheels.size() && wheels[i_wheel].t_ns <= t) estimator.addWheel(wheels[i_wheel++]);
-    estimator.addFrame(drive.frame(f / 10.0));
-  }
-  estimator.finish();
+  feed(estimator, drive, imu, wheels, duration);
   const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
   REQUIRE(!estimates.empty());
   // The first keyframe, the one at the stop, one per 30 s parked.
