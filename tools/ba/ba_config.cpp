@@ -20,6 +20,8 @@ void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readPositive("reprojection_loss_px", o.reprojection_loss_px);
   in.readEnum("odometry_loss", o.odometry_loss, robustLossNames());
   in.readPositive("odometry_loss_sigma", o.odometry_loss_sigma);
+  in.readEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames());
+  in.readPositive("xi_walk_loss_sigma", o.xi_walk_loss_sigma);
   in.readNonNegative("odometry_floor_sigma", o.odometry_floor_sigma);
   in.readInRange("min_observations", o.min_observations, 2, 1000);
   in.readPositive("max_reprojection_error_px", o.max_reprojection_error_px);
@@ -36,6 +38,8 @@ void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.write("reprojection_loss_px", o.reprojection_loss_px, "px");
   out.writeEnum("odometry_loss", o.odometry_loss, robustLossNames(), "none | huber | cauchy");
   out.write("odometry_loss_sigma", o.odometry_loss_sigma, "sigmas of the whitened residual");
+  out.writeEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames(), "none | huber | cauchy");
+  out.write("xi_walk_loss_sigma", o.xi_walk_loss_sigma, "sigmas of the whitened xi walk");
   out.write("odometry_floor_sigma", o.odometry_floor_sigma, "m and rad, added to every component of the odometry covariance");
   out.write("min_observations", o.min_observations, "keyframe observations before a track is a landmark");
   out.write("max_reprojection_error_px", o.max_reprojection_error_px, "px; larger errors are removed after a solve");

@@ -247,7 +247,8 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   timing.propagation_ms = msSince(t_start);
 
   Clock::time_point t_stage = Clock::now();
-  const SolveReport solve = window_->solve();
+  SolveReport solve = window_->solve();
+  if (releaseXiOnTerrainChange(p.t_ns)) solve = window_->solve();
   timing.msckf_ms = msSince(t_stage);
   counters_.msckf_features_used += solve.landmarks;
 
@@ -267,6 +268,31 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   e.msckf.gated_out = solve.outliers_removed;
   estimates_.push_back(e);
   trimBuffers();
+}
+
+bool BaEstimator::releaseXiOnTerrainChange(TimeNs t_ns) {
+  // The filter's rule (OdometryUpdateOptions::release_xi_after_rejections):
+  // intervals whose wheels disagree with the solved trajectory beyond the
+  // 95 % gate, this many in a row, are a terrain change, not a slip.
+  const OdometryUpdateOptions& o = options_.odometry;
+  const std::optional<double> d2 = window_->newestOdometryMahalanobis();
+  if (!d2) return false;
+  if (*d2 <= o.chi2_multiplier * chi2_.threshold(6)) {
+    consecutive_odometry_outliers_ = 0;
+    return false;
+  }
+  ++counters_.odometry_gated_out;
+  ++consecutive_odometry_outliers_;
+  if (options_.kinematics.mode != KinematicsMode::kXi || o.release_xi_after_rejections <= 0 ||
+      consecutive_odometry_outliers_ < o.release_xi_after_rejections)
+    return false;
+  // The first of those intervals used the xi of the keyframe that starts it:
+  // the walk into that keyframe takes the step.
+  consecutive_odometry_outliers_ = 0;
+  if (!window_->releaseXiWalk(static_cast<std::size_t>(o.release_xi_after_rejections), o.xi_release_sigma)) return false;
+  ++counters_.xi_releases;
+  event(t_ns, "wheels disagree persistently (terrain change?): xi's walk released");
+  return true;
 }
 
 KeyframeEstimate BaEstimator::makeEstimate(const PendingKeyframe& p) const {

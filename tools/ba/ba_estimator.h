@@ -80,6 +80,9 @@ class BaEstimator {
   void processPending();
   void processKeyframe(const PendingKeyframe& pending);
   void startWindow(TimeNs t_ns);
+  /// After a solve: counts the newest odometry interval as an outlier or not
+  /// and releases xi's walk on a terrain change; true when it did (solve again).
+  bool releaseXiOnTerrainChange(TimeNs t_ns);
   KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
   void trimBuffers();
   void event(TimeNs t_ns, const std::string& what);
@@ -99,6 +102,8 @@ class BaEstimator {
   bool last_keyframe_still_ = false;
   TimeNs last_frame_ns_ = -1;
   ImuRatePredictor imu_rate_;
+  ChiSquareTable chi2_;
+  int consecutive_odometry_outliers_ = 0;
   std::vector<KeyframeEstimate> estimates_;
   EstimatorCounters counters_;
   std::vector<HealthEvent> events_;

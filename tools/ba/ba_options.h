@@ -20,6 +20,13 @@ struct BaOptions {
   /// 6-dof residual (a slip burst is down-weighted, as the filter's gate rejects it).
   RobustLoss odometry_loss = RobustLoss::kHuber;
   double odometry_loss_sigma = 3.0;
+  /// Robust loss of the xi random-walk factors, scale in sigmas: a terrain
+  /// change steps xi by far more than the walk allows between two keyframes
+  /// (alphas by up to 0.13 in 0.5 s on `short`); a heavy-tailed walk lets the
+  /// window take the step instead of bending the trajectory (the filter
+  /// releases xi's covariance for the same reason).
+  RobustLoss xi_walk_loss = RobustLoss::kHuber;
+  double xi_walk_loss_sigma = 3.0;
   /// Floor of the odometry factor's covariance, 1 sigma on each component (m
   /// and rad, added in quadrature): the wheel noise alone makes the planar
   /// part rank-deficient (lateral and yaw share one noise source), and its

@@ -1,5 +1,6 @@
 #include "tools/ba/marginalization.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <stdexcept>
@@ -33,9 +34,8 @@ MatX symmetricPseudoInverse(const MatX& A, double relative_threshold) {
 }  // namespace
 
 int LinearSystem::indexOf(const double* x) const {
-  for (std::size_t i = 0; i < blocks.size(); ++i)
-    if (blocks[i].x == x) return static_cast<int>(i);
-  return -1;
+  const auto it = index.find(x);
+  return it == index.end() ? -1 : it->second;
 }
 
 LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector<double*>& first,
@@ -43,6 +43,7 @@ LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector
   LinearSystem sys;
   auto add_block = [&](const ParameterBlock& b) {
     if (sys.indexOf(b.x) >= 0) return;
+    sys.index[b.x] = static_cast<int>(sys.blocks.size());
     sys.blocks.push_back(b);
     sys.offsets.push_back(sys.dim);
     sys.dim += b.tangentSize();
@@ -162,18 +163,47 @@ std::unique_ptr<LinearPrior> marginalize(const std::vector<ResidualTerm>& terms,
 }
 
 MatX marginalCovariance(const std::vector<ResidualTerm>& terms, const std::vector<double*>& wanted) {
-  LinearSystem sys = linearize(terms, wanted);
+  const LinearSystem sys = linearize(terms, wanted);
   int n_wanted = 0;
   for (double* x : wanted) n_wanted += sys.blocks[sys.indexOf(x)].tangentSize();
-  // Move the wanted blocks last and eliminate the rest.
-  const int n_rest = sys.dim - n_wanted;
-  Eigen::PermutationMatrix<Eigen::Dynamic> perm(sys.dim);
-  for (int i = 0; i < sys.dim; ++i) perm.indices()(i) = i < n_wanted ? n_rest + i : i - n_wanted;
-  const MatX H = perm * sys.H * perm.transpose();
-  const VecX g = perm * sys.g;
-  MatX H_w;
-  VecX g_w;
-  schurComplement(H, g, n_rest, &H_w, &g_w);
+  // Landmarks (1-D blocks, each in its own reprojection terms: a diagonal
+  // block of H) are eliminated first, cheaply; then the other variables by a
+  // Cholesky factorization (the window's information is positive definite:
+  // the prior fixes the gauge). The wanted blocks come first in the system.
+  std::vector<int> pose_like, landmark;
+  for (std::size_t i = 0; i < sys.blocks.size(); ++i) {
+    const int size = sys.blocks[i].tangentSize();
+    for (int k = 0; k < size; ++k)
+      (size == 1 && static_cast<int>(sys.offsets[i]) >= n_wanted ? landmark : pose_like).push_back(sys.offsets[i] + k);
+  }
+  const int n_p = static_cast<int>(pose_like.size()), n_l = static_cast<int>(landmark.size());
+  MatX H_pp(n_p, n_p), H_pl(n_p, n_l);
+  VecX d_l(n_l);
+  for (int a = 0; a < n_p; ++a) {
+    for (int b = 0; b < n_p; ++b) H_pp(a, b) = sys.H(pose_like[a], pose_like[b]);
+    for (int b = 0; b < n_l; ++b) H_pl(a, b) = sys.H(pose_like[a], landmark[b]);
+  }
+  for (int b = 0; b < n_l; ++b) d_l(b) = sys.H(landmark[b], landmark[b]);
+  const VecX d_inv = (d_l.array() > 0.0).select(d_l.cwiseInverse(), 0.0);
+  H_pp -= H_pl * d_inv.asDiagonal() * H_pl.transpose();
+  // The wanted blocks are the first n_wanted of pose_like.
+  const int n_r = n_p - n_wanted;
+  MatX H_w = H_pp.topLeftCorner(n_wanted, n_wanted);
+  if (n_r > 0) {
+    const Eigen::LLT<MatX> llt(H_pp.bottomRightCorner(n_r, n_r));
+    if (llt.info() == Eigen::Success) {
+      const MatX X = llt.solve(H_pp.bottomLeftCorner(n_r, n_wanted));
+      H_w -= H_pp.topRightCorner(n_wanted, n_r) * X;
+    } else {
+      MatX H_kept;
+      VecX g_kept;
+      MatX reordered(n_p, n_p);
+      reordered << H_pp.bottomRightCorner(n_r, n_r), H_pp.bottomLeftCorner(n_r, n_wanted),
+          H_pp.topRightCorner(n_wanted, n_r), H_pp.topLeftCorner(n_wanted, n_wanted);
+      schurComplement(reordered, VecX::Zero(n_p), n_r, &H_kept, &g_kept);
+      H_w = H_kept;
+    }
+  }
   return symmetricPseudoInverse(H_w, 1e-14);
 }
 

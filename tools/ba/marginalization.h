@@ -9,6 +9,7 @@
 /// least squares, the first-order part of Triggs et al.'s correction).
 #include <functional>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "tools/ba/linear_prior.h"
@@ -22,6 +23,7 @@ struct LinearSystem {
   int dim = 0;
   MatX H;
   VecX g;
+  std::unordered_map<const double*, int> index;  ///< block -> position in `blocks`
   /// Index of block x in `blocks`, -1 if absent.
   int indexOf(const double* x) const;
 };

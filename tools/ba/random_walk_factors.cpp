@@ -6,8 +6,8 @@
 
 namespace skidvio::ba {
 
-XiRandomWalkFactor::XiRandomWalkFactor(const Vec5& sigma_per_sqrt_s, double dt_s)
-    : inv_sigma_((sigma_per_sqrt_s * std::sqrt(std::max(dt_s, 1e-6))).cwiseInverse()) {}
+XiRandomWalkFactor::XiRandomWalkFactor(const Vec5& sigma_per_sqrt_s, double dt_s, const Vec5& extra_sigma)
+    : inv_sigma_((sigma_per_sqrt_s.cwiseAbs2() * std::max(dt_s, 1e-6) + extra_sigma.cwiseAbs2()).cwiseSqrt().cwiseInverse()) {}
 
 bool XiRandomWalkFactor::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
   const Eigen::Map<const Vec5> xi_i(parameters[0]), xi_j(parameters[1]);

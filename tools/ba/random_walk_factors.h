@@ -2,7 +2,8 @@
 /// The random walks between consecutive keyframes (docs/ba.md "Random walks").
 ///
 /// xi (the paper's formulation, DESIGN.md section 3): one xi per keyframe,
-///   r = (xi_j - xi_i) / (sigma_xi sqrt(dt))               per component.
+///   r = (xi_j - xi_i) / sqrt(sigma_xi^2 dt + sigma_release^2)   per component
+/// (sigma_release = 0 but across a detected terrain change).
 /// Ground manifold m (DESIGN.md section 7): each keyframe has its own anchor
 /// A_k (filter/manifold_anchor.h); m_i is moved exactly into A_j's coordinates:
 ///   r = (m_j - shiftManifoldOrigin(m_i, p_G_Aj - p_G_Ai)) / sigma,
@@ -18,7 +19,7 @@ namespace skidvio::ba {
 class XiRandomWalkFactor : public ceres::SizedCostFunction<5, 5, 5> {
  public:
   /// sigma_per_sqrt_s: xi's random-walk density (PropagatorParams::sigma_xi_rw); every entry > 0.
-  XiRandomWalkFactor(const Vec5& sigma_per_sqrt_s, double dt_s);
+  XiRandomWalkFactor(const Vec5& sigma_per_sqrt_s, double dt_s, const Vec5& extra_sigma = Vec5::Zero());
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
 
  private:

@@ -42,6 +42,7 @@ SlidingWindow::SlidingWindow(const WindowOptions& options, const ImuPropagator& 
   // The reprojection residual is whitened by the pixel sigma: its loss scale is in sigmas.
   reprojection_loss_ = makeLoss(options.ba.reprojection_loss, options.ba.reprojection_loss_px / options.pixel_sigma);
   odometry_loss_ = makeLoss(options.ba.odometry_loss, options.ba.odometry_loss_sigma);
+  xi_walk_loss_ = makeLoss(options.ba.xi_walk_loss, options.ba.xi_walk_loss_sigma);
 }
 
 SlidingWindow::~SlidingWindow() = default;
@@ -212,7 +213,7 @@ void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>
     WindowKeyframe& prev = *keyframes_[k - 1];
     if (kf.imu) out.push_back({kf.imu.get(), nullptr, {poseBlock(prev), speedBiasBlock(prev), poseBlock(kf), speedBiasBlock(kf)}});
     if (kf.odometry) out.push_back({kf.odometry.get(), odometry_loss_.get(), {poseBlock(prev), xiBlock(prev), poseBlock(kf)}});
-    if (kf.xi_walk) out.push_back({kf.xi_walk.get(), nullptr, {xiBlock(prev), xiBlock(kf)}});
+    if (kf.xi_walk) out.push_back({kf.xi_walk.get(), xi_walk_loss_.get(), {xiBlock(prev), xiBlock(kf)}});
     if (kf.m_walk) out.push_back({kf.m_walk.get(), nullptr, {manifoldBlock(prev), manifoldBlock(kf)}});
   }
   if (kf.manifold) out.push_back({kf.manifold.get(), nullptr, {poseBlock(kf), manifoldBlock(kf)}});
@@ -338,6 +339,27 @@ int SlidingWindow::removeOutliers() {
     }
   }
   return removed;
+}
+
+std::optional<double> SlidingWindow::newestOdometryMahalanobis() const {
+  if (keyframes_.size() < 2 || !keyframes_.back()->odometry) return std::nullopt;
+  WindowKeyframe& prev = *keyframes_[keyframes_.size() - 2];
+  WindowKeyframe& kf = *keyframes_.back();
+  const ParameterBlock xi = xiBlock(prev);
+  const double* params[3] = {prev.pose, xi.x, kf.pose};
+  Vec6 r;
+  kf.odometry->Evaluate(params, r.data(), nullptr);
+  return r.squaredNorm();
+}
+
+bool SlidingWindow::releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma) {
+  if (intervals_back + 1 >= keyframes_.size()) return false;
+  const std::size_t k = keyframes_.size() - 1 - intervals_back;
+  WindowKeyframe& kf = *keyframes_[k];
+  if (!kf.xi_walk) return false;
+  kf.xi_walk = std::make_unique<XiRandomWalkFactor>(options_.sigma_xi_rw, toSeconds(kf.t_ns - keyframes_[k - 1]->t_ns),
+                                                    release_sigma);
+  return true;
 }
 
 void SlidingWindow::marginalizeOldest() {

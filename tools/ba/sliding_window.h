@@ -111,6 +111,14 @@ class SlidingWindow {
   void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations);
   /// Re-preintegrates what drifted from its linearization point, solves, removes outliers.
   SolveReport solve();
+  /// Mahalanobis distance^2 of the newest interval's odometry factor at the
+  /// current estimates (no robust loss); nullopt without one.
+  std::optional<double> newestOdometryMahalanobis() const;
+  /// A terrain change (the filter's xi release, odometry_updater.h): the xi
+  /// walk into keyframe size() - 1 - intervals_back gets release_sigma added
+  /// in quadrature, so the intervals since can take a new xi. False if there
+  /// is no such walk factor.
+  bool releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma);
   /// Marginalizes the oldest keyframe and the landmarks it hosts into the prior.
   void marginalizeOldest();
 
@@ -147,7 +155,7 @@ class SlidingWindow {
   Pose T_I_O_, T_I_C_;
   PoseManifold pose_manifold_;
   XiDirectionManifold xi_direction_manifold_;
-  std::unique_ptr<ceres::LossFunction> reprojection_loss_, odometry_loss_;
+  std::unique_ptr<ceres::LossFunction> reprojection_loss_, odometry_loss_, xi_walk_loss_;
   double shared_xi_[kXiSize] = {};  ///< the ordinary modes' xi
   std::deque<std::unique_ptr<WindowKeyframe>> keyframes_;
   std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>> landmarks_;
