@@ -10,6 +10,7 @@
 
 #include "core/text_file.h"
 #include "tools/cli/commands.h"
+#include "tools/run/estimator_comparison.h"
 #include "tools/run/parallel_jobs.h"
 #include "tools/run/variant_run.h"
 
@@ -61,7 +62,7 @@ int runCompare(const CompareArgs& a) {
     }
   }
   std::filesystem::create_directories(a.out);
-  const std::string table = driftTableMarkdown(done, names);
+  const std::string table = driftTableMarkdown(done, names) + estimatorComparisonMarkdown(done, names);
   writeTextFile(std::filesystem::path(a.out) / "compare.md", table);
   writeTextFile(std::filesystem::path(a.out) / "compare.csv", resultsCsv(done));
   std::cout << table << "\ntables: " << a.out << "/compare.md, " << a.out << "/compare.csv; runs in " << a.out
@@ -77,7 +78,8 @@ void addCompareCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--dataset", args->datasets, "dataset folders (repeatable)")->required();
   sub->add_option("--config", args->config, "config file (default: each dataset's config.yaml)");
   sub->add_option("--variants", args->variants,
-                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt (default xi,ordinary)");
+                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt, and ba-<any of "
+                  "them> for the sliding-window BA (default xi,ordinary)");
   sub->add_option("--out", args->out, "output folder (default runs/compare)");
   sub->add_option("--jobs", args->jobs, "parallel runs (default: the number of cores)");
   commands.push_back({sub, [args] { return runCompare(*args); }});

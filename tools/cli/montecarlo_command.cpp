@@ -68,8 +68,9 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--seeds", args->options.seeds, "number of seeds")->required()->check(CLI::PositiveNumber);
   sub->add_option("--first-seed", args->options.first_seed, "first seed (default 1)");
   sub->add_option("--variants", args->variants,
-                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt (default "
-                  "xi,ordinary; the first is the reference of the drift ratio)");
+                  "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt, and ba-<any "
+                  "of them> for the sliding-window BA (default xi,ordinary; the first is the reference of the drift "
+                  "ratio; with X and ba-X both, montecarlo.md has the filter-and-BA table)");
   sub->add_option("--robot", args->robot_config, "robot config the simulator uses (default config/sim_robot.yaml)");
   sub->add_option("--robots", args->robots,
                   "fixed: every seed simulates the --robot config (default); drawn: each seed its own robot drawn from "

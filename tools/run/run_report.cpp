@@ -7,7 +7,6 @@
 #include <sstream>
 
 namespace skidvio {
-namespace {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -15,8 +14,6 @@ double percentile(std::vector<double> v, double q) {
   const std::size_t i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
   return v[std::min(i, v.size() - 1)];
 }
-
-}  // namespace
 
 double peakResidentMegabytes() {
   std::ifstream status("/proc/self/status");

@@ -22,4 +22,7 @@ std::string runReportMarkdown(const RunSummary& summary, const std::vector<Keyfr
 /// Peak resident memory of this process, MB (from /proc/self/status; 0 if unknown).
 double peakResidentMegabytes();
 
+/// The q-quantile (q in [0, 1], nearest rank) of `values`; 0 when empty.
+double percentile(std::vector<double> values, double q);
+
 }  // namespace skidvio

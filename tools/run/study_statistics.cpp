@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tools/run/estimator_comparison.h"
+
 namespace skidvio {
 namespace {
 
@@ -47,6 +49,8 @@ const std::vector<StudyMetric> kMetrics = {
     {"xi_settled_inside_worst", "xi worst component inside 3 sigma after 30 s (fraction)"},
     {"keyframes", "keyframes"},
     {"cpu_s", "CPU (s)"},
+    {"keyframe_ms_median", "estimator per keyframe, median (ms)"},
+    {"keyframe_ms_p99", "estimator per keyframe, p99 (ms)"},
 };
 
 std::string number(double v, const char* format = "%.4g") {
@@ -86,6 +90,10 @@ std::vector<double> studyMetricValues(const VariantResult& result, double cpu_s)
   std::vector<double> v(kMetrics.size(), kNaN);
   auto set = [&v](const char* column, double value) { v[studyMetricIndex(column)] = value; };
   set("cpu_s", cpu_s);
+  if (!result.report_markdown.empty()) {
+    set("keyframe_ms_median", result.keyframe_ms_median);
+    set("keyframe_ms_p99", result.keyframe_ms_p99);
+  }
   if (!result.accuracy) return v;
   const RunAccuracy& a = *result.accuracy;
   set("keyframes", a.keyframes_matched);
@@ -228,8 +236,8 @@ std::string studyMarkdown(const std::string& title, const std::vector<std::strin
   md << "## Headline (mean ± std over seeds)\n\n"
      << "| variant | runs | final drift (m) | drift % | drift / " << summaries.front().variant
      << " | abs z drift (m) | ATE SE3 (m) | ATE pos-yaw (m) | roll RMSE (deg) | pitch RMSE (deg) | NEES pos | NEES ori "
-        "| CPU (s) |\n"
-     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+        "| CPU (s) | ms per keyframe (median, p99) |\n"
+     << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   for (const VariantSummary& s : summaries) {
     md << "| " << s.variant << " | " << s.runs << (s.failed > 0 ? " (" + std::to_string(s.failed) + " failed)" : "")
        << " | " << meanStd(stat(s, "drift_norm_m")) << " | " << meanStd(stat(s, "drift_percent")) << " | "
@@ -237,12 +245,15 @@ std::string studyMarkdown(const std::string& title, const std::vector<std::strin
        << meanStd(stat(s, "ate_se3_rmse_m")) << " | " << meanStd(stat(s, "ate_posyaw_rmse_m")) << " | "
        << meanStd(stat(s, "roll_rmse_deg")) << " | " << meanStd(stat(s, "pitch_rmse_deg")) << " | "
        << meanStd(stat(s, "nees_position")) << " | " << meanStd(stat(s, "nees_orientation")) << " | "
-       << meanStd(stat(s, "cpu_s")) << " |\n";
+       << meanStd(stat(s, "cpu_s")) << " | " << number(stat(s, "keyframe_ms_median").median) << ", "
+       << number(stat(s, "keyframe_ms_p99").median) << " |\n";
   }
   md << "\nRatio of each variant's mean final drift to " << summaries.front().variant << "'s: ";
   for (std::size_t i = 0; i < summaries.size(); ++i)
     md << (i ? ", " : "") << summaries[i].variant << " " << number(summaries[i].drift_ratio_to_first, "%.3f");
   md << ".\n";
+
+  md << estimatorComparisonMarkdown(summaries);
 
   for (const VariantSummary& s : summaries) {
     md << "\n## " << s.variant << " (" << s.runs << " runs" << (s.failed ? ", " + std::to_string(s.failed) + " failed" : "")

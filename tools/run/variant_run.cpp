@@ -15,6 +15,14 @@
 namespace skidvio {
 
 Variant builtinVariant(const std::string& name) {
+  // "ba-<filter variant>": the same with the BA (docs/ba.md).
+  static const std::string kBaPrefix = "ba-";
+  if (name.rfind(kBaPrefix, 0) == 0 && name.size() > kBaPrefix.size()) {
+    Variant v = builtinVariant(name.substr(kBaPrefix.size()));
+    v.name = name;
+    v.overrides.push_back("estimator=ba");
+    return v;
+  }
   static const std::map<std::string, std::vector<std::string>> kVariants = {
       {"xi", {"filter.mode=xi"}},
       {"ordinary", {"filter.mode=ordinary"}},
@@ -28,7 +36,8 @@ Variant builtinVariant(const std::string& name) {
   if (it == kVariants.end()) {
     std::string valid;
     for (const auto& [n, o] : kVariants) valid += (valid.empty() ? "" : ", ") + n;
-    throw InputError("--variants", "unknown variant '" + name + "' (valid: " + valid + ")");
+    throw InputError("--variants", "unknown variant '" + name + "' (valid: " + valid +
+                                       ", and each of them with the BA as ba-<name>)");
   }
   return {name, it->second};
 }
@@ -73,6 +82,10 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
       r.gps = compareWithGps(outputs.records(), data.openGps().readAll(), imu, wheels, config);
     if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
   }
+  std::vector<double> keyframe_ms;
+  for (const KeyframeRecord& k : outputs.records()) keyframe_ms.push_back(k.total_ms);
+  r.keyframe_ms_median = percentile(keyframe_ms, 0.5);
+  r.keyframe_ms_p99 = percentile(keyframe_ms, 0.99);
   r.report_markdown =
       runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps, r.wheel_time_offset);
   writeTextFile(out_dir / "report.md", r.report_markdown);
@@ -158,7 +171,7 @@ std::string resultsCsv(const std::vector<VariantResult>& results) {
   std::ostringstream out;
   out << std::setprecision(9)
       << "dataset,variant,length_m,drift_norm_m,drift_x_m,drift_y_m,drift_z_m,ate_posyaw_rmse_m,nees_position,"
-         "nees_orientation,gps_rmse_horizontal_m,cpu_s\n";
+         "nees_orientation,gps_rmse_horizontal_m,cpu_s,keyframe_ms_median,keyframe_ms_p99\n";
   for (const VariantResult& r : results) {
     out << r.dataset << "," << r.variant << ",";
     if (r.accuracy) {
@@ -169,7 +182,7 @@ std::string resultsCsv(const std::vector<VariantResult>& results) {
     } else {
       out << ",,,,,,,,";
     }
-    out << "," << r.summary.cpu_s << "\n";
+    out << "," << r.summary.cpu_s << "," << r.keyframe_ms_median << "," << r.keyframe_ms_p99 << "\n";
   }
   return out.str();
 }

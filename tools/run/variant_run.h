@@ -24,7 +24,9 @@ struct Variant {
 };
 
 /// The built-in variants by name: xi, ordinary, ordinary-b, no-manifold,
-/// no-wheels (VIO alone), no-camera (wheel-inertial), no-zupt. Throws
+/// no-wheels (VIO alone), no-camera (wheel-inertial), no-zupt, and the same
+/// with the sliding-window BA instead of the filter as ba-xi, ba-ordinary,
+/// ba-ordinary-b, ba-no-manifold, ... (`estimator=ba`, docs/ba.md). Throws
 /// InputError("--variants", ...) listing them for an unknown name.
 Variant builtinVariant(const std::string& name);
 
@@ -51,6 +53,9 @@ struct VariantResult {
   std::optional<GpsComparison> gps;  ///< with gps0: the run and the dead-reckoning baselines
   std::optional<WheelTimeOffset> wheel_time_offset;  ///< what the yaw rates say, beside the config's
   std::string report_markdown;  ///< what report.md holds
+  /// Wall time of the estimator per keyframe (KeyframeTiming::total_ms), ms:
+  /// the cost the filter and the BA are compared by (docs/ba.md).
+  double keyframe_ms_median = 0.0, keyframe_ms_p99 = 0.0;
 };
 
 /// Runs `config` over the dataset and writes trajectory.tum, xi.csv,
