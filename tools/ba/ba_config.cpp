@@ -16,6 +16,7 @@ const EnumNames<ba::RobustLoss>& robustLossNames() {
 void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readInRange("window_keyframes", o.window_keyframes, 2, 1000);
   in.readInRange("max_iterations", o.max_iterations, 1, 1000);
+  in.read("sparse_schur", o.sparse_schur);
   in.readEnum("reprojection_loss", o.reprojection_loss, robustLossNames());
   in.readPositive("reprojection_loss_px", o.reprojection_loss_px);
   in.readEnum("odometry_loss", o.odometry_loss, robustLossNames());
@@ -28,12 +29,14 @@ void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readPositive("relinearize_gyro_bias", o.relinearize_gyro_bias);
   in.readPositive("relinearize_accel_bias", o.relinearize_accel_bias);
   in.readPositive("relinearize_xi", o.relinearize_xi);
+  in.read("prior_fej", o.prior_fej);
   in.read("covariance", o.covariance);
 }
 
 void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.write("window_keyframes", o.window_keyframes, "keyframes in the sliding window");
   out.write("max_iterations", o.max_iterations, "Levenberg-Marquardt iterations per keyframe");
+  out.write("sparse_schur", o.sparse_schur, "sparse (true) or dense Cholesky of the reduced camera system");
   out.writeEnum("reprojection_loss", o.reprojection_loss, robustLossNames(), "none | huber | cauchy");
   out.write("reprojection_loss_px", o.reprojection_loss_px, "px");
   out.writeEnum("odometry_loss", o.odometry_loss, robustLossNames(), "none | huber | cauchy");
@@ -46,6 +49,7 @@ void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.write("relinearize_gyro_bias", o.relinearize_gyro_bias, "rad/s");
   out.write("relinearize_accel_bias", o.relinearize_accel_bias, "m/s^2");
   out.write("relinearize_xi", o.relinearize_xi, "max |xi - xi_lin| before an odometry factor is re-preintegrated");
+  out.write("prior_fej", o.prior_fej, "keep the prior's linearization points (FEJ)");
   out.write("covariance", o.covariance, "newest keyframe's pose and xi covariance after every solve");
 }
 

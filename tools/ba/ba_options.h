@@ -13,6 +13,11 @@ struct BaOptions {
   int window_keyframes = 10;
   /// Levenberg-Marquardt iterations per keyframe (the solve stops earlier when converged).
   int max_iterations = 10;
+  /// Solve the reduced camera system (after the landmarks' Schur complement)
+  /// with a sparse Cholesky factorization instead of a dense one: the
+  /// keyframes form a chain (IMU, odometry, walks), so it pays from a window
+  /// of ~10 keyframes on.
+  bool sparse_schur = true;
   /// Robust loss of the reprojection factors and its scale in pixels.
   RobustLoss reprojection_loss = RobustLoss::kHuber;
   double reprojection_loss_px = 1.0;
@@ -43,6 +48,10 @@ struct BaOptions {
   double relinearize_gyro_bias = 2e-3;
   double relinearize_accel_bias = 2e-2;
   double relinearize_xi = 1e-3;
+  /// Keep the prior's linearization point of a block through later
+  /// marginalizations (first-estimate Jacobians); false: every
+  /// marginalization re-linearizes the prior at the current estimates (VINS-Mono).
+  bool prior_fej = true;
   /// Compute the newest keyframe's pose and xi covariance (pose_cov.csv, xi
   /// sigma) from the window's information after every solve.
   bool covariance = true;

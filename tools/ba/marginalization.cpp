@@ -21,14 +21,29 @@ VecX tangentMinus(const ParameterBlock& b, const double* y, const double* x) {
   return d;
 }
 
+// Jacobi scaling D = diag(A)^-1/2: the window's variables differ by ~1e12 in
+// information (a bias walk against a manifold curvature), and an eigenvalue
+// threshold relative to the largest would drop the weak directions of the
+// unscaled matrix; dropping them from an inverse that is subtracted (the
+// Schur complement) leaves information that marginalization must remove.
+VecX jacobiScale(const MatX& A) {
+  VecX d(A.rows());
+  for (int i = 0; i < A.rows(); ++i) d(i) = A(i, i) > 0.0 ? 1.0 / std::sqrt(A(i, i)) : 1.0;
+  return d;
+}
+
+// Pseudo-inverse over the eigenvalues of the scaled matrix above
+// relative_threshold of its largest (D (D A D)^+ D).
 MatX symmetricPseudoInverse(const MatX& A, double relative_threshold) {
-  const Eigen::SelfAdjointEigenSolver<MatX> es(0.5 * (A + A.transpose()));
+  const VecX d = jacobiScale(A);
+  const MatX S = d.asDiagonal() * (0.5 * (A + A.transpose())) * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<MatX> es(S);
   const VecX& ev = es.eigenvalues();
   const double limit = relative_threshold * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
   VecX inv = VecX::Zero(ev.size());
   for (int i = 0; i < ev.size(); ++i)
     if (ev(i) > limit) inv(i) = 1.0 / ev(i);
-  return es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+  return d.asDiagonal() * es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose() * d.asDiagonal();
 }
 
 }  // namespace
@@ -114,7 +129,7 @@ LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector
 
 void schurComplement(const MatX& H, const VecX& g, int n, MatX* H_kept, VecX* g_kept) {
   const int k = static_cast<int>(H.rows()) - n;
-  const MatX H_mm_inv = symmetricPseudoInverse(H.topLeftCorner(n, n), 1e-10);
+  const MatX H_mm_inv = symmetricPseudoInverse(H.topLeftCorner(n, n), 1e-12);
   const MatX H_km_Hinv = H.bottomLeftCorner(k, n) * H_mm_inv;
   *H_kept = H.bottomRightCorner(k, k) - H_km_Hinv * H.topRightCorner(n, k);
   *H_kept = 0.5 * (*H_kept + H_kept->transpose());
@@ -122,9 +137,10 @@ void schurComplement(const MatX& H, const VecX& g, int n, MatX* H_kept, VecX* g_
 }
 
 std::unique_ptr<LinearPrior> marginalize(const std::vector<ResidualTerm>& terms,
-                                         const std::vector<double*>& marginalized, const LinearPrior* old_prior) {
-  LinearizationPointOf lin_point = [old_prior](const double* x) -> const std::vector<double>* {
-    return old_prior ? old_prior->linearizationPointOf(x) : nullptr;
+                                         const std::vector<double*>& marginalized, const LinearPrior* old_prior,
+                                         bool keep_linearization_points) {
+  LinearizationPointOf lin_point = [old_prior, keep_linearization_points](const double* x) -> const std::vector<double>* {
+    return old_prior && keep_linearization_points ? old_prior->linearizationPointOf(x) : nullptr;
   };
   const LinearSystem sys = linearize(terms, marginalized, lin_point);
   int n_marg = 0;
@@ -133,21 +149,23 @@ std::unique_ptr<LinearPrior> marginalize(const std::vector<ResidualTerm>& terms,
   VecX g;
   schurComplement(sys.H, sys.g, n_marg, &H, &g);
 
-  // H = V S V^T over the eigenvalues that carry information: J = S^1/2 V^T,
-  // r0 = S^-1/2 V^T g, so J^T J = H and J^T r0 = g.
-  const Eigen::SelfAdjointEigenSolver<MatX> es(H);
+  // Scaled, D H D = V S V^T over the eigenvalues that carry information:
+  // J = S^1/2 V^T D^-1, r0 = S^-1/2 V^T D g, so J^T J = H and J^T r0 = g.
+  const VecX d = jacobiScale(H);
+  const Eigen::SelfAdjointEigenSolver<MatX> es(d.asDiagonal() * H * d.asDiagonal());
   const VecX& ev = es.eigenvalues();
-  const double limit = 1e-10 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
+  const double limit = 1e-12 * std::max(ev.cwiseAbs().maxCoeff(), 1e-300);
   std::vector<int> keep;
   for (int i = 0; i < ev.size(); ++i)
     if (ev(i) > limit) keep.push_back(i);
   MatX J(keep.size(), H.cols());
   VecX r0(keep.size());
+  const VecX d_g = d.cwiseProduct(g);
   for (std::size_t row = 0; row < keep.size(); ++row) {
     const int i = keep[row];
     const double s = std::sqrt(ev(i));
-    J.row(row) = s * es.eigenvectors().col(i).transpose();
-    r0(row) = es.eigenvectors().col(i).dot(g) / s;
+    J.row(row) = s * es.eigenvectors().col(i).transpose() * d.cwiseInverse().asDiagonal();
+    r0(row) = es.eigenvectors().col(i).dot(d_g) / s;
   }
 
   // Constant blocks have no columns: the prior leaves them out.

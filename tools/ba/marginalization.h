@@ -40,16 +40,21 @@ LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector
                        const LinearizationPointOf& lin_point = {});
 
 /// Eliminates the first n tangent dimensions: H_kk - H_km H_mm^+ H_mk,
-/// g_k - H_km H_mm^+ g_m. H_mm^+ is the pseudo-inverse over eigenvalues above
-/// 1e-10 of the largest (a direction no term constrains adds nothing).
+/// g_k - H_km H_mm^+ g_m. H_mm^+ is the pseudo-inverse of the Jacobi-scaled
+/// H_mm over eigenvalues above 1e-12 of its largest (a direction no term
+/// constrains adds nothing). Unscaled, a relative threshold dropped the weak
+/// directions (xi, m against the biases' 1e10) and left their information
+/// in the prior: a 42 deg yaw drift on wheel-inertial `hills`.
 void schurComplement(const MatX& H, const VecX& g, int n, MatX* H_kept, VecX* g_kept);
 
 /// Marginalizes the blocks `marginalized` out of `terms` (every term that
 /// touches them, and the previous prior's term if it does): the returned
 /// prior is over the terms' other blocks, linearized at old_prior's points
-/// for the blocks it already had and at the current values for the others.
+/// for the blocks it already had (keep_linearization_points, FEJ) and at the
+/// current values for the others (all of them without FEJ).
 std::unique_ptr<LinearPrior> marginalize(const std::vector<ResidualTerm>& terms,
-                                         const std::vector<double*>& marginalized, const LinearPrior* old_prior);
+                                         const std::vector<double*>& marginalized, const LinearPrior* old_prior,
+                                         bool keep_linearization_points = true);
 
 /// The covariance of `wanted` (tangent order, blocks concatenated) given the
 /// terms: the inverse of the Schur complement of everything else.

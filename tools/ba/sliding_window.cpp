@@ -297,9 +297,9 @@ SolveReport SlidingWindow::solve() {
       for (const ParameterBlock& b : t.blocks)
         if (!ordering->IsMember(b.x)) ordering->AddElementToGroup(b.x, 1);
     solver.linear_solver_ordering = ordering;
-    solver.linear_solver_type = ceres::DENSE_SCHUR;
+    solver.linear_solver_type = options_.ba.sparse_schur ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
   } else {
-    solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    solver.linear_solver_type = options_.ba.sparse_schur ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_NORMAL_CHOLESKY;
   }
   ceres::Solver::Summary summary;
   ceres::Solve(solver, &problem, &summary);
@@ -395,7 +395,7 @@ void SlidingWindow::marginalizeOldest() {
                                       return true;
                                     }),
                      marginalized.end());
-  std::unique_ptr<LinearPrior> prior = marginalize(terms, marginalized, prior_.get());
+  std::unique_ptr<LinearPrior> prior = marginalize(terms, marginalized, prior_.get(), options_.ba.prior_fej);
 
   // A hosted landmark goes with its host; the feature's later observations
   // (after the newest keyframe) start a new track.
