@@ -9,8 +9,11 @@ namespace skidvio::ba {
 enum class RobustLoss { kNone, kHuber, kCauchy };
 
 struct BaOptions {
-  /// Keyframes in the window; beyond it the oldest is marginalized into the prior.
-  int window_keyframes = 10;
+  /// Keyframes in the window; beyond it the oldest is marginalized into the
+  /// prior. 15: the most accurate of 6, 10, 15 on the tuning seeds 50-53 of
+  /// `short` and `hills` (docs/ba.md "Tuning"); 20 was better still on one
+  /// seed at 4x the cost of 10.
+  int window_keyframes = 15;
   /// Levenberg-Marquardt iterations per keyframe (the solve stops earlier when converged).
   int max_iterations = 10;
   /// Solve the reduced camera system (after the landmarks' Schur complement)

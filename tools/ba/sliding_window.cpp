@@ -207,22 +207,44 @@ void SlidingWindow::triangulateTracks() {
   }
 }
 
+ResidualTerm SlidingWindow::withFirstEstimates(ResidualTerm term) const {
+  if (!prior_ || !options_.ba.prior_fej) return term;
+  std::vector<const double*> points;
+  bool any = false;
+  for (const ParameterBlock& b : term.blocks) {
+    // Poses only: the unobservable directions (global position and yaw) are
+    // theirs; xi, biases and m linearized at a bad first estimate (xi starts
+    // 0.2 off) bias the window instead.
+    const std::vector<double>* x_lin = b.manifold == &pose_manifold_ ? prior_->linearizationPointOf(b.x) : nullptr;
+    points.push_back(x_lin ? x_lin->data() : nullptr);
+    any |= x_lin != nullptr;
+  }
+  if (!any) return term;
+  fej_terms_.push_back(std::make_unique<FirstEstimateJacobians>(term.cost, points));
+  term.cost = fej_terms_.back().get();
+  return term;
+}
+
 void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>& out) const {
   WindowKeyframe& kf = *keyframes_[k];
+  auto add = [&](const ceres::CostFunction* cost, const ceres::LossFunction* loss, std::vector<ParameterBlock> blocks) {
+    out.push_back(withFirstEstimates({cost, loss, std::move(blocks)}));
+  };
   if (k > 0) {
     WindowKeyframe& prev = *keyframes_[k - 1];
-    if (kf.imu) out.push_back({kf.imu.get(), nullptr, {poseBlock(prev), speedBiasBlock(prev), poseBlock(kf), speedBiasBlock(kf)}});
-    if (kf.odometry) out.push_back({kf.odometry.get(), odometry_loss_.get(), {poseBlock(prev), xiBlock(prev), poseBlock(kf)}});
-    if (kf.xi_walk) out.push_back({kf.xi_walk.get(), xi_walk_loss_.get(), {xiBlock(prev), xiBlock(kf)}});
-    if (kf.m_walk) out.push_back({kf.m_walk.get(), nullptr, {manifoldBlock(prev), manifoldBlock(kf)}});
+    if (kf.imu) add(kf.imu.get(), nullptr, {poseBlock(prev), speedBiasBlock(prev), poseBlock(kf), speedBiasBlock(kf)});
+    if (kf.odometry) add(kf.odometry.get(), odometry_loss_.get(), {poseBlock(prev), xiBlock(prev), poseBlock(kf)});
+    if (kf.xi_walk) add(kf.xi_walk.get(), xi_walk_loss_.get(), {xiBlock(prev), xiBlock(kf)});
+    if (kf.m_walk) add(kf.m_walk.get(), nullptr, {manifoldBlock(prev), manifoldBlock(kf)});
   }
-  if (kf.manifold) out.push_back({kf.manifold.get(), nullptr, {poseBlock(kf), manifoldBlock(kf)}});
-  if (kf.zero_velocity) out.push_back({kf.zero_velocity.get(), nullptr, {poseBlock(kf), speedBiasBlock(kf)}});
+  if (kf.manifold) add(kf.manifold.get(), nullptr, {poseBlock(kf), manifoldBlock(kf)});
+  if (kf.zero_velocity) add(kf.zero_velocity.get(), nullptr, {poseBlock(kf), speedBiasBlock(kf)});
 }
 
 void SlidingWindow::appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const {
   for (const WindowLandmark::Observation& o : lm.observations)
-    out.push_back({o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), rhoBlock(lm)}});
+    out.push_back(withFirstEstimates(
+        {o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), rhoBlock(lm)}}));
 }
 
 std::vector<ResidualTerm> SlidingWindow::terms() const {
@@ -259,6 +281,7 @@ int SlidingWindow::relinearize() {
 SolveReport SlidingWindow::solve() {
   SolveReport report;
   report.relinearized = relinearize();
+  fej_terms_.clear();
   ceres::Problem::Options problem_options;
   problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   problem_options.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -364,6 +387,7 @@ bool SlidingWindow::releaseXiWalk(std::size_t intervals_back, const Vec5& releas
 
 void SlidingWindow::marginalizeOldest() {
   if (keyframes_.size() < 2) return;
+  fej_terms_.clear();
   WindowKeyframe& old = *keyframes_.front();
   std::vector<ResidualTerm> terms;
   if (prior_) terms.push_back(prior_->term());
@@ -373,7 +397,10 @@ void SlidingWindow::marginalizeOldest() {
   WindowKeyframe& next = *keyframes_[1];
   terms.erase(std::remove_if(terms.begin(), terms.end(),
                              [&](const ResidualTerm& t) {
-                               return t.cost == next.manifold.get() || t.cost == next.zero_velocity.get();
+                               for (const ParameterBlock& b : t.blocks)
+                                 if (b.x == old.pose || b.x == old.speed_bias || b.x == old.xi || b.x == old.m)
+                                   return false;
+                               return true;
                              }),
               terms.end());
   std::vector<double*> marginalized = {old.pose, old.speed_bias};
@@ -414,6 +441,7 @@ void SlidingWindow::marginalizeOldest() {
 }
 
 void SlidingWindow::newestCovariance(Mat6* P_pose, Mat5* P_xi) const {
+  fej_terms_.clear();
   WindowKeyframe& kf = *keyframes_.back();
   const ParameterBlock xi = xiBlock(kf);
   std::vector<double*> wanted = {kf.pose};

@@ -26,6 +26,7 @@
 #include "filter/manifold_updater.h"
 #include "tools/ba/ba_options.h"
 #include "tools/ba/ba_parameters.h"
+#include "tools/ba/first_estimate_jacobians.h"
 #include "tools/ba/imu_factor.h"
 #include "tools/ba/linear_prior.h"
 #include "tools/ba/manifold_factor.h"
@@ -144,6 +145,8 @@ class SlidingWindow {
   /// The factors of keyframe k (k > 0) to k - 1 and its own.
   void appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>& out) const;
   void appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const;
+  /// `term`, with first-estimate Jacobians when it touches a block of the prior (ba.prior_fej).
+  ResidualTerm withFirstEstimates(ResidualTerm term) const;
   std::unique_ptr<OdometryFactor> makeOdometryFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
   std::unique_ptr<ImuFactor> makeImuFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
   int relinearize();
@@ -162,6 +165,9 @@ class SlidingWindow {
   /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
   std::unordered_map<std::int64_t, std::vector<WindowKeyframe*>> tracks_;
   std::unique_ptr<LinearPrior> prior_;
+  /// The FEJ wrappers of the terms handed out since the last solve,
+  /// marginalization or covariance (each of those starts by clearing them).
+  mutable std::vector<std::unique_ptr<ceres::CostFunction>> fej_terms_;
 };
 
 }  // namespace skidvio::ba
