@@ -6,6 +6,7 @@
 #include "support/numerical_jacobian.h"
 #include "factor_check.h"
 #include "tools/ba/ba_parameters.h"
+#include "tools/ba/first_estimate_jacobians.h"
 #include "tools/ba/imu_factor.h"
 #include "tools/ba/linear_prior.h"
 #include "tools/ba/manifold_factor.h"
@@ -262,4 +263,21 @@ TEST_CASE("Gaussian prior: cost is the Mahalanobis distance, Jacobians through t
   const VecX r = evaluateResidual(*prior, {moved_pose, vectorValue(moved_xi)});
   CHECK(r.squaredNorm() == Approx(d.dot(C.inverse() * d)).epsilon(1e-9));
   checkFactorJacobians(*prior, {pose, vectorValue(xi)}, 1e-6, 1e-6, "prior at its linearization point");
+}
+
+TEST_CASE("first-estimate Jacobians: the residual at the current values, the Jacobians at the first estimates",
+          "[ba][fej]") {
+  std::mt19937 rng(31);
+  const ZeroVelocityFactor factor(Vec3(1e-3, -2e-3, 5e-4), 0.005, 0.005);
+  const ImuState now = testState(rng), first = testState(rng);
+  const BlockValue pose_first = poseValue(first.pose());
+  const FirstEstimateJacobians fej(&factor, {pose_first.x.data(), nullptr});
+  const std::vector<BlockValue> current = {poseValue(now.pose()), speedBiasValue(now)};
+  CHECK((evaluateResidual(fej, current) - evaluateResidual(factor, current)).norm() == 0.0);
+  // Jacobians: those of the factor with the pose at its first estimate, speed_bias current.
+  const std::vector<MatX> J_fej = test::analyticTangentJacobians(fej, current);
+  const std::vector<MatX> J_mixed = test::analyticTangentJacobians(factor, {pose_first, speedBiasValue(now)});
+  const std::vector<MatX> J_now = test::analyticTangentJacobians(factor, current);
+  for (std::size_t i = 0; i < 2; ++i) CHECK((J_fej[i] - J_mixed[i]).norm() < 1e-12);
+  CHECK((J_fej[0] - J_now[0]).norm() > 1e-3);
 }
