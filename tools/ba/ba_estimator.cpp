@@ -227,6 +227,7 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
       ++counters_.odometry_gaps;
     }
   }
+  if (window_->newest().manifold) ++counters_.manifold_applied;
   if (p.still) {
     const TimeNs t0 = p.t_ns - fromSeconds(still_window_s_);
     window_->addZeroVelocity(detectStill(samplesBetween(imu_, t0, p.t_ns), samplesBetween(wheels_, t0, p.t_ns), still_).mean_w_m);
