@@ -281,3 +281,25 @@ TEST_CASE("first-estimate Jacobians: the residual at the current values, the Jac
   for (std::size_t i = 0; i < 2; ++i) CHECK((J_fej[i] - J_mixed[i]).norm() < 1e-12);
   CHECK((J_fej[0] - J_now[0]).norm() > 1e-3);
 }
+
+TEST_CASE("bearing reprojection and host factors: zero at the truth, Jacobians match numerical differentiation",
+          "[ba][reprojection]") {
+  std::mt19937 rng(37);
+  const Pose T_I_C(Exp(Vec3(-1.2, 0.05, -1.5)), Vec3(0.1, 0.02, 0.05));
+  for (int trial = 0; trial < 3; ++trial) {
+    const Pose T_G_Ih = randomPose(rng);
+    const Pose T_G_Ij = boxplus(T_G_Ih, (Vec6() << randomVec(rng, 0.05), randomVec(rng, 0.3)).finished());
+    const Vec3 p_Ch(0.3, -0.2, 4.0 + trial);
+    const Vec3 p_Cj = (T_G_Ij * T_I_C).inverse() * ((T_G_Ih * T_I_C) * p_Ch);
+    const Vec2 xy_h = p_Ch.head<2>() / p_Ch.z(), xy_j = p_Cj.head<2>() / p_Cj.z();
+    const BearingReprojectionFactor factor(xy_j, T_I_C, 1.0 / 450.0);
+    const HostBearingFactor host(xy_h, 1.0 / 450.0);
+    const VecX abr = (VecX(3) << xy_h, 1.0 / p_Ch.z()).finished();
+    CHECK(evaluateResidual(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(abr)}).norm() < 1e-9);
+    CHECK(evaluateResidual(host, {vectorValue(abr)}).norm() < 1e-12);
+    CHECK(factor.targetDepth(poseValue(T_G_Ih).x.data(), poseValue(T_G_Ij).x.data(), abr.data()) == Approx(p_Cj.z()));
+    const VecX off = abr + Vec3(0.01, -0.02, 0.03);
+    checkFactorJacobians(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(off)}, 1e-4, 1e-5, "bearing reprojection");
+    checkFactorJacobians(host, {vectorValue(off)}, 1e-6, 1e-6, "host bearing");
+  }
+}

@@ -40,6 +40,10 @@ struct BaOptions {
   /// part rank-deficient (lateral and yaw share one noise source), and its
   /// whitening then amplifies a 0.1 mm disagreement into 1000 sigmas.
   double odometry_floor_sigma = 1e-3;
+  /// Estimate each landmark's host bearing too ([alpha, beta, rho], the host's
+  /// observation a factor with its pixel noise) instead of holding it at the
+  /// host's observation (rho alone, as VINS-Mono).
+  bool landmark_bearing = false;
   /// A track becomes a landmark once it has this many keyframe observations
   /// and triangulates (the filter's triangulation and its checks).
   int min_observations = 3;

@@ -184,26 +184,30 @@ MatX marginalCovariance(const std::vector<ResidualTerm>& terms, const std::vecto
   const LinearSystem sys = linearize(terms, wanted);
   int n_wanted = 0;
   for (double* x : wanted) n_wanted += sys.blocks[sys.indexOf(x)].tangentSize();
-  // Landmarks (1-D blocks, each in its own reprojection terms: a diagonal
-  // block of H) are eliminated first, cheaply; then the other variables by a
+  // Landmarks (each in its own reprojection terms: a block-diagonal part of
+  // H) are eliminated first, block by block; then the other variables by a
   // Cholesky factorization (the window's information is positive definite:
   // the prior fixes the gauge). The wanted blocks come first in the system.
-  std::vector<int> pose_like, landmark;
+  std::vector<int> pose_like;
+  std::vector<std::pair<int, int>> landmarks;  // offset, size in sys
   for (std::size_t i = 0; i < sys.blocks.size(); ++i) {
     const int size = sys.blocks[i].tangentSize();
-    for (int k = 0; k < size; ++k)
-      (size == 1 && static_cast<int>(sys.offsets[i]) >= n_wanted ? landmark : pose_like).push_back(sys.offsets[i] + k);
+    if (sys.blocks[i].landmark && sys.offsets[i] >= n_wanted) {
+      landmarks.emplace_back(sys.offsets[i], size);
+    } else {
+      for (int k = 0; k < size; ++k) pose_like.push_back(sys.offsets[i] + k);
+    }
   }
-  const int n_p = static_cast<int>(pose_like.size()), n_l = static_cast<int>(landmark.size());
-  MatX H_pp(n_p, n_p), H_pl(n_p, n_l);
-  VecX d_l(n_l);
-  for (int a = 0; a < n_p; ++a) {
+  const int n_p = static_cast<int>(pose_like.size());
+  MatX H_pp(n_p, n_p);
+  for (int a = 0; a < n_p; ++a)
     for (int b = 0; b < n_p; ++b) H_pp(a, b) = sys.H(pose_like[a], pose_like[b]);
-    for (int b = 0; b < n_l; ++b) H_pl(a, b) = sys.H(pose_like[a], landmark[b]);
+  for (const auto& [offset, size] : landmarks) {
+    MatX H_pl(n_p, size);
+    for (int a = 0; a < n_p; ++a)
+      for (int b = 0; b < size; ++b) H_pl(a, b) = sys.H(pose_like[a], offset + b);
+    H_pp -= H_pl * symmetricPseudoInverse(sys.H.block(offset, offset, size, size), 1e-12) * H_pl.transpose();
   }
-  for (int b = 0; b < n_l; ++b) d_l(b) = sys.H(landmark[b], landmark[b]);
-  const VecX d_inv = (d_l.array() > 0.0).select(d_l.cwiseInverse(), 0.0);
-  H_pp -= H_pl * d_inv.asDiagonal() * H_pl.transpose();
   // The wanted blocks are the first n_wanted of pose_like.
   const int n_r = n_p - n_wanted;
   MatX H_w = H_pp.topLeftCorner(n_wanted, n_wanted);

@@ -15,6 +15,13 @@
 
 namespace skidvio::ba {
 
+/// The whitened residual of the point p_Ch (host camera) seen in target j,
+/// with its Jacobians (each optional) w.r.t. the host and target pose tangents
+/// and p_Ch: the math both landmark parameterizations share.
+Vec2 anchoredReprojection(const Pose& T_G_Ih, const Pose& T_G_Ij, const Pose& T_I_C, const Vec3& p_Ch,
+                          const Vec2& xy_target, double inv_sigma, Eigen::Matrix<double, 2, 6>* d_host,
+                          Eigen::Matrix<double, 2, 6>* d_target, Mat23* d_p_Ch);
+
 class ReprojectionFactor : public ceres::SizedCostFunction<2, 7, 7, 1> {
  public:
   ReprojectionFactor(const Vec2& xy_host, const Vec2& xy_target, const Pose& T_I_C, double sigma_normalized);
@@ -26,6 +33,35 @@ class ReprojectionFactor : public ceres::SizedCostFunction<2, 7, 7, 1> {
   Vec3 bearing_host_;  ///< [x_h, y_h, 1]
   Vec2 xy_target_;
   Pose T_I_C_;
+  double inv_sigma_;
+};
+
+/// The same with the host bearing estimated too (`ba.landmark_bearing`): the
+/// landmark is [alpha, beta, rho], p_Ch = [alpha, beta, 1] / rho (Civera et
+/// al. 2008's anchored inverse depth), and the host's own observation is a
+/// HostBearingFactor, so its pixel noise is modelled instead of taken as zero.
+/// Parameters: pose_h, pose_j, [alpha, beta, rho].
+class BearingReprojectionFactor : public ceres::SizedCostFunction<2, 7, 7, 3> {
+ public:
+  BearingReprojectionFactor(const Vec2& xy_target, const Pose& T_I_C, double sigma_normalized);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  /// Depth of the point in the target camera (m; <= 0: behind it).
+  double targetDepth(const double* pose_h, const double* pose_j, const double* abr) const;
+
+ private:
+  Vec2 xy_target_;
+  Pose T_I_C_;
+  double inv_sigma_;
+};
+
+/// The host's observation of a [alpha, beta, rho] landmark: r = ([alpha, beta] - xy_h) / sigma.
+class HostBearingFactor : public ceres::SizedCostFunction<2, 3> {
+ public:
+  HostBearingFactor(const Vec2& xy_host, double sigma_normalized) : xy_host_(xy_host), inv_sigma_(1.0 / sigma_normalized) {}
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+
+ private:
+  Vec2 xy_host_;
   double inv_sigma_;
 };
 

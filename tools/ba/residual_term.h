@@ -16,6 +16,9 @@ struct ParameterBlock {
   const ceres::Manifold* manifold = nullptr;  ///< null: Euclidean
   /// Held constant (e.g. xi in the ordinary mode): no tangent, no columns.
   bool constant = false;
+  /// A landmark: in its own reprojection terms only, so its block of the
+  /// information matrix is eliminated on its own (marginalCovariance).
+  bool landmark = false;
   int tangentSize() const { return constant ? 0 : manifold ? manifold->TangentSize() : ambient_size; }
 };
 

@@ -54,7 +54,22 @@ Xi SlidingWindow::xiOf(const WindowKeyframe& kf) const {
 ParameterBlock SlidingWindow::poseBlock(WindowKeyframe& kf) const { return {kf.pose, kPoseParamSize, &pose_manifold_}; }
 ParameterBlock SlidingWindow::speedBiasBlock(WindowKeyframe& kf) const { return {kf.speed_bias, SpeedBias::kSize}; }
 ParameterBlock SlidingWindow::manifoldBlock(WindowKeyframe& kf) const { return {kf.m, kManifoldSize}; }
-ParameterBlock SlidingWindow::rhoBlock(WindowLandmark& lm) { return {&lm.rho, 1}; }
+ParameterBlock SlidingWindow::landmarkBlock(WindowLandmark& lm) const {
+  return options_.ba.landmark_bearing ? ParameterBlock{lm.abr, 3, nullptr, false, true}
+                                      : ParameterBlock{&lm.abr[2], 1, nullptr, false, true};
+}
+
+std::unique_ptr<ceres::CostFunction> SlidingWindow::makeReprojection(const WindowLandmark& lm,
+                                                                     const Vec2& xy_target) const {
+  const double sigma = options_.pixel_sigma / options_.focal_px;
+  if (options_.ba.landmark_bearing) return std::make_unique<BearingReprojectionFactor>(xy_target, T_I_C_, sigma);
+  return std::make_unique<ReprojectionFactor>(Vec2(lm.abr[0], lm.abr[1]), xy_target, T_I_C_, sigma);
+}
+
+double SlidingWindow::landmarkDepth(const WindowLandmark& lm, const WindowKeyframe& kf) const {
+  const Vec3 p_Ch = Vec3(lm.abr[0], lm.abr[1], 1.0) / lm.abr[2];
+  return ((poseFromParams(kf.pose) * T_I_C_).inverse() * ((poseFromParams(lm.host->pose) * T_I_C_) * p_Ch)).z();
+}
 
 ParameterBlock SlidingWindow::xiBlock(WindowKeyframe& kf) const {
   switch (options_.mode) {
@@ -164,14 +179,12 @@ void SlidingWindow::addZeroVelocity(const Vec3& mean_w_m) {
 
 void SlidingWindow::addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations) {
   WindowKeyframe& kf = *keyframes_.back();
-  const double sigma = options_.pixel_sigma / options_.focal_px;
   for (const auto& [id, xy] : observations) {
     kf.observations[id] = xy;
     const auto lm = landmarks_.find(id);
     if (lm != landmarks_.end()) {
       WindowLandmark& l = *lm->second;
-      l.observations.push_back(
-          {&kf, std::make_unique<ReprojectionFactor>(l.host->observations.at(id), xy, T_I_C_, sigma)});
+      l.observations.push_back({&kf, makeReprojection(l, xy)});
       continue;
     }
     tracks_[id].push_back(&kf);
@@ -180,7 +193,6 @@ void SlidingWindow::addObservations(const std::vector<std::pair<std::int64_t, Ve
 }
 
 void SlidingWindow::triangulateTracks() {
-  const double sigma = options_.pixel_sigma / options_.focal_px;
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     const std::vector<WindowKeyframe*>& track = it->second;
     if (static_cast<int>(track.size()) < options_.ba.min_observations) {
@@ -197,11 +209,14 @@ void SlidingWindow::triangulateTracks() {
     auto lm = std::make_unique<WindowLandmark>();
     lm->id = it->first;
     lm->host = track.front();
-    lm->rho = 1.0 / tri.p_A_f.z();
     const Vec2& xy_host = lm->host->observations.at(lm->id);
+    lm->abr[0] = xy_host.x();
+    lm->abr[1] = xy_host.y();
+    lm->abr[2] = 1.0 / tri.p_A_f.z();
+    if (options_.ba.landmark_bearing)
+      lm->host_factor = std::make_unique<HostBearingFactor>(xy_host, options_.pixel_sigma / options_.focal_px);
     for (std::size_t i = 1; i < track.size(); ++i)
-      lm->observations.push_back(
-          {track[i], std::make_unique<ReprojectionFactor>(xy_host, track[i]->observations.at(lm->id), T_I_C_, sigma)});
+      lm->observations.push_back({track[i], makeReprojection(*lm, track[i]->observations.at(lm->id))});
     landmarks_[lm->id] = std::move(lm);
     it = tracks_.erase(it);
   }
@@ -242,9 +257,10 @@ void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>
 }
 
 void SlidingWindow::appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const {
+  if (lm.host_factor) out.push_back({lm.host_factor.get(), reprojection_loss_.get(), {landmarkBlock(lm)}});
   for (const WindowLandmark::Observation& o : lm.observations)
     out.push_back(withFirstEstimates(
-        {o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), rhoBlock(lm)}}));
+        {o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), landmarkBlock(lm)}}));
 }
 
 std::vector<ResidualTerm> SlidingWindow::terms() const {
@@ -315,7 +331,7 @@ SolveReport SlidingWindow::solve() {
   if (!landmarks_.empty()) {
     // Landmarks first: the Schur complement eliminates them.
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
-    for (const auto& [id, lm] : landmarks_) ordering->AddElementToGroup(&lm->rho, 0);
+    for (const auto& [id, lm] : landmarks_) ordering->AddElementToGroup(landmarkBlock(*lm).x, 0);
     for (const ResidualTerm& t : all)
       for (const ParameterBlock& b : t.blocks)
         if (!ordering->IsMember(b.x)) ordering->AddElementToGroup(b.x, 1);
@@ -346,16 +362,16 @@ int SlidingWindow::removeOutliers() {
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     WindowLandmark& lm = *it->second;
     auto& obs = lm.observations;
+    const double* block = landmarkBlock(lm).x;
     const auto bad = std::remove_if(obs.begin(), obs.end(), [&](const WindowLandmark::Observation& o) {
-      const double* params[3] = {lm.host->pose, o.keyframe->pose, &lm.rho};
+      const double* params[3] = {lm.host->pose, o.keyframe->pose, block};
       Vec2 r;
       o.factor->Evaluate(params, r.data(), nullptr);
-      return lm.rho <= 0.0 || o.factor->targetDepth(lm.host->pose, o.keyframe->pose, lm.rho) <= 0.0 ||
-             !r.allFinite() || r.norm() > limit;
+      return lm.rho() <= 0.0 || landmarkDepth(lm, *o.keyframe) <= 0.0 || !r.allFinite() || r.norm() > limit;
     });
     removed += static_cast<int>(obs.end() - bad);
     obs.erase(bad, obs.end());
-    if (obs.empty() || lm.rho <= 0.0) {
+    if (obs.empty() || lm.rho() <= 0.0) {
       it = landmarks_.erase(it);
     } else {
       ++it;
@@ -410,7 +426,7 @@ void SlidingWindow::marginalizeOldest() {
   for (auto& [id, lm] : landmarks_) {
     if (lm->host != &old) continue;
     hosted.push_back(id);
-    marginalized.push_back(&lm->rho);
+    marginalized.push_back(landmarkBlock(*lm).x);
     appendLandmarkTerms(*lm, terms);
   }
   // Blocks of the list that no term touches (e.g. an unobserved block) cannot be marginalized.

@@ -78,12 +78,17 @@ struct WindowKeyframe {
 struct WindowLandmark {
   std::int64_t id = 0;
   WindowKeyframe* host = nullptr;
-  double rho = 1.0;  ///< inverse depth in the host camera, 1/m
+  /// [alpha, beta, rho]: the bearing [alpha, beta, 1] and inverse depth (1/m)
+  /// in the host camera. Only rho is estimated (the bearing is the host's
+  /// observation) unless ba.landmark_bearing.
+  double abr[3] = {0.0, 0.0, 1.0};
+  double& rho() { return abr[2]; }
   struct Observation {
     WindowKeyframe* keyframe = nullptr;
-    std::unique_ptr<ReprojectionFactor> factor;
+    std::unique_ptr<ceres::CostFunction> factor;  ///< ReprojectionFactor or BearingReprojectionFactor
   };
-  std::vector<Observation> observations;  ///< the host's own is the fixed bearing, not a factor
+  std::vector<Observation> observations;  ///< in the other keyframes
+  std::unique_ptr<HostBearingFactor> host_factor;  ///< the host's observation, with ba.landmark_bearing
 };
 
 struct SolveReport {
@@ -141,7 +146,10 @@ class SlidingWindow {
   ParameterBlock speedBiasBlock(WindowKeyframe& kf) const;
   ParameterBlock xiBlock(WindowKeyframe& kf) const;
   ParameterBlock manifoldBlock(WindowKeyframe& kf) const;
-  static ParameterBlock rhoBlock(WindowLandmark& lm);
+  ParameterBlock landmarkBlock(WindowLandmark& lm) const;
+  std::unique_ptr<ceres::CostFunction> makeReprojection(const WindowLandmark& lm, const Vec2& xy_target) const;
+  /// Depth of the landmark in the camera of kf (m; <= 0: behind it).
+  double landmarkDepth(const WindowLandmark& lm, const WindowKeyframe& kf) const;
   /// The factors of keyframe k (k > 0) to k - 1 and its own.
   void appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>& out) const;
   void appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const;
