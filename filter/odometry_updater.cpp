@@ -115,10 +115,10 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   // section 6: predicted from the clones minus measured by the wheels) and H
   // is its derivative, so the update gets -r.
   const VecX r = -res.r;
-  // Taken from P and S before the update, applied after it.
+  // Taken from P and S before the update (S again: a xi release above changed P), applied after it.
   const VecX bias_correction =
-      common_mode ? commonModeBiasCorrection(
-                        state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim), S, *common_mode)
+      common_mode ? commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim),
+                                             released ? MatX(state.projectCovariance(H, blocks) + R) : S, *common_mode)
                   : VecX();
   const bool updated = state.update(H, blocks, r, R).ok();
   if (updated && common_mode) state.boxplusInPlace(bias_correction);
