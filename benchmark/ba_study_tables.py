@@ -49,6 +49,10 @@ def main():
     print()
     print("Filter-and-BA rows (montecarlo.md of each scenario):")
     print()
+    print("| scenario | ATE pos-yaw (m) filter / BA | ratio | drift % filter / BA | ratio | xi alpha RMSE filter / BA | xi worst "
+          "inside 3 sigma after 30 s filter / BA | ms per keyframe filter (median, p99) | BA (median, p99) | BA / filter "
+          "time | filter within 1.2x at >= 5x less time |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for scenario in ["short", "hills", "terrain-tour", "paper-loop"]:
         md = out / scenario / "montecarlo.md"
         if md.exists():
