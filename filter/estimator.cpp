@@ -251,26 +251,6 @@ std::vector<KeyframeEstimate> Estimator::takeEstimates() {
 // --- initialization -----------------------------------------------------------
 
 void Estimator::tryInitialize() {
-  // No gravity in the accelerometer (a dead sensor, readings in g): no
-  // attitude can come from it, so no start; said once, retried on later windows.
-  if (imu_.size() >= 2) {
-    const TimeNs t = imu_.back().t_ns;
-    const std::vector<ImuSample> window = samplesBetween(imu_, t - fromSeconds(init_window_s_), t);
-    double sum_norm = 0.0;
-    for (const ImuSample& s : window) sum_norm += s.a_m.norm();
-    const double mean_norm = sum_norm / static_cast<double>(window.size());
-    const double gravity = options_.initialization.gravity;
-    if (!window.empty() && std::abs(mean_norm / gravity - 1.0) > InitializerOptions::kMaxGravityMismatch) {
-      if (!gravity_refusal_reported_ && imu_.front().t_ns <= t - fromSeconds(init_window_s_)) {
-        std::ostringstream msg;
-        msg << "not initialized: the accelerometer's mean magnitude over the start window is " << mean_norm
-            << " m/s^2, not gravity (" << gravity << "): a dead accelerometer or readings not in m/s^2";
-        event(t, msg.str());
-        gravity_refusal_reported_ = true;
-      }
-      return;
-    }
-  }
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
   InitializerOptions init_options = options_.initialization;
@@ -279,6 +259,20 @@ void Estimator::tryInitialize() {
       initializeFromRecent(imu_, wheels_, init_window_s_, calib_.T_I_O, xi, init_options);
   if (!recent) return;  // not enough data yet
   const InitialState& init = *recent;
+  // No gravity in the accelerometer (a dead sensor, readings in g): no
+  // attitude can come from it, so no start; said once, retried on later windows.
+  const double mean_norm = init.stats.mean_a_m.norm();
+  const double gravity = options_.initialization.gravity;
+  if (std::abs(mean_norm / gravity - 1.0) > InitializerOptions::kMaxGravityMismatch) {
+    if (!gravity_refusal_reported_) {
+      std::ostringstream msg;
+      msg << "not initialized: the accelerometer's mean over the start window is " << mean_norm
+          << " m/s^2, not gravity (" << gravity << "): a dead accelerometer or readings not in m/s^2";
+      event(init.t_ns, msg.str());
+      gravity_refusal_reported_ = true;
+    }
+    return;
+  }
   const std::size_t imu_used = init.stats.imu_samples;
   initial_ = makeStateInit(init);
   state_ = std::make_unique<State>(initial_);

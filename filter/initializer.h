@@ -20,7 +20,7 @@
 namespace skidvio {
 
 struct InitializerOptions {
-  /// The estimator does not start while the mean |a_m| of the start window
+  /// The estimator does not start while |mean a_m| over the start window
   /// is off gravity by more than this fraction (a robot's mean acceleration
   /// over the window is a small part of g; a dead accelerometer or readings
   /// in g are not).

@@ -33,11 +33,13 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
     // The clones' yaw (gyro-integrated, far less noisy than the wheel yaw)
     // replaces the wheel yaw in d/dxi (docs/odometry_constraint.md).
     const Mat3 R_O0_O1 = (c0.T_G_I.R * T_I_O_.R).transpose() * (c1.T_G_I.R * T_I_O_.R);
-    const double clone_yaw = Log(R_O0_O1)(2);
-    inc.d_pose_d_xi = denoisedXiJacobian(wheels, inc, clone_yaw);
-    if (options_.common_mode_bias_compensation && inc.t_end_ns > inc.t_begin_ns)
-      common_mode = commonModeSpeedNoise(inc, denoisedSpeeds(wheels, inc, clone_yaw),
-                                         std::min(noise.speed_density, measured_speed_density_));
+    if (inc.t_end_ns > inc.t_begin_ns) {
+      // The denoised speeds once, for the Jacobian and its common-mode noise.
+      const Vec2 o = denoisedSpeeds(wheels, inc, Log(R_O0_O1)(2));
+      inc.d_pose_d_xi = constantSpeedIncrement(inc, o).d_pose_d_xi;
+      if (options_.common_mode_bias_compensation)
+        common_mode = commonModeSpeedNoise(inc, o, std::min(noise.speed_density, measured_speed_density_));
+    }
   }
   OdometryResidual res = odometryResidual(c0.T_G_I, c1.T_G_I, T_I_O_, inc, state.xi(), !options_.use_fej);
   if (options_.use_fej) {
