@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <cstdint>
 #include <iterator>
 #include <stdexcept>
 
@@ -17,23 +18,48 @@ std::string sizeText(int width, int height) { return std::to_string(width) + " x
 
 }  // namespace
 
+cv::Mat greyImage(const cv::Mat& image) {
+  cv::Mat bytes = image;
+  if (image.depth() == CV_16U) {
+    // The high byte, truncated (not rounded: 0xffff stays 255, as libpng's strip_16).
+    bytes.create(image.size(), CV_MAKETYPE(CV_8U, image.channels()));
+    const int n = image.cols * image.channels();
+    for (int r = 0; r < image.rows; ++r) {
+      const std::uint16_t* in = image.ptr<std::uint16_t>(r);
+      std::uint8_t* out = bytes.ptr<std::uint8_t>(r);
+      for (int c = 0; c < n; ++c) out[c] = static_cast<std::uint8_t>(in[c] >> 8);
+    }
+  } else if (image.depth() != CV_8U) {
+    throw std::invalid_argument("greyImage: expected an 8- or 16-bit image, got OpenCV depth " +
+                                std::to_string(image.depth()));
+  }
+  cv::Mat grey;
+  switch (bytes.channels()) {
+    case 1: return bytes;
+    case 3: cv::cvtColor(bytes, grey, cv::COLOR_BGR2GRAY); return grey;
+    case 4: cv::cvtColor(bytes, grey, cv::COLOR_BGRA2GRAY); return grey;
+    default:
+      throw std::invalid_argument("greyImage: expected 1, 3 or 4 channels, got " + std::to_string(bytes.channels()));
+  }
+}
+
 cv::Mat decodeGreyImage(const std::vector<unsigned char>& encoded) {
   if (encoded.empty()) return cv::Mat();
   // cv::imdecode reads from memory, so OpenCV never logs about the file path;
-  // a failed decode is just an empty result.
-  cv::Mat grey;
+  // a failed decode is just an empty result. Decoded as stored, so that the
+  // grey conversion is greyImage's, whatever the source.
+  cv::Mat image;
   try {
-    grey = cv::imdecode(encoded, cv::IMREAD_GRAYSCALE | cv::IMREAD_IGNORE_ORIENTATION);
+    image = cv::imdecode(encoded, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception&) {
     return cv::Mat();
   }
-  if (grey.empty()) return grey;
-  if (grey.type() != CV_8UC1) {  // defensive: IMREAD_GRAYSCALE already gives 8 bits
-    cv::Mat converted;
-    grey.convertTo(converted, CV_8U, grey.depth() == CV_16U ? 1.0 / 256.0 : 1.0);
-    grey = converted;
+  if (image.empty()) return image;
+  try {
+    return greyImage(image);
+  } catch (const std::invalid_argument&) {
+    return cv::Mat();
   }
-  return grey;
 }
 
 cv::Mat loadGreyImage(const std::string& path) {
@@ -90,11 +116,10 @@ cv::Mat ImageEqualizer::apply(const cv::Mat& grey) {
 ImageLoader::ImageLoader(const FrontendOptions& options, int expected_width, int expected_height)
     : equalizer_(options), expected_width_(expected_width), expected_height_(expected_height) {}
 
-cv::Mat ImageLoader::load(const std::string& path) {
-  const cv::Mat grey = loadGreyImage(path);
+cv::Mat ImageLoader::prepare(const cv::Mat& grey, const std::string& source) {
   if ((expected_width_ > 0 && grey.cols != expected_width_) || (expected_height_ > 0 && grey.rows != expected_height_)) {
-    throw InputError(path, "image is " + sizeText(grey.cols, grey.rows) + ", the camera resolution is " +
-                               sizeText(expected_width_, expected_height_));
+    throw InputError(source, "image is " + sizeText(grey.cols, grey.rows) + ", the camera resolution is " +
+                                 sizeText(expected_width_, expected_height_));
   }
   return equalizer_.apply(grey);
 }

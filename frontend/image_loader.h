@@ -15,11 +15,18 @@
 
 namespace skidvio {
 
+/// The 8-bit single-channel image of a decoded one: grey as it is, 16-bit
+/// keeps its high byte, BGR and BGRA through OpenCV's BGR-to-grey weights
+/// (cv::cvtColor). The one grey conversion of every image source, so an
+/// image decoded from a file and the same pixels from a ROS message
+/// (tools/ros) give the same grey bytes. Throws std::invalid_argument for
+/// another type (e.g. floating point or two channels).
+cv::Mat greyImage(const cv::Mat& image);
+
 /// Decodes an encoded image (PNG, JPEG, any format OpenCV reads) held in
-/// memory into an 8-bit single-channel image: colour is converted with
-/// OpenCV's BGR-to-grey weights, 16-bit images keep their high byte, EXIF
-/// orientation is ignored (calibration is of the raw sensor layout). Returns
-/// an empty Mat when the bytes are not a decodable image.
+/// memory as it is stored, then greyImage: EXIF orientation is ignored
+/// (calibration is of the raw sensor layout). Returns an empty Mat when the
+/// bytes are not a decodable image.
 cv::Mat decodeGreyImage(const std::vector<unsigned char>& encoded);
 
 /// The 8-bit grey image of the file at `path` (decodeGreyImage of its bytes).
@@ -64,7 +71,11 @@ class ImageLoader {
 
   /// The grey, equalized image of the file at `path`. Throws InputError naming
   /// the file when it cannot be loaded or its size is not the expected one.
-  cv::Mat load(const std::string& path);
+  cv::Mat load(const std::string& path) { return prepare(loadGreyImage(path), path); }
+
+  /// The same for an 8-bit grey image already in memory (greyImage): the size
+  /// check (InputError naming `source`, e.g. a file or a topic) and equalization.
+  cv::Mat prepare(const cv::Mat& grey, const std::string& source);
 
  private:
   ImageEqualizer equalizer_;

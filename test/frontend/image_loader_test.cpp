@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -73,6 +74,41 @@ TEST_CASE("loadGreyImage: grey and colour PNG and JPEG give 8-bit grey", "[front
   const cv::Mat from_deep = loadGreyImage(write(dir, "deep.png", deep));
   CHECK(from_deep.type() == CV_8UC1);
   CHECK(cv::norm(from_deep, grey, cv::NORM_INF) <= 1.0);
+}
+
+TEST_CASE("greyImage: one conversion for decoded files and images in memory", "[frontend]") {
+  const cv::Mat grey = ramp(64, 32, 10, 240);
+  CHECK(cv::norm(greyImage(grey), grey, cv::NORM_INF) == 0.0);
+
+  // 16 bits: the high byte, truncated.
+  cv::Mat deep(1, 3, CV_16UC1);
+  deep.at<std::uint16_t>(0, 0) = 0xffff;
+  deep.at<std::uint16_t>(0, 1) = 0x01ff;
+  deep.at<std::uint16_t>(0, 2) = 0x0080;
+  const cv::Mat from_deep = greyImage(deep);
+  REQUIRE(from_deep.type() == CV_8UC1);
+  CHECK(from_deep.at<unsigned char>(0, 0) == 255);
+  CHECK(from_deep.at<unsigned char>(0, 1) == 1);
+  CHECK(from_deep.at<unsigned char>(0, 2) == 0);
+
+  // BGR and BGRA: OpenCV's weights; the alpha channel does not count.
+  const cv::Mat bgr(2, 2, CV_8UC3, cv::Scalar(0, 0, 255));
+  CHECK(std::abs(greyImage(bgr).at<unsigned char>(1, 1) - 76) <= 1);  // 0.299 * 255
+  const cv::Mat bgra(2, 2, CV_8UC4, cv::Scalar(0, 255, 0, 7));
+  CHECK(std::abs(greyImage(bgra).at<unsigned char>(1, 1) - 150) <= 1);  // 0.587 * 255
+
+  // A colour image through a PNG file gives the very bytes of the image in
+  // memory: what makes the ROS node and `run` on an imported bag agree.
+  TempDir dir;
+  cv::Mat colour(24, 40, CV_8UC3);
+  cv::randu(colour, cv::Scalar::all(0), cv::Scalar::all(255));
+  CHECK(cv::norm(loadGreyImage(write(dir, "colour.png", colour)), greyImage(colour), cv::NORM_INF) == 0.0);
+  cv::Mat colour16;
+  colour.convertTo(colour16, CV_16UC3, 257.0);
+  CHECK(cv::norm(loadGreyImage(write(dir, "colour16.png", colour16)), greyImage(colour16), cv::NORM_INF) == 0.0);
+
+  CHECK_THROWS_AS(greyImage(cv::Mat(2, 2, CV_32FC1, cv::Scalar(0.5))), std::invalid_argument);
+  CHECK_THROWS_AS(greyImage(cv::Mat(2, 2, CV_8UC2, cv::Scalar(1, 2))), std::invalid_argument);
 }
 
 TEST_CASE("loadGreyImage: errors name the file", "[frontend]") {
