@@ -3,9 +3,8 @@
 #include <chrono>
 #include <optional>
 
-#include "frontend/feature_tracker.h"
-#include "frontend/gyro_rotation_integrator.h"
 #include "frontend/image_loader.h"
+#include "tools/run/sensor_pipeline.h"
 #include "tools/run/thread_cpu_clock.h"
 
 namespace skidvio {
@@ -13,76 +12,61 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// One stream of samples with a look-ahead of one, so streams can be merged by
-// time; offset_ns puts its stamps on the IMU's clock (wheels.time_offset_s).
+// One dataset stream, read ahead by one sample into the merge queue.
 template <class Reader, class Sample>
 struct Stream {
   std::optional<Reader> reader;
-  Sample next;
-  bool has_next = false;
-  TimeNs offset_ns = 0;
-  void advance() {
-    has_next = reader && reader->next(next);
-    if (has_next) next.t_ns += offset_ns;
+  bool ended = false;
+  /// Pushes the next sample unless the queue holds one of this stream already.
+  void refill(TimeOrderedQueue& queue, SensorStream stream) {
+    if (ended || queue.queued(stream) > 0) return;
+    Sample next;
+    ended = !reader || !reader->next(next);
+    if (!ended) queue.push(next);
   }
-  TimeNs t() const { return has_next ? next.t_ns : std::numeric_limits<TimeNs>::max(); }
+  ReadStats stats() const { return reader ? reader->stats() : ReadStats(); }
 };
 
-// The camera: either tracks.csv frames or image entries that are decoded and
-// tracked on demand.
-class CameraInput {
+CameraSource resolveSource(const Dataset& dataset, CameraSource source, const RunConfig& config) {
+  if (source == CameraSource::kAuto)
+    source = dataset.has(DatasetFile::kTracks)   ? CameraSource::kTracks
+             : dataset.has(DatasetFile::kImages) ? CameraSource::kImages
+                                                 : CameraSource::kNone;
+  return config.filter.use_camera ? source : CameraSource::kNone;
+}
+
+CameraFeed feedOf(CameraSource source) {
+  return source == CameraSource::kTracks ? CameraFeed::kTracks
+         : source == CameraSource::kImages ? CameraFeed::kImages
+                                           : CameraFeed::kNone;
+}
+
+// The camera stream: tracks.csv frames, or cam0/data.csv entries whose file
+// is decoded only if the pipeline asks.
+class CameraStream {
  public:
-  CameraInput(const Dataset& dataset, CameraSource source, const RunConfig& config, const Calibration& calib) {
-    if (source == CameraSource::kAuto)
-      source = dataset.has(DatasetFile::kTracks)   ? CameraSource::kTracks
-               : dataset.has(DatasetFile::kImages) ? CameraSource::kImages
-                                                   : CameraSource::kNone;
-    if (!config.filter.use_camera) source = CameraSource::kNone;
-    used_ = source;
-    offset_ns_ = fromSeconds(config.base.robot.camera.time_offset_s);
-    if (source == CameraSource::kTracks) {
-      tracks_.emplace(dataset.openTracks());
-      advance();
-    } else if (source == CameraSource::kImages) {
-      images_.emplace(dataset.openImages());
-      layout_ = dataset.layout();
-      loader_.emplace(config.frontend, calib.camera->width(), calib.camera->height());
-      tracker_.emplace(config.frontend, calib.camera);
-      R_I_C_ = calib.T_I_C.R;
-      advance();
-    }
+  CameraStream(const Dataset& dataset, CameraSource source) : layout_(dataset.layout()) {
+    if (source == CameraSource::kTracks) tracks_.emplace(dataset.openTracks());
+    if (source == CameraSource::kImages) images_.emplace(dataset.openImages());
   }
-  CameraSource used() const { return used_; }
-  TimeNs t() const { return has_next_ ? t_next_ : std::numeric_limits<TimeNs>::max(); }
-
-  /// The gyro between two tracked images, for the frontend's rotation-aided
-  /// KLT (bias from the filter once it has one).
-  void addImu(const ImuSample& sample, const Estimator& estimator) {
-    if (!images_) return;
-    gyro_.add(sample, estimator.state() ? estimator.state()->imu().b_g : Vec3::Zero());
-  }
-
-  /// Feeds the next frame to the estimator (decoding only wanted images).
-  void feed(Estimator& estimator, RunSummary& summary) {
+  void refill(TimeOrderedQueue& queue) {
+    if (ended_ || queue.queued(SensorStream::kCamera) > 0) return;
+    CameraSample sample;
     if (tracks_) {
-      estimator.addFrame(frame_);
+      FeatureFrame frame;
+      ended_ = !tracks_->next(frame);
+      sample.t_ns = frame.t_ns;
+      sample.tracks = std::move(frame);
     } else if (images_) {
-      if (estimator.wantsFrame(image_.t_ns)) {
-        const double t0 = threadCpuSeconds();
-        const cv::Mat grey = loader_->load(layout_.imagePath(image_).string());
-        const double t1 = threadCpuSeconds();
-        std::optional<Mat3> R_Ccur_Cprev;
-        if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(image_.t_ns), R_I_C_);
-        const FeatureFrame frame = tracker_->track(image_.t_ns, grey, nullptr, R_Ccur_Cprev);
-        gyro_.restart(image_.t_ns);
-        summary.decode_ms.add(1e3 * (t1 - t0));
-        summary.tracking_ms.add(1e3 * (threadCpuSeconds() - t1));
-        estimator.addFrame(frame);
-      } else {
-        estimator.addFrame(FeatureFrame{image_.t_ns, {}});  // counted, skipped unseen
-      }
+      ImageEntry entry;
+      ended_ = !images_->next(entry);
+      sample.t_ns = entry.t_ns;
+      sample.source = layout_.imagePath(entry).string();
+      sample.load_grey = [path = sample.source] { return loadGreyImage(path); };
+    } else {
+      ended_ = true;
     }
-    advance();
+    if (!ended_) queue.push(std::move(sample));
   }
   ReadStats stats() const {
     if (tracks_) return tracks_->stats();
@@ -91,109 +75,76 @@ class CameraInput {
   }
 
  private:
-  // Frame stamps on the IMU's clock (camera.time_offset_s).
-  void advance() {
-    if (tracks_) {
-      has_next_ = tracks_->next(frame_);
-      frame_.t_ns += offset_ns_;
-      t_next_ = frame_.t_ns;
-    } else if (images_) {
-      has_next_ = images_->next(image_);
-      image_.t_ns += offset_ns_;
-      t_next_ = image_.t_ns;
-    }
-  }
-
-  CameraSource used_ = CameraSource::kNone;
+  DatasetLayout layout_;
   std::optional<TracksReader> tracks_;
   std::optional<ImageListReader> images_;
-  DatasetLayout layout_{""};
-  std::optional<ImageLoader> loader_;
-  std::optional<FeatureTracker> tracker_;
-  GyroRotationIntegrator gyro_;
-  Mat3 R_I_C_ = Mat3::Identity();
-  FeatureFrame frame_;
-  ImageEntry image_;
-  bool has_next_ = false;
-  TimeNs t_next_ = 0;
-  TimeNs offset_ns_ = 0;
+  bool ended_ = false;
 };
 
 }  // namespace
 
+TimeOrderedQueueOptions queueOptionsFor(const RunConfig& config) {
+  TimeOrderedQueueOptions o;
+  o.wheel_offset_ns = fromSeconds(config.base.robot.wheels.time_offset_s);
+  o.camera_offset_ns = fromSeconds(config.base.robot.camera.time_offset_s);
+  return o;
+}
+
 RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,
                       const RunCallbacks& callbacks) {
   const Dataset dataset(dataset_dir, config.base.dataset.timestamp_policy);
-  const Calibration calib = calibrationFromRobot(config.base.robot);
-  Estimator estimator(config.filter, calib);
+  RunSummary summary;
+  summary.camera_used = resolveSource(dataset, source, config);
+  SensorPipeline pipeline(config, feedOf(summary.camera_used), {callbacks.on_keyframe, callbacks.on_imu_pose});
 
+  // The streams are sorted files: one sample of each in the queue, the
+  // earliest processed next (TimeOrderedQueue::popEarliest).
+  TimeOrderedQueue queue(queueOptionsFor(config));
   Stream<ImuReader, ImuSample> imu;
   imu.reader.emplace(dataset.openImu());
-  imu.advance();
   Stream<WheelReader, WheelSample> wheels;
-  wheels.offset_ns = fromSeconds(config.base.robot.wheels.time_offset_s);
   wheels.reader.emplace(dataset.openWheels());
-  wheels.advance();
-  CameraInput camera(dataset, source, config, calib);
+  CameraStream camera(dataset, summary.camera_used);
 
-  RunSummary summary;
-  summary.camera_used = camera.used();
   const Clock::time_point wall0 = Clock::now();
   const double cpu0 = threadCpuSeconds();
   Clock::time_point last_progress = wall0;
   TimeNs first_t = -1, last_t = 0;
-
-  auto drain = [&] {
-    for (const KeyframeEstimate& e : estimator.takeEstimates()) {
-      summary.estimator_cpu_s += e.timing.total_ms * 1e-3;
-      if (callbacks.on_keyframe) callbacks.on_keyframe(e);
-    }
-  };
-  while (imu.has_next || wheels.has_next || camera.t() != std::numeric_limits<TimeNs>::max()) {
+  while (true) {
+    imu.refill(queue, SensorStream::kImu);
+    wheels.refill(queue, SensorStream::kWheels);
+    camera.refill(queue);
+    if (queue.empty()) break;
     if (callbacks.should_stop && callbacks.should_stop()) {
       summary.interrupted = true;
       break;
     }
-    // Merge by time; at equal stamps IMU first, then wheels, then the camera,
-    // so a frame finds the motion data up to its own time.
-    const TimeNs t = std::min({imu.t(), wheels.t(), camera.t()});
-    if (imu.t() == t) {
-      estimator.addImu(imu.next);
-      camera.addImu(imu.next, estimator);
-      imu.advance();
-      if (callbacks.on_imu_pose) {
-        drain();  // keyframes first: an IMU-rate pose never comes before an earlier keyframe
-        if (const std::optional<StampedPose> T_G_O = estimator.predictedPoseAtLatestImu())
-          callbacks.on_imu_pose(*T_G_O);
-      }
-    } else if (wheels.t() == t) {
-      estimator.addWheel(wheels.next);
-      wheels.advance();
-    } else {
-      camera.feed(estimator, summary);
-    }
+    const SensorSample sample = *queue.popEarliest();
+    const TimeNs t = stampOf(sample);
+    pipeline.process(sample);
     if (first_t < 0) first_t = t;
     last_t = t;
-    drain();
     if (callbacks.on_progress) {
       const Clock::time_point now = Clock::now();
       if (std::chrono::duration<double>(now - last_progress).count() >= callbacks.progress_interval_s) {
         last_progress = now;
         callbacks.on_progress({t, toSeconds(t - first_t), std::chrono::duration<double>(now - wall0).count(),
-                               estimator.counters().keyframes});
+                               pipeline.estimator().counters().keyframes});
       }
     }
   }
-  estimator.finish();
-  drain();
+  pipeline.finish();
 
   summary.data_duration_s = first_t >= 0 ? toSeconds(last_t - first_t) : 0.0;
   summary.wall_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   summary.cpu_s = threadCpuSeconds() - cpu0;
-  summary.counters = estimator.counters();
-  summary.events = estimator.events();
-  summary.imu_stats = imu.reader->stats();
-  summary.wheel_stats = wheels.reader->stats();
+  summary.estimator_cpu_s = pipeline.estimatorCpuS();
+  summary.decode_ms = pipeline.decodeMs();
+  summary.tracking_ms = pipeline.trackingMs();
+  summary.counters = pipeline.estimator().counters();
+  summary.events = pipeline.estimator().events();
+  summary.imu_stats = imu.stats();
+  summary.wheel_stats = wheels.stats();
   summary.camera_stats = camera.stats();
   return summary;
 }

@@ -1,9 +1,10 @@
 #pragma once
-/// Runs the estimator over a dataset folder (`skidvio run`, issue 8): streams
-/// IMU, wheels and camera in time order into the Estimator and hands every
-/// keyframe estimate to a sink. The camera input is cam0/tracks.csv when
-/// present (simulator) or the images of cam0/data.csv through the frontend;
-/// an image is decoded only when the estimator wants the frame.
+/// Runs the estimator over a dataset folder (`skidvio run`, issue 8): merges
+/// IMU, wheels and camera in time order (TimeOrderedQueue) into the
+/// SensorPipeline, which the ROS node shares, and hands every keyframe
+/// estimate to a sink. The camera input is cam0/tracks.csv when present
+/// (simulator) or the images of cam0/data.csv through the frontend; an image
+/// is decoded only when the estimator wants the frame.
 #include <functional>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "filter/estimator.h"
 #include "tools/run/latency_histogram.h"
 #include "tools/run/run_config.h"
+#include "tools/run/time_ordered_queue.h"
 
 namespace skidvio {
 
@@ -56,6 +58,10 @@ struct RunCallbacks {
   /// Asked between samples; true ends the run cleanly there (SIGINT/SIGTERM).
   std::function<bool()> should_stop;
 };
+
+/// The merge queue options of a config: the wheel and camera time offsets
+/// (the window is unused offline: the streams are sorted files).
+TimeOrderedQueueOptions queueOptionsFor(const RunConfig& config);
 
 /// Runs `config` over the dataset at `dataset_dir`. Throws InputError for an
 /// unusable dataset or config (naming file and line); faults inside the data

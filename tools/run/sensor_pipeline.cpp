@@ -1,0 +1,81 @@
+#include "tools/run/sensor_pipeline.h"
+
+#include <stdexcept>
+#include <utility>
+
+#include "filter/estimator_config.h"
+#include "tools/run/thread_cpu_clock.h"
+
+namespace skidvio {
+
+SensorPipeline::SensorPipeline(const RunConfig& config, CameraFeed feed, PipelineSinks sinks)
+    : feed_(feed),
+      sinks_(std::move(sinks)),
+      calib_(calibrationFromRobot(config.base.robot)),
+      estimator_(config.filter, calib_) {
+  if (feed_ == CameraFeed::kImages) {
+    if (!calib_.camera) throw std::invalid_argument("SensorPipeline: images need the robot config's camera");
+    loader_.emplace(config.frontend, calib_.camera->width(), calib_.camera->height());
+    tracker_.emplace(config.frontend, calib_.camera);
+  }
+}
+
+void SensorPipeline::process(const SensorSample& sample) {
+  switch (streamOf(sample)) {
+    case SensorStream::kImu: processImu(std::get<ImuSample>(sample)); break;
+    case SensorStream::kWheels: estimator_.addWheel(std::get<WheelSample>(sample)); break;
+    case SensorStream::kCamera: processFrame(std::get<CameraSample>(sample)); break;
+  }
+  drain();
+}
+
+void SensorPipeline::processImu(const ImuSample& sample) {
+  estimator_.addImu(sample);
+  // The gyro between two tracked images, for the frontend's rotation-aided
+  // KLT (bias from the filter once it has one).
+  if (tracker_) gyro_.add(sample, estimator_.state() ? estimator_.state()->imu().b_g : Vec3::Zero());
+  if (sinks_.on_imu_pose) {
+    drain();  // keyframes first: an IMU-rate pose never comes before an earlier keyframe
+    if (const std::optional<StampedPose> T_G_O = estimator_.predictedPoseAtLatestImu()) sinks_.on_imu_pose(*T_G_O);
+  }
+}
+
+void SensorPipeline::processFrame(const CameraSample& frame) {
+  if (frame.tracks) {
+    if (feed_ != CameraFeed::kTracks) throw std::invalid_argument("SensorPipeline: pre-tracked frame without a tracks feed");
+    FeatureFrame features = *frame.tracks;
+    features.t_ns = frame.t_ns;
+    estimator_.addFrame(features);
+    return;
+  }
+  if (feed_ != CameraFeed::kImages || !frame.load_grey)
+    throw std::invalid_argument("SensorPipeline: camera image without an image feed");
+  if (!estimator_.wantsFrame(frame.t_ns)) {
+    estimator_.addFrame(FeatureFrame{frame.t_ns, {}});  // counted, skipped unseen
+    return;
+  }
+  const double t0 = threadCpuSeconds();
+  const cv::Mat grey = loader_->prepare(frame.load_grey(), frame.source);
+  const double t1 = threadCpuSeconds();
+  std::optional<Mat3> R_Ccur_Cprev;
+  if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(frame.t_ns), calib_.T_I_C.R);
+  const FeatureFrame features = tracker_->track(frame.t_ns, grey, nullptr, R_Ccur_Cprev);
+  gyro_.restart(frame.t_ns);
+  decode_ms_.add(1e3 * (t1 - t0));
+  tracking_ms_.add(1e3 * (threadCpuSeconds() - t1));
+  estimator_.addFrame(features);
+}
+
+void SensorPipeline::finish() {
+  estimator_.finish();
+  drain();
+}
+
+void SensorPipeline::drain() {
+  for (const KeyframeEstimate& e : estimator_.takeEstimates()) {
+    estimator_cpu_s_ += e.timing.total_ms * 1e-3;
+    if (sinks_.on_keyframe) sinks_.on_keyframe(e);
+  }
+}
+
+}  // namespace skidvio
