@@ -22,8 +22,7 @@
 
 #include "core/dataset.h"
 #include "core/error.h"
-#include "tools/bag/image_conversion.h"
-#include "tools/bag/wheel_speeds.h"
+#include "tools/bag/message_conversion.h"
 
 namespace skidvio::bag {
 
@@ -75,10 +74,6 @@ class StreamBuffer {
   TimeNs max_t_ns_ = std::numeric_limits<TimeNs>::min();
 };
 
-std::string withoutLeadingSlash(const std::string& frame) {
-  return (!frame.empty() && frame[0] == '/') ? frame.substr(1) : frame;
-}
-
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
@@ -87,16 +82,17 @@ std::string joined(const std::vector<std::string>& names) {
 
 class Importer {
  public:
-  Importer(const std::string& bag_path, const BagImportOptions& options) : path_(bag_path), options_(options) {}
+  Importer(const std::string& bag_path, const BagImportOptions& options)
+      : path_(bag_path), options_(options), imu_convert_(options), wheel_convert_(options) {}
 
   BagImportReport run(const std::filesystem::path& out_dir);
 
  private:
   TimeNs stamp(const ros::Time& header_stamp, const rosbag::MessageInstance& m, StreamReport& r) const {
-    if (options_.stamp == StampSource::kHeader && !header_stamp.isZero())
-      return static_cast<TimeNs>(header_stamp.toNSec());
-    if (options_.stamp == StampSource::kHeader) ++r.bag_time_stamps;
-    return static_cast<TimeNs>(m.getTime().toNSec());
+    bool zero = false;
+    const TimeNs t = messageStamp(header_stamp, static_cast<TimeNs>(m.getTime().toNSec()), options_.stamp, &zero);
+    if (zero) ++r.bag_time_stamps;
+    return t;
   }
   InputError error(const StreamReport& r, const std::string& problem) const {
     return InputError(path_, r.stream + " (" + r.topic + "): " + problem);
@@ -123,101 +119,49 @@ class Importer {
   StreamBuffer<WheelSample> wheels_;
   StreamBuffer<ImageEntry> images_;
   StreamBuffer<GeodeticFix> fixes_;
-  std::set<std::string> imu_frames_;
-  std::size_t imu_rotated_ = 0, imu_no_data_ = 0, wheel_unusable_ = 0, gps_no_fix_ = 0, gps_invalid_ = 0;
-  std::optional<WheelJoints> joints_;
+  ImuConverter imu_convert_;
+  WheelConverter wheel_convert_;
+  std::size_t gps_no_fix_ = 0, gps_invalid_ = 0;
   std::unordered_set<TimeNs> image_stamps_;
 };
 
 void Importer::checkOptions(const TopicSelection& s) const {
-  if (s.wheels_type == msg_type::kJointState) {
-    if (!(options_.wheel_radius > 0.0))
-      throw InputError(path_, "wheel0 from sensor_msgs/JointState (" + s.wheels +
-                                  ") needs the wheel radius: give --config robot.yaml (kinematics.wheel_radius), "
-                                  "wheels.wheel_radius in the bag-import YAML, or --wheel-radius");
-    if (options_.left_joints.empty() != options_.right_joints.empty())
-      throw InputError(path_, "give the wheel joints of both sides (left_joints and right_joints), or neither");
-  }
-  if (s.wheels_type == msg_type::kOdometry && !(options_.effective_track_width > 0.0))
-    throw InputError(path_, "wheel0 from nav_msgs/Odometry (" + s.wheels +
-                                ") needs the controller's effective track width: wheels.effective_track_width or "
-                                "wheels.track_width_multiplier with --config robot.yaml (or --effective-track-width, "
-                                "--track-width-multiplier)");
+  const std::string missing = missingWheelOptions(s.wheels_type, s.wheels, options_);
+  if (!missing.empty()) throw InputError(path_, missing);
 }
 
 void Importer::onImu(const rosbag::MessageInstance& m) {
   const sensor_msgs::Imu::ConstPtr msg = m.instantiate<sensor_msgs::Imu>();
   ++imu_report_.messages;
-  // sensor_msgs/Imu: covariance[0] == -1 means "this field is not provided".
-  if (msg->angular_velocity_covariance[0] == -1.0 || msg->linear_acceleration_covariance[0] == -1.0) {
-    ++imu_no_data_;
-    ++imu_report_.skipped;
-    return;
+  std::optional<ImuSample> s;
+  try {
+    s = imu_convert_.convert(*msg, stamp(msg->header.stamp, m, imu_report_));
+  } catch (const std::invalid_argument& e) {
+    throw error(imu_report_, e.what());
   }
-  ImuSample s;
-  s.t_ns = stamp(msg->header.stamp, m, imu_report_);
-  const Vec3 w_M(msg->angular_velocity.x, msg->angular_velocity.y, msg->angular_velocity.z);
-  const Vec3 a_M(msg->linear_acceleration.x, msg->linear_acceleration.y, msg->linear_acceleration.z);
-  if (!w_M.allFinite() || !a_M.allFinite()) {
-    ++imu_report_.skipped;
-    return;
-  }
-  const std::string frame = withoutLeadingSlash(msg->header.frame_id);
-  imu_frames_.insert(frame);
-  bool rotate = true;
-  if (!options_.imu_frame_id.empty()) {
-    rotate = frame != withoutLeadingSlash(options_.imu_frame_id);
-    if (rotate && !options_.has_R_I_M)
-      throw error(imu_report_, "message frame '" + frame + "' is not the IMU frame '" + options_.imu_frame_id +
-                                   "' and no rotation from it is given (imu.R_I_M or --imu-rotation)");
-  }
-  if (rotate && options_.has_R_I_M) ++imu_rotated_;
-  s.w_m = rotate ? Vec3(options_.R_I_M * w_M) : w_M;
-  s.a_m = rotate ? Vec3(options_.R_I_M * a_M) : a_M;
-  imu_.add(s, imu_report_);
+  if (s) imu_.add(*s, imu_report_);
+  else ++imu_report_.skipped;
 }
 
 void Importer::onJointState(const rosbag::MessageInstance& m) {
   const sensor_msgs::JointState::ConstPtr msg = m.instantiate<sensor_msgs::JointState>();
   ++wheel_report_.messages;
-  if (!joints_) {
-    if (!options_.left_joints.empty()) {
-      joints_ = WheelJoints{options_.left_joints, options_.right_joints};
-    } else if (!msg->name.empty()) {
-      try {
-        joints_ = detectWheelJoints(msg->name);
-      } catch (const std::invalid_argument& e) {
-        throw error(wheel_report_, e.what());
-      }
-    }
+  std::optional<WheelSample> s;
+  try {
+    s = wheel_convert_.convert(*msg, stamp(msg->header.stamp, m, wheel_report_));
+  } catch (const std::invalid_argument& e) {
+    throw error(wheel_report_, e.what());
   }
-  if (!joints_) {
-    ++wheel_unusable_;
-    ++wheel_report_.skipped;
-    return;
-  }
-  const std::optional<TrackSpeeds> speeds =
-      trackSpeedsFromJoints(msg->name, msg->velocity, *joints_, options_.wheel_radius);
-  if (!speeds) {
-    ++wheel_unusable_;
-    ++wheel_report_.skipped;
-    return;
-  }
-  wheels_.add({stamp(msg->header.stamp, m, wheel_report_), speeds->v_left, speeds->v_right}, wheel_report_);
+  if (s) wheels_.add(*s, wheel_report_);
+  else ++wheel_report_.skipped;
 }
 
 void Importer::onOdometry(const rosbag::MessageInstance& m) {
   const nav_msgs::Odometry::ConstPtr msg = m.instantiate<nav_msgs::Odometry>();
   ++wheel_report_.messages;
-  const double v = msg->twist.twist.linear.x;
-  const double w = msg->twist.twist.angular.z;
-  if (!std::isfinite(v) || !std::isfinite(w)) {
-    ++wheel_unusable_;
-    ++wheel_report_.skipped;
-    return;
-  }
-  const TrackSpeeds speeds = trackSpeedsFromTwist(v, w, options_.effective_track_width);
-  wheels_.add({stamp(msg->header.stamp, m, wheel_report_), speeds.v_left, speeds.v_right}, wheel_report_);
+  if (const std::optional<WheelSample> s = wheel_convert_.convert(*msg, stamp(msg->header.stamp, m, wheel_report_)))
+    wheels_.add(*s, wheel_report_);
+  else ++wheel_report_.skipped;
 }
 
 void Importer::onImage(const rosbag::MessageInstance& m, DatasetWriter& out) {
@@ -227,11 +171,10 @@ void Importer::onImage(const rosbag::MessageInstance& m, DatasetWriter& out) {
   try {
     if (const sensor_msgs::Image::ConstPtr raw = m.instantiate<sensor_msgs::Image>()) {
       t_ns = stamp(raw->header.stamp, m, cam_report_);
-      image = imageFromRaw(raw->encoding, raw->width, raw->height, raw->step, raw->is_bigendian != 0,
-                           raw->data.data(), raw->data.size());
+      image = imageFromMessage(*raw);
     } else if (const sensor_msgs::CompressedImage::ConstPtr c = m.instantiate<sensor_msgs::CompressedImage>()) {
       t_ns = stamp(c->header.stamp, m, cam_report_);
-      image = imageFromCompressed(c->format, c->data);
+      image = imageFromMessage(*c);
     }
   } catch (const std::invalid_argument& e) {
     throw error(cam_report_, "message " + std::to_string(cam_report_.messages) + ": " + e.what());
@@ -317,22 +260,22 @@ BagImportReport Importer::run(const std::filesystem::path& out_dir) {
   }
   out.close();
 
-  if (!imu_frames_.empty()) {
+  if (!imu_convert_.framesSeen().empty()) {
     std::vector<std::string> frames;
-    for (const std::string& f : imu_frames_) frames.push_back(f.empty() ? "(empty)" : f);
+    for (const std::string& f : imu_convert_.framesSeen()) frames.push_back(f.empty() ? "(empty)" : f);
     std::string note = "message frames: " + joined(frames);
-    if (imu_rotated_ > 0) note += "; " + std::to_string(imu_rotated_) + " rotated by R_I_M";
+    if (imu_convert_.rotated() > 0) note += "; " + std::to_string(imu_convert_.rotated()) + " rotated by R_I_M";
     imu_report_.notes.push_back(note);
   }
-  if (imu_no_data_ > 0)
-    imu_report_.notes.push_back(std::to_string(imu_no_data_) + " without angular velocity or acceleration");
-  if (joints_)
-    wheel_report_.notes.push_back("left joints: " + joined(joints_->left) + "; right joints: " +
-                                  joined(joints_->right) + "; radius " + std::to_string(options_.wheel_radius) + " m");
+  if (imu_convert_.withoutData() > 0)
+    imu_report_.notes.push_back(std::to_string(imu_convert_.withoutData()) + " without angular velocity or acceleration");
+  if (const std::optional<WheelJoints>& joints = wheel_convert_.joints())
+    wheel_report_.notes.push_back("left joints: " + joined(joints->left) + "; right joints: " + joined(joints->right) +
+                                  "; radius " + std::to_string(options_.wheel_radius) + " m");
   if (s.wheels_type == msg_type::kOdometry)
     wheel_report_.notes.push_back("effective track width " + std::to_string(options_.effective_track_width) + " m");
-  if (wheel_unusable_ > 0)
-    wheel_report_.notes.push_back(std::to_string(wheel_unusable_) + " without usable wheel velocities");
+  if (wheel_convert_.unusable() > 0)
+    wheel_report_.notes.push_back(std::to_string(wheel_convert_.unusable()) + " without usable wheel velocities");
   if (gps_no_fix_ > 0) gps_report_.notes.push_back(std::to_string(gps_no_fix_) + " without a fix (status < 0)");
   if (gps_invalid_ > 0) gps_report_.notes.push_back(std::to_string(gps_invalid_) + " with invalid coordinates");
 
