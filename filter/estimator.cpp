@@ -241,6 +241,27 @@ std::optional<StampedPose> Estimator::predictedPoseAtLatestImu() {
   return StampedPose{imu_rate_.timeNs(), odometerPose(x)};
 }
 
+std::optional<ImuRatePrediction> Estimator::predictedAtLatestImu() {
+  if (!initialized() || imu_.empty()) return std::nullopt;
+  ImuRatePrediction p;
+  p.x = imu_rate_.predict(state_->imu(), state_->timeNs(), imu_, propagator_);
+  p.t_ns = imu_rate_.timeNs();
+  p.T_G_O = odometerPose(p.x);
+  p.P_imu = imu_rate_.covariance(state_->covarianceOf({State::imuBlock()}), imu_, propagator_);
+  p.P_O = odometerPoseCovariance(p.x, p.P_imu.topLeftCorner<ImuErr::kPoseDim, ImuErr::kPoseDim>());
+  return p;
+}
+
+Mat6 Estimator::odometerPoseCovariance(const ImuState& x, const Mat6& P_pose_I) const {
+  // [dtheta_O; dp_G_O] = J [dtheta_I; dp_G_I]: dtheta_O = R_O_I dtheta_I,
+  // dp_G_O = dp_G_I - R_G_I [p_I_O]x dtheta_I.
+  Mat6 J = Mat6::Zero();
+  J.block<3, 3>(kPoseRotOffset, kPoseRotOffset) = calib_.T_I_O.R.transpose();
+  J.block<3, 3>(kPosePosOffset, kPoseRotOffset) = -x.R_G_I * skew(calib_.T_I_O.p);
+  J.block<3, 3>(kPosePosOffset, kPosePosOffset) = Mat3::Identity();
+  return J * P_pose_I * J.transpose();
+}
+
 std::vector<KeyframeEstimate> Estimator::takeEstimates() {
   std::vector<KeyframeEstimate> out;
   out.swap(estimates_);
@@ -509,14 +530,7 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
   const ImuState& x = state_->imu();
   e.t_ns = state_->timeNs();
   e.T_G_O = odometerPose(x);
-  // [dtheta_O; dp_G_O] = J [dtheta_I; dp_G_I]: dtheta_O = R_O_I dtheta_I,
-  // dp_G_O = dp_G_I - R_G_I [p_I_O]x dtheta_I.
-  Mat6 J = Mat6::Zero();
-  J.block<3, 3>(kPoseRotOffset, kPoseRotOffset) = calib_.T_I_O.R.transpose();
-  J.block<3, 3>(kPosePosOffset, kPoseRotOffset) = -x.R_G_I * skew(calib_.T_I_O.p);
-  J.block<3, 3>(kPosePosOffset, kPosePosOffset) = Mat3::Identity();
-  const MatX P_I = state_->covarianceOf({State::imuPoseBlock()});
-  e.P_O = J * P_I * J.transpose();
+  e.P_O = odometerPoseCovariance(x, state_->covarianceOf({State::imuPoseBlock()}));
   e.v_G_I = x.v_G_I;
   e.b_g = x.b_g;
   e.b_a = x.b_a;

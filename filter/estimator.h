@@ -72,6 +72,16 @@ struct KeyframeEstimate {
   KeyframeTiming timing;
 };
 
+/// The filter's prediction at the latest IMU sample
+/// (Estimator::predictedAtLatestImu): mean and pose covariance between updates.
+struct ImuRatePrediction {
+  TimeNs t_ns = 0;
+  ImuState x;                  ///< IMU mean
+  Pose T_G_O;                  ///< robot base pose, as KeyframeEstimate::T_G_O
+  Mat6 P_O = Mat6::Zero();     ///< covariance of [dtheta_O; dp_G_O], as KeyframeEstimate::P_O
+  Mat15 P_imu = Mat15::Zero(); ///< the IMU block (ImuErr order) it comes from
+};
+
 /// Counts of everything that did not go as planned, and of the work done.
 struct EstimatorCounters {
   long imu_samples = 0, wheel_samples = 0, frames = 0;
@@ -136,6 +146,15 @@ class Estimator {
   /// nullopt before initialization. Not const: it advances the predictor's
   /// cache, a few IMU steps per call; costs nothing unless called.
   std::optional<StampedPose> predictedPoseAtLatestImu();
+  /// The same prediction with the IMU mean and the covariance of the last
+  /// update propagated alongside (ImuRatePredictor::covariance, 15x15 per
+  /// IMU step); the mean and pose equal predictedPoseAtLatestImu's.
+  std::optional<ImuRatePrediction> predictedAtLatestImu();
+  /// The propagator of the IMU-rate prediction, for callers that carry it
+  /// further through samples not yet added (the ROS node's look-ahead).
+  const ImuPropagator& propagator() const { return propagator_; }
+  /// Covariance of [dtheta_O; dp_G_O] from the IMU pose block of x (T_G_O = T_G_I T_I_O).
+  Mat6 odometerPoseCovariance(const ImuState& x, const Mat6& P_pose_I) const;
 
  private:
   struct PendingKeyframe {

@@ -19,6 +19,7 @@ const ImuState& ImuRatePredictor::predict(const ImuState& x_filter, TimeNs t_fil
     // A new update (or the first call): start again from the filter's mean.
     base_ = x_filter;
     base_t_ns_ = t_filter_ns;
+    ++restarts_;
     x_ = x_filter;
     t_ns_ = t_filter_ns;
   }
@@ -30,6 +31,24 @@ const ImuState& ImuRatePredictor::predict(const ImuState& x_filter, TimeNs t_fil
     t_ns_ = t1_ns;
   }
   return x_;
+}
+
+const Mat15& ImuRatePredictor::covariance(const Mat15& P_filter, const std::vector<ImuSample>& samples,
+                                          const ImuPropagator& propagator) {
+  if (cov_restart_ != restarts_) {
+    cov_restart_ = restarts_;
+    P_ = P_filter;
+    cov_x_ = base_;
+    cov_t_ns_ = base_t_ns_;
+  }
+  if (t_ns_ > cov_t_ns_) {
+    const ImuPropagation step = propagator.propagateImu(cov_x_, cov_x_, samples, cov_t_ns_, t_ns_);
+    P_ = step.Phi * P_ * step.Phi.transpose() + step.Qd;
+    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    cov_x_ = step.imu;
+    cov_t_ns_ = t_ns_;
+  }
+  return P_;
 }
 
 }  // namespace skidvio

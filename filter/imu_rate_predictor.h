@@ -31,11 +31,27 @@ class ImuRatePredictor {
   /// Time of the last prediction (ns); -1 before the first.
   TimeNs timeNs() const { return t_ns_; }
 
+  /// The IMU block of the covariance (15x15, ImuErr order) at timeNs(): the
+  /// filter's P_filter (of the x_filter last given to predict) carried
+  /// through the same samples, P <- Phi P Phi^T + Qd
+  /// (ImuPropagator::propagateImu, Phi at the current estimates rather than
+  /// FEJ: an output, never fed back). Exact for the marginal of the IMU
+  /// block, which the other states do not enter. Call after predict;
+  /// incremental like it.
+  const Mat15& covariance(const Mat15& P_filter, const std::vector<ImuSample>& samples,
+                          const ImuPropagator& propagator);
+
  private:
   ImuState base_;          ///< the filter's mean the prediction started from
   TimeNs base_t_ns_ = -1;  ///< and its time
+  long restarts_ = 0;      ///< counts the restarts from the filter
   ImuState x_;             ///< the prediction at t_ns_
   TimeNs t_ns_ = -1;
+  // The covariance, propagated up to cov_t_ns_ from the restart cov_restart_.
+  Mat15 P_ = Mat15::Zero();
+  ImuState cov_x_;
+  TimeNs cov_t_ns_ = -1;
+  long cov_restart_ = -1;
 };
 
 }  // namespace skidvio

@@ -3,9 +3,11 @@
 #include <random>
 #include <vector>
 
+#include "core/icr_model.h"
 #include "core/so3.h"
 #include "filter/imu_propagator.h"
 #include "filter/imu_rate_predictor.h"
+#include "filter/state.h"
 
 using namespace skidvio;
 
@@ -91,4 +93,36 @@ TEST_CASE("IMU-rate prediction restarts from the filter after an update", "[imu_
     CHECK(distance(x, x0) == 0.0);
   }
   CHECK_THROWS_AS(predictor.predict(x0, all[0].t_ns, {}, propagator), std::invalid_argument);
+}
+
+TEST_CASE("IMU-rate covariance: incremental, equals the filter's own propagation of the IMU block", "[imu_rate]") {
+  // Without FEJ, Phi is evaluated at the current estimates, which is what the
+  // predictor uses: the IMU block must agree with a full-state propagation.
+  PropagatorParams params;
+  params.use_fej = false;
+  const ImuPropagator propagator(params);
+  const std::vector<ImuSample> all = randomSamples(80);
+  StateInit init;
+  init.t_ns = all[2].t_ns + 1'000'000;
+  init.imu = someState();
+  Mat15 P0 = Mat15::Identity() * 1e-3;
+  P0(0, 3) = P0(3, 0) = 2e-4;  // a correlation, so the block structure matters
+  init.P_imu = P0;
+  init.xi = differentialDriveXi(0.5);
+  init.P_xi = Mat5::Identity() * 1e-4;
+  State state(init);
+
+  ImuRatePredictor predictor;
+  std::vector<ImuSample> buffer(all.begin(), all.begin() + 3);
+  Mat15 P = P0;
+  for (std::size_t i = 3; i < all.size(); ++i) {
+    buffer.push_back(all[i]);
+    predictor.predict(init.imu, init.t_ns, buffer, propagator);
+    P = predictor.covariance(P0, buffer, propagator);
+  }
+  propagator.propagate(state, buffer, all.back().t_ns);
+  const MatX P_filter = state.covarianceOf({State::imuBlock()});
+  CHECK((P - P_filter).norm() < 1e-9 * P_filter.norm());
+  CHECK((P - P0).norm() > 10.0 * 1e-9 * P_filter.norm());  // it did grow
+  CHECK((P - P.transpose()).norm() == 0.0);
 }
