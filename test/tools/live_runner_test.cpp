@@ -45,6 +45,17 @@ std::vector<Arrival> arrivalsOf(const Dataset& dataset, TimeNs imu_delay_ns, Tim
   return out;
 }
 
+// A simulated `short` cut to duration_s, written as a dataset folder with its config.
+std::filesystem::path simulatedDataset(const test::TempDir& dir, std::uint64_t seed, double duration_s) {
+  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  sim::SimulatorOptions scenario = sim::builtinScenario("short");
+  scenario.max_duration_s = duration_s;
+  const std::filesystem::path path = dir.path() / "data";
+  sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, seed), path);
+  sim::writeSimulationConfig(robot, scenario, seed, path);
+  return path;
+}
+
 bool sameEstimate(const KeyframeEstimate& a, const KeyframeEstimate& b) {
   return a.t_ns == b.t_ns && a.T_G_O.p == b.T_G_O.p && a.T_G_O.R == b.T_G_O.R && a.P_O == b.P_O && a.xi == b.xi &&
          a.xi_sigma == b.xi_sigma && a.v_G_I == b.v_G_I && a.b_g == b.b_g && a.b_a == b.b_a;
@@ -54,12 +65,7 @@ bool sameEstimate(const KeyframeEstimate& a, const KeyframeEstimate& b) {
 
 TEST_CASE("live: out-of-order arrivals within the window give run's keyframes bit for bit", "[tools][live]") {
   const test::TempDir dir;
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  sim::SimulatorOptions scenario = sim::builtinScenario("short");
-  scenario.max_duration_s = 25.0;
-  const std::filesystem::path path = dir.path() / "data";
-  sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, 1), path);
-  sim::writeSimulationConfig(robot, scenario, 1, path);
+  const std::filesystem::path path = simulatedDataset(dir, 1, 25.0);
   const RunConfig config = loadRunConfig((path / "config.yaml").string());
 
   std::vector<KeyframeEstimate> offline;
@@ -130,12 +136,7 @@ TEST_CASE("live: out-of-order arrivals within the window give run's keyframes bi
 
 TEST_CASE("live: a window shorter than the delays degrades, counted, and still estimates", "[tools][live]") {
   const test::TempDir dir;
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  sim::SimulatorOptions scenario = sim::builtinScenario("short");
-  scenario.max_duration_s = 20.0;
-  const std::filesystem::path path = dir.path() / "data";
-  sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, 2), path);
-  sim::writeSimulationConfig(robot, scenario, 2, path);
+  const std::filesystem::path path = simulatedDataset(dir, 2, 20.0);
   const RunConfig config = loadRunConfig((path / "config.yaml").string());
   const Dataset dataset(path);
   LiveOptions options;
