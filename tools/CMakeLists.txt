@@ -28,6 +28,10 @@ if(TARGET skidvio_bag)
   target_link_libraries(skidvio_tools INTERFACE skidvio_bag)
 endif()
 
+# The live ROS1 node (tools/ros, docs/ros.md): only with the bag import and
+# Debian's roscpp packages.
+add_subdirectory(ros)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(skidvio ${cli_sources})
 target_link_libraries(skidvio PRIVATE skidvio_tools CLI11::CLI11)

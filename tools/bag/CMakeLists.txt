@@ -10,14 +10,11 @@ if(NOT SKIDVIO_WITH_ROSBAG)
   return()
 endif()
 
-set(_bag_missing "")
-foreach(_header rosbag/bag.h sensor_msgs/Imu.h nav_msgs/Odometry.h GeographicLib/LocalCartesian.hpp)
-  string(MAKE_C_IDENTIFIER "SKIDVIO_BAG_HDR_${_header}" _var)
-  find_path(${_var} ${_header})
-  if(NOT ${_var})
-    list(APPEND _bag_missing ${_header})
-  endif()
-endforeach()
+skidvio_find_system(SKIDVIO_BAG
+  HEADERS rosbag/bag.h sensor_msgs/Imu.h nav_msgs/Odometry.h GeographicLib/LocalCartesian.hpp
+  LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge GeographicLib)
+set(_bag_missing ${SKIDVIO_BAG_MISSING})
+set(_bag_libraries ${SKIDVIO_BAG_LIBRARIES})
 # rosbag/bag.h includes pluginlib, which Debian installs in nested folders.
 set(_bag_nested_dirs "")
 foreach(_pair "pluginlib:pluginlib/class_loader.hpp" "class_loader:class_loader/class_loader.hpp"
@@ -34,17 +31,6 @@ foreach(_pair "pluginlib:pluginlib/class_loader.hpp" "class_loader:class_loader/
     list(APPEND _bag_missing ${_header})
   endif()
 endforeach()
-set(_bag_libraries "")
-foreach(_lib rosbag_storage roscpp_serialization rostime cpp_common console_bridge GeographicLib)
-  string(MAKE_C_IDENTIFIER "SKIDVIO_BAG_LIB_${_lib}" _var)
-  find_library(${_var} ${_lib})
-  if(${_var})
-    list(APPEND _bag_libraries ${${_var}})
-  else()
-    list(APPEND _bag_missing lib${_lib})
-  endif()
-endforeach()
-
 if(_bag_missing)
   message(STATUS "skidvio: ROS1 bag import disabled, not found: ${_bag_missing} "
                  "(apt-get install librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev)")

@@ -1,5 +1,6 @@
 #include "tools/run/live_runner.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -12,7 +13,9 @@ namespace {
 TimeOrderedQueueOptions queueOptions(const RunConfig& config, const LiveOptions& live) {
   if (!(live.window_s >= 0.0)) throw std::invalid_argument("LiveRunner: the window must not be negative");
   TimeOrderedQueueOptions o = queueOptionsFor(config);
-  o.window_ns = fromSeconds(live.window_s);
+  // A stream whose stamps are moved back onto the IMU's clock arrives that
+  // much later than the IMU samples of the same time: wait for it too.
+  o.window_ns = fromSeconds(live.window_s) + std::max({TimeNs{0}, -o.wheel_offset_ns, -o.camera_offset_ns});
   o.max_samples = live.max_queued_samples;
   o.max_frames = live.max_queued_frames;
   return o;

@@ -19,7 +19,10 @@ namespace skidvio {
 
 struct LiveOptions {
   /// Latency window, s of data time: a sample is processed once a sample
-  /// stamped this much later has arrived (TimeOrderedQueue::window_ns).
+  /// stamped this much later has arrived (TimeOrderedQueue::window_ns). A
+  /// negative time offset of the wheels or the camera (their stamps moved
+  /// back onto the IMU's clock) is added to it: those samples arrive that
+  /// much later than the IMU samples of the same time.
   double window_s = 0.1;
   std::size_t max_queued_samples = 20000;  ///< bound of the queue (all streams)
   std::size_t max_queued_frames = 30;      ///< bound on camera frames in it (images)
@@ -49,6 +52,8 @@ class LiveRunner {
   std::optional<ImuRatePrediction> predictNewest();
 
   const TimeOrderedQueue& queue() const { return queue_; }
+  /// The window in force (window_s and the offsets), s.
+  double windowS() const { return toSeconds(queue_.options().window_ns); }
   const SensorPipeline& pipeline() const { return pipeline_; }
 
  private:

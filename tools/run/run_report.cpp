@@ -16,16 +16,21 @@ double percentile(std::vector<double> v, double q) {
   return v[std::min(i, v.size() - 1)];
 }
 
-}  // namespace
-
-double peakResidentMegabytes() {
+// A memory line of /proc/self/status ("VmHWM:", "VmRSS:"), MB; 0 if unknown.
+double procStatusMegabytes(const std::string& key) {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line)) {
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+    if (line.rfind(key, 0) == 0) return std::stod(line.substr(key.size())) / 1024.0;  // kB
   }
   return 0.0;
 }
+
+}  // namespace
+
+double peakResidentMegabytes() { return procStatusMegabytes("VmHWM:"); }
+
+double residentMegabytes() { return procStatusMegabytes("VmRSS:"); }
 
 std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRecord>& records,
                               const std::optional<RunAccuracy>& acc, double peak_rss_mb,

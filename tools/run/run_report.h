@@ -21,5 +21,7 @@ std::string runReportMarkdown(const RunSummary& summary, const std::vector<Keyfr
 
 /// Peak resident memory of this process, MB (from /proc/self/status; 0 if unknown).
 double peakResidentMegabytes();
+/// Resident memory of this process now, MB (0 if unknown).
+double residentMegabytes();
 
 }  // namespace skidvio
