@@ -1,5 +1,7 @@
 #include "tools/cli/commands.h"
 
+#include <iostream>
+
 namespace skidvio::cli {
 
 // Each subcommand's add function, defined in its own file (cli/<name>_command.cpp).
@@ -9,6 +11,7 @@ void addCompareCommand(CLI::App& app, Commands& commands);
 void addDemoCommand(CLI::App& app, Commands& commands);
 void addDoctorCommand(CLI::App& app, Commands& commands);
 void addEvalCommand(CLI::App& app, Commands& commands);
+void addExportBagCommand(CLI::App& app, Commands& commands);
 void addImportBagCommand(CLI::App& app, Commands& commands);
 void addMonteCarloCommand(CLI::App& app, Commands& commands);
 void addObservabilityCommand(CLI::App& app, Commands& commands);
@@ -23,12 +26,21 @@ Commands registerCommands(CLI::App& app) {
   addDemoCommand(app, commands);
   addDoctorCommand(app, commands);
   addEvalCommand(app, commands);
+  addExportBagCommand(app, commands);
   addImportBagCommand(app, commands);
   addMonteCarloCommand(app, commands);
   addObservabilityCommand(app, commands);
   addRunCommand(app, commands);
   addSimulateCommand(app, commands);
   return commands;
+}
+
+int rosbagSupportMissing(const char* command) {
+  std::cerr << "skidvio " << command << ": this skidvio was built without ROS1 bag support.\n"
+            << "Install the Debian packages (no ROS install is needed):\n"
+            << "  apt-get install librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev\n"
+            << "then re-run cmake and rebuild (scripts/setup.sh does both).\n";
+  return 2;
 }
 
 int runSelected(const Commands& commands) {

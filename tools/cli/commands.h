@@ -22,6 +22,10 @@ using Commands = std::vector<Command>;
 /// Adds every subcommand to app.
 Commands registerCommands(CLI::App& app);
 
+/// What a bag command (import-bag, export-bag) prints when skidvio was built
+/// without the ROS1 bag packages: what to install. Returns exit code 2.
+int rosbagSupportMissing(const char* command);
+
 /// Runs the subcommand that was parsed; its exit code.
 int runSelected(const Commands& commands);
 

@@ -42,12 +42,6 @@ struct ImportBagArgs {
   std::string stamp;
 };
 
-constexpr const char* kInstallHint =
-    "skidvio import-bag: this skidvio was built without ROS1 bag support.\n"
-    "Install the Debian packages (no ROS install is needed):\n"
-    "  apt-get install librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev\n"
-    "then re-run cmake and rebuild (scripts/setup.sh does both).\n";
-
 #ifdef SKIDVIO_HAVE_ROSBAG
 
 double seconds(TimeNs t) { return toSeconds(t); }
@@ -178,8 +172,7 @@ void addImportBagCommand(CLI::App& app, Commands& commands) {
 #ifdef SKIDVIO_HAVE_ROSBAG
                         return runImportBag(*a);
 #else
-                        std::cerr << kInstallHint;
-                        return 2;
+                        return rosbagSupportMissing("import-bag");
 #endif
                       }});
 }
