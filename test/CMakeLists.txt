@@ -35,6 +35,11 @@ skidvio_test_suite(core skidvio::core)
 skidvio_test_suite(frontend skidvio::frontend)
 skidvio_test_suite(filter skidvio::filter skidvio_test_reference)
 skidvio_test_suite(tools skidvio_tools)
+set(_test_modules core frontend filter tools)
+if(TARGET skidvio_ros_node)
+  skidvio_test_suite(ros skidvio_ros_node)
+  list(APPEND _test_modules ros)
+endif()
 # test/tools/cli_test.cpp runs the built executable.
 if(TARGET test_tools)
   target_compile_definitions(test_tools PRIVATE SKIDVIO_EXECUTABLE="$<TARGET_FILE:skidvio>")
@@ -58,9 +63,24 @@ if(TARGET skidvio_bag AND Python3_Interpreter_FOUND)
   set_tests_properties(real_data:husky_rl_test1_gps_rmse PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# skidvio_ros live (docs/ros.md): a real roscore, a bag played into the node,
+# what it publishes against `run` on the imported bag. Each starts and stops
+# its own roscore on a free port. Skipped (77) without roscore, rosbag or
+# python3-rosbag; the Husky case also without the bag.
+find_program(SKIDVIO_ROSCORE roscore)
+find_program(SKIDVIO_ROSBAG rosbag)
+if(TARGET skidvio_ros AND SKIDVIO_ROSCORE AND SKIDVIO_ROSBAG)
+  foreach(_case husky sim)
+    add_test(NAME ros:node_playback_${_case}
+             COMMAND ${PROJECT_SOURCE_DIR}/test/ros/ros_node_playback.sh ${_case} $<TARGET_FILE:skidvio>
+                     $<TARGET_FILE:skidvio_ros> ${PROJECT_SOURCE_DIR})
+    set_tests_properties(ros:node_playback_${_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400)
+  endforeach()
+endif()
+
 # Every Catch2 test case is exactly one ctest entry (scripts/check_test_registration.py).
 if(Python3_Interpreter_FOUND)
   add_test(NAME meta:every_test_case_is_a_ctest_entry
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_test_registration.py
-                   ${CMAKE_BINARY_DIR} core frontend filter tools)
+                   ${CMAKE_BINARY_DIR} ${_test_modules})
 endif()

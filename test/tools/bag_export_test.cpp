@@ -114,7 +114,7 @@ TEST_CASE("bag export: import of the exported bag gives the dataset back", "[bag
   }
 }
 
-TEST_CASE("bag export: record times carry the delays; zero stamps are refused", "[bag]") {
+TEST_CASE("bag export: record times carry the delays, and zero stamps are refused", "[bag]") {
   const TempDir dir;
   writeDataset(dir.path() / "data", 0);
   BagExportOptions e;

@@ -34,3 +34,14 @@ TEST_CASE("LatencyHistogram keeps values past its range as the maximum and ignor
   CHECK(h.quantileMs(0.5) == Approx(0.5).margin(LatencyHistogram::kBinMs));
   CHECK(h.quantileMs(0.2) == Approx(0.0).margin(LatencyHistogram::kBinMs));
 }
+
+TEST_CASE("latency histogram: a wider bin for latencies beyond 100 ms", "[timing]") {
+  LatencyHistogram h(1.0);
+  for (double ms : {500.2, 600.5, 700.9}) h.add(ms);
+  CHECK(h.binMs() == 1.0);
+  CHECK(h.quantileMs(0.5) == Approx(601.0));
+  CHECK(h.quantileMs(1.0) == Approx(700.9));  // capped at the maximum
+  LatencyHistogram narrow;
+  for (double ms : {500.2, 600.5, 700.9}) narrow.add(ms);
+  CHECK(narrow.quantileMs(0.5) == Approx(700.9));  // past its 100 ms range: only the maximum is known
+}

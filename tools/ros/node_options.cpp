@@ -65,6 +65,11 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh) {
   readParam(nh, "idle_flush_s", o.idle_flush_s);
   readParam(nh, "imu_queue_size", o.imu_queue_size);
   readParam(nh, "camera_queue_size", o.camera_queue_size);
+  std::string odometry = "ahead";
+  readParam(nh, "odometry", odometry);
+  if (odometry != "ahead" && odometry != "in_order")
+    throw InputError("~odometry", "expected ahead or in_order, got '" + odometry + "'");
+  o.odometry = odometry == "ahead" ? OdometrySource::kAhead : OdometrySource::kInOrder;
   readParam(nh, "odom_frame", o.odom_frame);
   readParam(nh, "base_frame", o.base_frame);
   readParam(nh, "publish_tf", o.publish_tf);

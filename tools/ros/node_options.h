@@ -16,6 +16,12 @@ class NodeHandle;
 
 namespace skidvio::ros_node {
 
+/// When the IMU-rate odometry is published (~odometry).
+enum class OdometrySource {
+  kAhead,    ///< "ahead": as each IMU message arrives, predicted through the samples still in the window
+  kInOrder,  ///< "in_order": once the window releases the sample: exactly `run --imu-rate`, window_s later
+};
+
 struct NodeOptions {
   std::string config_path;         ///< ~config: robot + filter + frontend YAML (as `run --config`)
   std::string import_config_path;  ///< ~import_config: bag-import YAML (topics, joints, IMU frame, b_eff)
@@ -34,6 +40,7 @@ struct NodeOptions {
   int imu_queue_size = 2000;       ///< ~imu_queue_size: subscriber queue of the IMU and wheel topics (messages)
   int camera_queue_size = 30;      ///< ~camera_queue_size: subscriber queue of the camera topic (messages)
 
+  OdometrySource odometry = OdometrySource::kAhead;  ///< ~odometry: ahead or in_order
   std::string odom_frame = "odom";      ///< ~odom_frame: the frame G of the published poses
   std::string base_frame = "base_link"; ///< ~base_frame: the frame O (the robot base)
   bool publish_tf = true;               ///< ~publish_tf: odom_frame -> base_frame at IMU rate

@@ -48,6 +48,7 @@ nlohmann::json latencyJson(const LatencyHistogram& h) {
 nlohmann::json topicJson(const std::string& topic, const TopicCounters& c, const QueueStreamCounters& q) {
   return {{"topic", topic},           {"messages", c.messages},         {"skipped", c.skipped},
           {"conversion_errors", c.conversion_errors}, {"wrong_type", c.wrong_type}, {"zero_stamps", c.zero_stamps},
+          {"seq_gaps", c.seq_gaps},
           {"duplicates", q.duplicates}, {"dropped_late", q.dropped_late}, {"late", q.late},
           {"released_early", q.released_early}};
 }
@@ -58,13 +59,18 @@ SkidvioNode::SkidvioNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, NodeO
     : options_(std::move(options)),
       frames_{options_.odom_frame, options_.base_frame},
       runner_(options_.run, cameraFeed(options_), options_.live,
-              {[this](const KeyframeEstimate& e) { onKeyframe(e); }, {}}),
+              {[this](const KeyframeEstimate& e) { onKeyframe(e); },
+               options_.odometry == OdometrySource::kInOrder
+                   ? std::function<void(const StampedPose&)>([this](const StampedPose& T) { onImuPose(T); })
+                   : nullptr}),
       imu_convert_(options_.import),
       wheel_convert_(options_.import) {
+  // In order, the odometry waits for the window: 1 ms bins.
+  if (options_.odometry == OdometrySource::kInOrder) imu_latency_ms_ = LatencyHistogram(1.0);
   const double imu_rate_hz = options_.run.filter.sampling.imu_rate_hz;
   gyro_noise_variance_ = std::pow(options_.run.filter.propagation.noise.sigma_gyro, 2) * imu_rate_hz;
   if (!options_.output_dir.empty()) {
-    outputs_.emplace(options_.output_dir);
+    outputs_.emplace(options_.output_dir, options_.odometry == OdometrySource::kInOrder);
     RunConfig effective = options_.run;
     writeTextFile(std::filesystem::path(options_.output_dir) / "config_used.yaml", runConfigToYaml(effective));
   }
@@ -78,7 +84,9 @@ SkidvioNode::SkidvioNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, NodeO
     camera_sub_ = nh.subscribe<topic_tools::ShapeShifter>(options_.camera_topic,
                                                           static_cast<std::uint32_t>(options_.camera_queue_size),
                                                           &SkidvioNode::onCamera, this, hints);
-  odometry_pub_ = private_nh.advertise<nav_msgs::Odometry>("odometry", 100);
+  // Queues of a second of IMU-rate messages: a slow subscriber (rosbag
+  // record writing) must not lose any while it catches up.
+  odometry_pub_ = private_nh.advertise<nav_msgs::Odometry>("odometry", 1000);
   keyframe_pub_ = private_nh.advertise<geometry_msgs::PoseWithCovarianceStamped>("keyframe", 100);
   path_pub_ = private_nh.advertise<nav_msgs::Path>("path", 1, true);
   status_pub_ = private_nh.advertise<diagnostic_msgs::DiagnosticArray>("status", 10, true);
@@ -126,6 +134,7 @@ void SkidvioNode::onImu(const MessagePtr& msg) {
   const Clock::time_point arrival = Clock::now();
   if (!checkType(msg, SensorStream::kImu, options_.imu_topic, imu_count_, {bag::msg_type::kImu})) return;
   const sensor_msgs::Imu::ConstPtr imu = msg->instantiate<sensor_msgs::Imu>();
+  imu_count_.noteSeq(imu->header.seq);
   std::optional<ImuSample> s;
   try {
     s = imu_convert_.convert(*imu, stamp(imu->header.stamp, imu_count_));
@@ -140,8 +149,14 @@ void SkidvioNode::onImu(const MessagePtr& msg) {
   const bool newest = !newest_imu_ns_ || s->t_ns > *newest_imu_ns_;
   if (newest) newest_imu_ns_ = s->t_ns;
   const Vec3 w_m = s->w_m;
+  if (options_.odometry == OdometrySource::kInOrder) {
+    imu_arrivals_[s->t_ns] = arrival;
+    if (imu_arrivals_.size() > options_.live.max_queued_samples) imu_arrivals_.erase(imu_arrivals_.begin());
+  }
   add(*s);
-  if (newest) publishImuRate(w_m, arrival);
+  if (newest && options_.odometry == OdometrySource::kAhead) {
+    if (const std::optional<ImuRatePrediction> p = runner_.predictNewest()) publishOdometry(*p, w_m, arrival);
+  }
 }
 
 void SkidvioNode::onWheels(const MessagePtr& msg) {
@@ -158,9 +173,11 @@ void SkidvioNode::onWheels(const MessagePtr& msg) {
   try {
     if (msg->getDataType() == bag::msg_type::kJointState) {
       const sensor_msgs::JointState::ConstPtr m = msg->instantiate<sensor_msgs::JointState>();
+      wheel_count_.noteSeq(m->header.seq);
       s = wheel_convert_.convert(*m, stamp(m->header.stamp, wheel_count_));
     } else {
       const nav_msgs::Odometry::ConstPtr m = msg->instantiate<nav_msgs::Odometry>();
+      wheel_count_.noteSeq(m->header.seq);
       s = wheel_convert_.convert(*m, stamp(m->header.stamp, wheel_count_));
     }
   } catch (const std::invalid_argument& e) {
@@ -181,10 +198,12 @@ void SkidvioNode::onCamera(const MessagePtr& msg) {
   // The message is kept (shared) and converted only if the estimator wants the frame.
   if (msg->getDataType() == bag::msg_type::kImage) {
     const sensor_msgs::Image::ConstPtr m = msg->instantiate<sensor_msgs::Image>();
+    camera_count_.noteSeq(m->header.seq);
     c.t_ns = stamp(m->header.stamp, camera_count_);
     c.load_grey = [m] { return greyImage(bag::imageFromMessage(*m)); };
   } else {
     const sensor_msgs::CompressedImage::ConstPtr m = msg->instantiate<sensor_msgs::CompressedImage>();
+    camera_count_.noteSeq(m->header.seq);
     c.t_ns = stamp(m->header.stamp, camera_count_);
     c.load_grey = [m] { return greyImage(bag::imageFromMessage(*m)); };
   }
@@ -227,15 +246,22 @@ long SkidvioNode::lateSamples() const {
 
 // --- output -------------------------------------------------------------------
 
-void SkidvioNode::publishImuRate(const Vec3& w_m_I, Clock::time_point arrival) {
-  const std::optional<ImuRatePrediction> p = runner_.predictNewest();
-  if (!p || (last_odometry_ns_ && p->t_ns <= *last_odometry_ns_)) return;
-  last_odometry_ns_ = p->t_ns;
+void SkidvioNode::publishOdometry(const ImuRatePrediction& p, const Vec3& w_m_I, Clock::time_point arrival) {
+  if (last_odometry_ns_ && p.t_ns <= *last_odometry_ns_) return;
+  last_odometry_ns_ = p.t_ns;
   odometry_pub_.publish(
-      odometryMessage(*p, w_m_I, runner_.pipeline().calibration().T_I_O, gyro_noise_variance_, frames_));
-  if (options_.publish_tf) tf_.sendTransform(transformMessage(p->t_ns, p->T_G_O, frames_));
+      odometryMessage(p, w_m_I, runner_.pipeline().calibration().T_I_O, gyro_noise_variance_, frames_));
+  if (options_.publish_tf) tf_.sendTransform(transformMessage(p.t_ns, p.T_G_O, frames_));
   ++odometry_published_;
   imu_latency_ms_.add(msSince(arrival));
+}
+
+void SkidvioNode::onImuPose(const StampedPose& T_G_O) {
+  if (outputs_) outputs_->writeImuPose(T_G_O);
+  const std::optional<ImuRatePrediction> p = runner_.predictLatestProcessed();
+  const auto arrival = imu_arrivals_.find(T_G_O.t_ns);
+  if (p && arrival != imu_arrivals_.end()) publishOdometry(*p, runner_.lastProcessedImu()->w_m, arrival->second);
+  imu_arrivals_.erase(imu_arrivals_.begin(), imu_arrivals_.upper_bound(T_G_O.t_ns));
 }
 
 void SkidvioNode::onKeyframe(const KeyframeEstimate& e) {
@@ -248,7 +274,7 @@ void SkidvioNode::onKeyframe(const KeyframeEstimate& e) {
   path.poses.assign(path_.begin(), path_.end());
   path_pub_.publish(path);
   ++keyframes_published_;
-  if (outputs_) outputs_->write(e);
+  if (outputs_) outputs_->write(e);  // also into trajectory_imu.tum with ~odometry in_order
   if (e.from_camera) {
     const auto it = frame_arrivals_.find(e.t_ns);
     if (it != frame_arrivals_.end()) keyframe_latency_ms_.add(msSince(it->second));
@@ -313,6 +339,7 @@ void SkidvioNode::onStatusTimer(const ros::WallTimerEvent&) {
     early += runner_.queue().counters(st).released_early;
   value("late_samples", std::to_string(late));
   value("released_early_samples", std::to_string(early));
+  value("messages_lost_in_transport", std::to_string(imu_count_.seq_gaps + wheel_count_.seq_gaps + camera_count_.seq_gaps));
   value("message_errors", std::to_string(imu_count_.conversion_errors + wheel_count_.conversion_errors +
                                          camera_count_.conversion_errors + imu_count_.wrong_type +
                                          wheel_count_.wrong_type + camera_count_.wrong_type + pipeline_errors_));
@@ -362,7 +389,8 @@ std::string SkidvioNode::summaryText() const {
       << fixed(imu_latency_ms_.quantileMs(0.99), 3) << " ms, max " << fixed(imu_latency_ms_.maxMs(), 3) << " ms\n"
       << "  image message -> keyframe: median " << fixed(keyframe_latency_ms_.quantileMs(0.5), 2) << " ms, p99 "
       << fixed(keyframe_latency_ms_.quantileMs(0.99), 2) << " ms (" << keyframe_latency_ms_.count() << " keyframes)\n";
-  out << "  samples later than the window: " << lateSamples() << "; message errors: "
+  out << "  messages lost in transport (header.seq gaps): " << imu_count_.seq_gaps + wheel_count_.seq_gaps + camera_count_.seq_gaps
+      << "; samples later than the window: " << lateSamples() << "; message errors: "
       << imu_count_.conversion_errors + wheel_count_.conversion_errors + camera_count_.conversion_errors +
              pipeline_errors_
       << "\n";

@@ -38,6 +38,14 @@ struct TopicCounters {
   long conversion_errors = 0;  ///< could not be converted (e.g. an IMU frame without R_I_M, an image encoding)
   long wrong_type = 0;         ///< a message type the stream does not take
   long zero_stamps = 0;        ///< header.stamp zero: the arrival time used
+  /// Messages missing by header.seq (lost in transport: a full subscriber
+  /// queue, a slow network); a seq that goes back (a restarted driver) is not counted.
+  long seq_gaps = 0;
+  std::optional<std::uint32_t> last_seq;
+  void noteSeq(std::uint32_t seq) {
+    if (last_seq && seq > *last_seq + 1) seq_gaps += seq - *last_seq - 1;
+    last_seq = seq;
+  }
 };
 
 class SkidvioNode {
@@ -74,7 +82,10 @@ class SkidvioNode {
   void guarded(F work);
   double dataSeconds() const;  ///< first to latest stamp received
   long lateSamples() const;    ///< released out of order or dropped as older than their stream
-  void publishImuRate(const Vec3& w_m_I, Clock::time_point arrival);
+  /// Publishes the odometry (and TF) of a prediction newer than the last one.
+  void publishOdometry(const ImuRatePrediction& p, const Vec3& w_m_I, Clock::time_point arrival);
+  /// In order (~odometry in_order): the pipeline's pose at a processed IMU sample.
+  void onImuPose(const StampedPose& T_G_O);
   void onKeyframe(const KeyframeEstimate& e);
   void reportNewEvents();
   void onIdleTimer(const ros::WallTimerEvent&);
@@ -105,7 +116,10 @@ class SkidvioNode {
   std::deque<geometry_msgs::PoseStamped> path_;
   /// Arrival of camera frames not yet processed (IMU clock stamp -> arrival), bounded.
   std::map<TimeNs, Clock::time_point> frame_arrivals_;
-  LatencyHistogram imu_latency_ms_, keyframe_latency_ms_;
+  /// Arrival of IMU messages not yet processed, for ~odometry in_order (bounded).
+  std::map<TimeNs, Clock::time_point> imu_arrivals_;
+  // 0.01 ms bins up to 100 ms; 1 ms up to 10 s where the window is included.
+  LatencyHistogram imu_latency_ms_, keyframe_latency_ms_{1.0};
   std::size_t events_reported_ = 0;
   std::deque<HealthEvent> recent_events_;  ///< since the last status message
   std::optional<KeyframeEstimate> last_keyframe_;

@@ -8,7 +8,7 @@ namespace skidvio {
 void LatencyHistogram::add(double ms) {
   if (!std::isfinite(ms)) return;
   ms = std::max(ms, 0.0);
-  const double bin = std::floor(ms / kBinMs);
+  const double bin = std::floor(ms / bin_ms_);
   ++bins_[bin >= kBins ? kBins : static_cast<std::size_t>(bin)];
   ++count_;
   total_ms_ += ms;
@@ -22,7 +22,7 @@ double LatencyHistogram::quantileMs(double q) const {
   long seen = 0;
   for (int b = 0; b < kBins; ++b) {
     seen += bins_[static_cast<std::size_t>(b)];
-    if (seen >= wanted) return std::min((b + 1) * kBinMs, max_ms_);
+    if (seen >= wanted) return std::min((b + 1) * bin_ms_, max_ms_);
   }
   return max_ms_;
 }

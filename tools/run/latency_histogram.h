@@ -9,6 +9,10 @@ namespace skidvio {
 
 class LatencyHistogram {
  public:
+  /// bin_ms > 0: the bin width, and kBins of them the range (0.01 ms: up to
+  /// 100 ms; the node's keyframe latency, which includes its window, 1 ms).
+  explicit LatencyHistogram(double bin_ms = kBinMs) : bin_ms_(bin_ms) {}
+
   void add(double ms);
 
   long count() const { return count_; }
@@ -20,9 +24,11 @@ class LatencyHistogram {
 
   static constexpr double kBinMs = 0.01;
   static constexpr int kBins = 10000;
+  double binMs() const { return bin_ms_; }
 
  private:
-  std::array<std::uint32_t, kBins + 1> bins_{};  ///< last bin: >= kBins * kBinMs
+  double bin_ms_;
+  std::array<std::uint32_t, kBins + 1> bins_{};  ///< last bin: >= kBins * bin_ms_
   long count_ = 0;
   double total_ms_ = 0.0;
   double max_ms_ = 0.0;

@@ -47,7 +47,7 @@ void LiveRunner::processReady(bool all) {
 }
 
 std::optional<ImuRatePrediction> LiveRunner::predictNewest() {
-  std::optional<ImuRatePrediction> p = pipeline_.estimator().predictedAtLatestImu();
+  std::optional<ImuRatePrediction> p = predictLatestProcessed();
   if (!p || queue_.queued(SensorStream::kImu) == 0 || !last_processed_imu_) return p;
   // The queued IMU samples after the prediction, from the last processed one
   // (the propagator interpolates from the sample at or before the start).

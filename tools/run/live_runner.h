@@ -50,6 +50,13 @@ class LiveRunner {
   /// block of the covariance, ImuPropagator::propagateImu). nullopt before
   /// the estimator is initialized.
   std::optional<ImuRatePrediction> predictNewest();
+  /// The prediction at the last processed IMU sample (Estimator::
+  /// predictedAtLatestImu): in time order, as `run --imu-rate` gives it.
+  std::optional<ImuRatePrediction> predictLatestProcessed() {
+    return pipeline_.estimator().predictedAtLatestImu();
+  }
+  /// The IMU sample processed last (its gyro reading, for a twist).
+  const std::optional<ImuSample>& lastProcessedImu() const { return last_processed_imu_; }
 
   const TimeOrderedQueue& queue() const { return queue_; }
   /// The window in force (window_s and the offsets), s.
