@@ -27,6 +27,7 @@ add_subdirectory(core)
 add_subdirectory(frontend)
 add_subdirectory(filter)
 add_subdirectory(tools)
+include(cmake/SkidvioInstall.cmake)
 
 if(SKIDVIO_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)

@@ -8,16 +8,21 @@ function(skidvio_module)
   cmake_parse_arguments(M "" "NAME" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   set(target skidvio_${M_NAME})
+  # Headers are included as "core/x.h": from the source tree when building,
+  # from <prefix>/include/skidvio when installed (cmake/SkidvioInstall.cmake).
+  set(includes $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/skidvio>)
   if(sources)
     add_library(${target} STATIC ${sources})
-    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_include_directories(${target} PUBLIC ${includes})
     target_link_libraries(${target} PUBLIC ${M_DEPS})
     skidvio_warnings(${target})
   else()
     add_library(${target} INTERFACE)
-    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_include_directories(${target} INTERFACE ${includes})
     target_link_libraries(${target} INTERFACE ${M_DEPS})
   endif()
+  # skidvio::core in the tree and, through EXPORT_NAME, for find_package(skidvio).
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${M_NAME})
   add_library(skidvio::${M_NAME} ALIAS ${target})
 endfunction()
 

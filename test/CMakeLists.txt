@@ -63,6 +63,12 @@ if(TARGET skidvio_bag AND Python3_Interpreter_FOUND)
   set_tests_properties(real_data:husky_rl_test1_gps_rmse PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# The installed library (docs/library.md): cmake --install into a temporary
+# prefix, examples/estimator_api built against it and run.
+add_test(NAME install:example_from_installed_tree
+         COMMAND ${PROJECT_SOURCE_DIR}/test/install/installed_example.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install:example_from_installed_tree PROPERTIES TIMEOUT 300)
+
 # skidvio_ros live (docs/ros.md): a real roscore, a bag played into the node,
 # what it publishes against `run` on the imported bag. Each starts and stops
 # its own roscore on a free port. Skipped (77) without roscore, rosbag or
