@@ -13,7 +13,10 @@ packages=(cmake g++ make pkg-config libeigen3-dev libopencv-dev libyaml-cpp-dev 
           # evaluation reports as JSON (tools/eval); plots (scripts/plot_run.py)
           nlohmann-json3-dev python3-matplotlib
           # ROS1 bag import (docs/bag_import.md); optional: skidvio builds without them
-          librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev)
+          librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libgeographiclib-dev
+          # the live ROS1 node and its tests (docs/ros.md); optional as well
+          libroscpp-dev libtf2-ros-dev libtopic-tools-dev libgeometry-msgs-dev libdiagnostic-msgs-dev
+          ros-core python3-rosbag)
 
 missing=()
 for p in "${packages[@]}"; do

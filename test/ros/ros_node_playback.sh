@@ -23,42 +23,8 @@ if ! "$python" -c "import rosbag" 2>/dev/null || ! command -v roscore >/dev/null
   exit 77
 fi
 
-tmp=$(mktemp -d)
-groups=()
-cleanup() {
-  local status=$?
-  local pg
-  for pg in "${groups[@]}"; do kill -INT -- "-$pg" 2>/dev/null || true; done
-  for pg in "${groups[@]}"; do
-    for _ in $(seq 50); do kill -0 -- "-$pg" 2>/dev/null || break; sleep 0.1; done
-    kill -KILL -- "-$pg" 2>/dev/null || true
-  done
-  if [ $status -ne 0 ] && [ -d "$tmp" ]; then
-    for log in "$tmp"/*.log; do [ -f "$log" ] && { echo "--- $log"; tail -n 30 "$log"; }; done
-  fi
-  if [ -n "${SKIDVIO_KEEP_TMP:-}" ]; then echo "kept $tmp"; else rm -rf "$tmp"; fi
-  exit $status
-}
-trap cleanup EXIT
-trap 'exit 130' INT TERM
-
-# Starts "$@" in a new process group (setsid execs: the pid is the group id).
-start() {
-  local log=$1
-  shift
-  setsid "$@" > "$tmp/$log" 2>&1 &
-  groups+=($!)
-  last_pid=$!
-}
-
-wait_for() {  # wait_for SECONDS COMMAND...: until COMMAND succeeds
-  local deadline=$((SECONDS + $1))
-  shift
-  until "$@" >/dev/null 2>&1; do
-    [ $SECONDS -lt $deadline ] || { echo "FAILED: timed out waiting for: $*"; return 1; }
-    sleep 0.2
-  done
-}
+# shellcheck source=test/ros/ros_processes.sh
+source "$(dirname "$0")/ros_processes.sh"
 
 # --- the data and the reference run --------------------------------------------
 case $case_name in
@@ -98,10 +64,7 @@ esac
 "$skidvio" run --dataset "$tmp/data" --config "$config" --out "$tmp/run" --imu-rate --quiet > "$tmp/run.log"
 
 # --- roscore ---------------------------------------------------------------------
-port=$("$python" -c 'import socket; s = socket.socket(); s.bind(("localhost", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://localhost:$port ROS_HOSTNAME=localhost ROS_HOME=$tmp/ros ROS_LOG_DIR=$tmp/ros/log
-start roscore.log roscore -p "$port"
-wait_for 30 rostopic list
+start_roscore
 
 subscribed() { rostopic info "$1" | grep -q record; }
 lost_in_transport() {  # messages the node missed by header.seq (the bags have none)
