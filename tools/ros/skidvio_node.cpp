@@ -268,11 +268,15 @@ void SkidvioNode::onKeyframe(const KeyframeEstimate& e) {
   keyframe_pub_.publish(keyframeMessage(e, frames_));
   path_.push_back(poseMessage(e.t_ns, e.T_G_O, frames_));
   while (static_cast<int>(path_.size()) > options_.path_max_poses) path_.pop_front();
-  nav_msgs::Path path;
-  path.header.stamp = rosTime(e.t_ns);
-  path.header.frame_id = frames_.odom;
-  path.poses.assign(path_.begin(), path_.end());
-  path_pub_.publish(path);
+  // The whole path each keyframe: only built while someone listens (it is
+  // latched, so a later subscriber gets the one of the next keyframe).
+  if (path_pub_.getNumSubscribers() > 0) {
+    nav_msgs::Path path;
+    path.header.stamp = rosTime(e.t_ns);
+    path.header.frame_id = frames_.odom;
+    path.poses.assign(path_.begin(), path_.end());
+    path_pub_.publish(path);
+  }
   ++keyframes_published_;
   if (outputs_) outputs_->write(e);  // also into trajectory_imu.tum with ~odometry in_order
   if (e.from_camera) {
