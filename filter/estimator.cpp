@@ -139,6 +139,7 @@ void Estimator::addWheel(const WheelSample& s) {
   }
   wheels_.push_back(s);
   if (wheel_spacing_.add(s.t_ns)) updateSamplingLimits(s.t_ns);
+  wheel_noise_.add(s);
   if (!initialized()) return;
 
   // Observability of xi from the motion: wheel speeds and the gyro's yaw rate of O.
@@ -278,6 +279,22 @@ void Estimator::tryInitialize() {
   const std::vector<ImuSample> imu = samplesBetween(imu_, t0, t);
   const std::vector<WheelSample> wheels = samplesBetween(wheels_, t0, t);
   if (imu.size() < 2 || wheels.size() < 2) return;
+  // No gravity in the accelerometer (a dead sensor, readings in g): no
+  // attitude can come from it, so no start; said once, retried on later windows.
+  double sum_norm = 0.0;
+  for (const ImuSample& s : imu) sum_norm += s.a_m.norm();
+  const double mean_norm = sum_norm / static_cast<double>(imu.size());
+  const double gravity = options_.initialization.gravity;
+  if (std::abs(mean_norm / gravity - 1.0) > InitializerOptions::kMaxGravityMismatch) {
+    if (!gravity_refusal_reported_) {
+      std::ostringstream msg;
+      msg << "not initialized: the accelerometer's mean magnitude over the start window is " << mean_norm
+          << " m/s^2, not gravity (" << gravity << "): a dead accelerometer or readings not in m/s^2";
+      event(t, msg.str());
+      gravity_refusal_reported_ = true;
+    }
+    return;
+  }
   const XiOptions& k = options_.kinematics;
   const Xi xi = k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m);
   InitializerOptions init_options = options_.initialization;
@@ -423,6 +440,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   Clock::time_point t_stage = Clock::now();
   OdometryUpdateStats odo;
   if (options_.use_wheels && previous >= 0) {
+    if (const std::optional<double> density = wheel_noise_.density()) odometry_.setMeasuredSpeedDensity(*density);
     odo = odometry_.update(*state_, wheels_, previous, t,
                            over_imu_gap ? options_.imu_gap.odometry_roll_pitch_per_sqrt_m : 0.0);
     switch (odo.outcome) {
