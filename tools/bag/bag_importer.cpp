@@ -99,9 +99,8 @@ class Importer {
   }
 
   void checkOptions(const TopicSelection& s) const;
-  void onImu(const rosbag::MessageInstance& m);
-  void onJointState(const rosbag::MessageInstance& m);
-  void onOdometry(const rosbag::MessageInstance& m);
+  template <class Msg, class Converter, class Sample>
+  void take(const rosbag::MessageInstance& m, Converter& convert, StreamBuffer<Sample>& buffer, StreamReport& report);
   void onImage(const rosbag::MessageInstance& m, DatasetWriter& out);
   void onGps(const rosbag::MessageInstance& m);
 
@@ -130,38 +129,21 @@ void Importer::checkOptions(const TopicSelection& s) const {
   if (!missing.empty()) throw InputError(path_, missing);
 }
 
-void Importer::onImu(const rosbag::MessageInstance& m) {
-  const sensor_msgs::Imu::ConstPtr msg = m.instantiate<sensor_msgs::Imu>();
-  ++imu_report_.messages;
-  std::optional<ImuSample> s;
+// One motion message: instantiated as Msg, converted (a conversion error
+// names the stream), buffered, or counted as skipped.
+template <class Msg, class Converter, class Sample>
+void Importer::take(const rosbag::MessageInstance& m, Converter& convert, StreamBuffer<Sample>& buffer,
+                    StreamReport& report) {
+  const typename Msg::ConstPtr msg = m.instantiate<Msg>();
+  ++report.messages;
+  std::optional<Sample> s;
   try {
-    s = imu_convert_.convert(*msg, stamp(msg->header.stamp, m, imu_report_));
+    s = convert.convert(*msg, stamp(msg->header.stamp, m, report));
   } catch (const std::invalid_argument& e) {
-    throw error(imu_report_, e.what());
+    throw error(report, e.what());
   }
-  if (s) imu_.add(*s, imu_report_);
-  else ++imu_report_.skipped;
-}
-
-void Importer::onJointState(const rosbag::MessageInstance& m) {
-  const sensor_msgs::JointState::ConstPtr msg = m.instantiate<sensor_msgs::JointState>();
-  ++wheel_report_.messages;
-  std::optional<WheelSample> s;
-  try {
-    s = wheel_convert_.convert(*msg, stamp(msg->header.stamp, m, wheel_report_));
-  } catch (const std::invalid_argument& e) {
-    throw error(wheel_report_, e.what());
-  }
-  if (s) wheels_.add(*s, wheel_report_);
-  else ++wheel_report_.skipped;
-}
-
-void Importer::onOdometry(const rosbag::MessageInstance& m) {
-  const nav_msgs::Odometry::ConstPtr msg = m.instantiate<nav_msgs::Odometry>();
-  ++wheel_report_.messages;
-  if (const std::optional<WheelSample> s = wheel_convert_.convert(*msg, stamp(msg->header.stamp, m, wheel_report_)))
-    wheels_.add(*s, wheel_report_);
-  else ++wheel_report_.skipped;
+  if (s) buffer.add(*s, report);
+  else ++report.skipped;
 }
 
 void Importer::onImage(const rosbag::MessageInstance& m, DatasetWriter& out) {
@@ -228,9 +210,10 @@ BagImportReport Importer::run(const std::filesystem::path& out_dir) {
     rosbag::View view(bag, rosbag::TopicQuery(s.selected()));
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
-      if (topic == s.imu) onImu(m);
-      else if (topic == s.wheels && s.wheels_type == msg_type::kJointState) onJointState(m);
-      else if (topic == s.wheels) onOdometry(m);
+      if (topic == s.imu) take<sensor_msgs::Imu>(m, imu_convert_, imu_, imu_report_);
+      else if (topic == s.wheels && s.wheels_type == msg_type::kJointState)
+        take<sensor_msgs::JointState>(m, wheel_convert_, wheels_, wheel_report_);
+      else if (topic == s.wheels) take<nav_msgs::Odometry>(m, wheel_convert_, wheels_, wheel_report_);
       else if (topic == s.camera) onImage(m, out);
       else if (topic == s.gps) onGps(m);
     }
