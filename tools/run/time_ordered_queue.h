@@ -68,7 +68,8 @@ class TimeOrderedQueue {
   std::size_t queued(SensorStream stream) const { return queued_[index(stream)]; }
   /// Newest stamp pushed (IMU clock); nullopt before the first.
   std::optional<TimeNs> newestNs() const { return newest_ns_; }
-  /// Stamp of the last sample released; nullopt before the first.
+  /// Latest stamp released (a late sample released after it does not lower
+  /// it); nullopt before the first.
   std::optional<TimeNs> lastReleasedNs() const { return last_released_; }
   const QueueStreamCounters& counters(SensorStream stream) const { return counters_[index(stream)]; }
   std::size_t maxDepth() const { return max_depth_; }
