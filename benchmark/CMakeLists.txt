@@ -17,3 +17,9 @@ target_link_libraries(bench_estimator PRIVATE skidvio_tools benchmark::benchmark
 target_include_directories(bench_estimator PRIVATE ${PROJECT_SOURCE_DIR}/test)
 target_compile_definitions(bench_estimator PRIVATE SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 skidvio_warnings(bench_estimator)
+
+add_executable(bench_pipeline ${PROJECT_SOURCE_DIR}/test/benchmarks/pipeline_benchmark.cpp)
+target_link_libraries(bench_pipeline PRIVATE skidvio_tools benchmark::benchmark)
+target_include_directories(bench_pipeline PRIVATE ${PROJECT_SOURCE_DIR}/test)
+target_compile_definitions(bench_pipeline PRIVATE SKIDVIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+skidvio_warnings(bench_pipeline)

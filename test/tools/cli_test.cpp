@@ -117,6 +117,18 @@ TEST_CASE("cli: simulate, run and eval a short run", "[cli]") {
     REQUIRE(again.exit_code == 0);
     CHECK(dir.read("R2/trajectory.tum") == dir.read("R/trajectory.tum"));
   }
+  SECTION("a second run into the same folder needs --force, which replaces the earlier run") {
+    const Result refused = runSkidvio("run --dataset data --out R --quiet --profile low-cpu", dir.path());
+    INFO(refused.output);
+    CHECK(refused.exit_code == 2);
+    CHECK_THAT(refused.output, Catch::Contains("R: output folder exists and is not empty (use --force"));
+    CHECK(readLines(dir.path() / "R" / "trajectory.tum").size() == keyframes);  // untouched
+    const Result forced = runSkidvio("run --dataset data --out R --quiet --profile low-cpu --force", dir.path());
+    INFO(forced.output);
+    REQUIRE(forced.exit_code == 0);
+    CHECK(readLines(dir.path() / "R" / "trajectory.tum").size() < keyframes);  // low-cpu: fewer keyframes
+    CHECK_THAT(dir.read("R/config_used.yaml"), Catch::Contains("max_clones: 12"));
+  }
   SECTION("--imu-rate adds trajectory_imu.tum at IMU rate; eval reads it") {
     const Result rated = runSkidvio("run --dataset data --out RI --quiet --imu-rate", dir.path());
     INFO(rated.output);

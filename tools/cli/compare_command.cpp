@@ -1,5 +1,5 @@
 // skidvio compare --dataset DIR... [--config FILE] [--variants xi,ordinary,...]
-// [--out DIR] [--jobs N]: runs each variant on each dataset (in parallel on
+// [--out DIR] [--jobs N] [--profile NAME]: runs each variant on each dataset (in parallel on
 // the available cores) and prints and writes the paper-style tables
 // (Markdown and CSV).
 #include <filesystem>
@@ -12,6 +12,7 @@
 #include "tools/cli/commands.h"
 #include "tools/run/estimator_comparison.h"
 #include "tools/run/parallel_jobs.h"
+#include "tools/run/run_profile.h"
 #include "tools/run/variant_run.h"
 
 namespace skidvio::cli {
@@ -19,7 +20,7 @@ namespace {
 
 struct CompareArgs {
   std::vector<std::string> datasets;
-  std::string config, out = "runs/compare", variants = "xi,ordinary";
+  std::string config, out = "runs/compare", variants = "xi,ordinary", profile = "default";
   int jobs = 0;
 };
 
@@ -29,6 +30,7 @@ int runCompare(const CompareArgs& a) {
   std::stringstream list(a.variants);
   for (std::string name; std::getline(list, name, ',');) {
     variants.push_back(builtinVariant(name));
+    variants.back().overrides = withProfile(a.profile, variants.back().overrides);
     names.push_back(name);
   }
   struct Job {
@@ -82,6 +84,9 @@ void addCompareCommand(CLI::App& app, Commands& commands) {
                   "them> for the sliding-window BA (default xi,ordinary)");
   sub->add_option("--out", args->out, "output folder (default runs/compare)");
   sub->add_option("--jobs", args->jobs, "parallel runs (default: the number of cores)");
+  sub->add_option("--profile", args->profile,
+                  "config profile of every run, under each variant's own overrides: " + runProfileNames() +
+                      " (docs/config.md \"Profiles\")");
   commands.push_back({sub, [args] { return runCompare(*args); }});
 }
 

@@ -1,6 +1,6 @@
 // skidvio montecarlo --scenario NAME --seeds N [--first-seed S]
 // [--variants xi,ordinary,...] [--robot FILE] [--robots fixed|drawn]
-// [--config FILE] [--set key=value]...
+// [--config FILE] [--set key=value]... [--profile NAME]
 // [--xi-init-offset dXv,dYl,dYr,dal,dar] [--out DIR] [--jobs N]
 // [--keep-datasets]: a seeded multi-run study (docs/studies.md).
 // Simulates each seed, runs every variant on it, writes montecarlo.csv (one
@@ -13,6 +13,7 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
 #include "tools/run/montecarlo_study.h"
+#include "tools/run/run_profile.h"
 #include "tools/run/xi_init_offset.h"
 #include "tools/sim/simulator.h"
 
@@ -24,11 +25,13 @@ struct MonteCarloArgs {
   std::string variants = "xi,ordinary", out;
   std::string robot_config, xi_offset;
   std::string robots = "fixed";
+  std::string profile = "default";
 };
 
 int runMonteCarlo(MonteCarloArgs a) {
   MonteCarloOptions& o = a.options;
   if (!a.xi_offset.empty()) o.xi_init_offset = parseXiInitOffset(a.xi_offset);
+  o.overrides = withProfile(a.profile, o.overrides);
   o.variants.clear();
   std::stringstream list(a.variants);
   for (std::string name; std::getline(list, name, ',');)
@@ -79,6 +82,9 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--config", args->options.run_config, "config of the runs (default: each dataset's config.yaml)");
   sub->add_option("--set", args->options.overrides,
                   "override a config key of every run, e.g. filter.max_clones=15 (repeatable)");
+  sub->add_option("--profile", args->profile,
+                  "config profile of every run, under the --set overrides: " + runProfileNames() +
+                      " (docs/config.md \"Profiles\")");
   sub->add_option("--xi-init-offset", args->xi_offset,
                   "add dXv,dYl,dYr,dal,dar to the xi prior mean of every run, as run --xi-init-offset");
   sub->add_option("--out", args->out, "study folder (default runs/montecarlo-<scenario>)");

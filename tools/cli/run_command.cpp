@@ -1,7 +1,7 @@
 // skidvio run --dataset DIR [--config FILE] [--out DIR] [--set key=value]...
 // [--mode xi|ordinary|ordinary-b] [--camera auto|tracks|images|none]
-// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--imu-rate] [--quiet]
-// [--estimator filter|ba]
+// [--xi-init-offset dXv,dYl,dYr,dal,dar] [--no-manifold] [--imu-rate] [--quiet] [--force]
+// [--estimator filter|ba] [--profile default|low-cpu]
 // Runs the estimator over a dataset and writes the trajectory, xi, timing,
 // the effective config and a report into the output folder (docs/outputs.md).
 #include <unistd.h>
@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "tools/cli/commands.h"
+#include "tools/run/run_profile.h"
 #include "tools/run/variant_run.h"
 #include "tools/run/xi_init_offset.h"
 
@@ -21,11 +22,12 @@ namespace skidvio::cli {
 namespace {
 
 struct RunArgs {
-  std::string dataset, config, out, mode, camera = "auto", xi_offset, estimator;
+  std::string dataset, config, out, mode, camera = "auto", xi_offset, estimator, profile = "default";
   std::vector<std::string> overrides;
   bool quiet = false;
   bool no_manifold = false;
   bool imu_rate = false;
+  bool force = false;
 };
 
 // Set by SIGINT/SIGTERM: the run stops between samples and writes what it has.
@@ -42,7 +44,8 @@ std::string defaultConfig(const std::string& dataset) {
 }
 
 int run(const RunArgs& a) {
-  RunConfig config = loadRunConfig(a.config.empty() ? defaultConfig(a.dataset) : a.config, a.overrides);
+  RunConfig config =
+      loadRunConfig(a.config.empty() ? defaultConfig(a.dataset) : a.config, withProfile(a.profile, a.overrides));
   if (!a.mode.empty()) {
     bool found = false;
     for (const auto& [name, mode] : kinematicsModeNames())
@@ -58,6 +61,11 @@ int run(const RunArgs& a) {
                                                      : CameraSource::kAuto;
   const std::filesystem::path out =
       a.out.empty() ? std::filesystem::path("runs") / datasetName(a.dataset) : std::filesystem::path(a.out);
+  // An earlier run's folder is replaced only on request, as simulate and
+  // import-bag do: a report beside a failed run must not look like its own.
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_empty(out, ec) && !a.force)
+    throw InputError(out.string(), "output folder exists and is not empty (use --force to replace the earlier run)");
   const bool tty = isatty(fileno(stderr));
   std::function<void(const RunProgress&)> on_progress;
   if (!a.quiet) {
@@ -110,6 +118,8 @@ void addRunCommand(CLI::App& app, Commands& commands) {
   sub->add_option("--config", args->config, "config file (default: the dataset's config.yaml)");
   sub->add_option("--out", args->out, "output folder (default: runs/<dataset name>)");
   sub->add_option("--set", args->overrides, "override a config key, e.g. filter.max_clones=15 (repeatable)");
+  sub->add_option("--profile", args->profile,
+                  "config profile under the --set overrides: " + runProfileNames() + " (docs/config.md \"Profiles\")");
   sub->add_option("--mode", args->mode, "kinematics: xi (estimated), ordinary (fixed differential drive), ordinary-b");
   sub->add_option("--estimator", args->estimator,
                   "filter (the EKF, default) or ba (the sliding-window bundle adjustment, docs/ba.md); "
@@ -123,6 +133,7 @@ void addRunCommand(CLI::App& app, Commands& commands) {
                 "also write trajectory_imu.tum: T_G_O at every IMU sample (the filter's prediction between "
                 "keyframes, the updated pose at each keyframe); trajectory.tum and the report stay per keyframe");
   sub->add_flag("--quiet", args->quiet, "no progress and no report on the terminal");
+  sub->add_flag("--force", args->force, "replace the files of an earlier run in a non-empty --out folder");
   commands.push_back({sub, [args] { return run(*args); }});
 }
 

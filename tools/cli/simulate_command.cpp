@@ -17,10 +17,8 @@
 #include "core/error.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/default_paths.h"
-#include "core/camera_model.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/image_export.h"
-#include "tools/sim/image_renderer.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio::cli {
@@ -103,23 +101,14 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   if (drawn) sim::writeDrawnRobot(base.robot, *drawn, out);
   std::optional<sim::ImageExportStats> rendered;
   if (a.render) {
-    const std::unique_ptr<CameraModel> camera = makeCamera(robot.camera.intrinsics);
-    std::vector<Vec3> path_G;
-    std::vector<TimeNs> stamps;
-    for (const Pose& T_G_C : data.camera_poses) path_G.push_back(T_G_C.p);
-    for (const FeatureFrame& f : data.frames) stamps.push_back(f.t_ns);
-    const sim::ImageRenderer renderer(sim::RenderOptions{}, *camera, *data.terrain, *data.world, data.render_seed,
-                                      path_G);
     sim::ImageExportOptions export_options;
     export_options.every = a.render_every;
     export_options.threads = a.render_threads;
-    std::cerr << "simulate: rendering " << (stamps.size() + a.render_every - 1) / a.render_every << " images with "
-              << a.render_threads << " thread(s)\n";
-    rendered = sim::writeRenderedImages(renderer, stamps, data.camera_poses, out, export_options,
-                                        [](std::size_t done, std::size_t total) {
-                                          std::cerr << "simulate: rendered " << done << "/" << total << "\r"
-                                                    << std::flush;
-                                        });
+    std::cerr << "simulate: rendering " << (data.frames.size() + a.render_every - 1) / a.render_every
+              << " images with " << a.render_threads << " thread(s)\n";
+    rendered = sim::writeSimulationImages(data, robot, out, export_options, [](std::size_t done, std::size_t total) {
+      std::cerr << "simulate: rendered " << done << "/" << total << "\r" << std::flush;
+    });
     std::cerr << "\n";
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

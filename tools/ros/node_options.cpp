@@ -3,6 +3,7 @@
 #include <ros/node_handle.h>
 
 #include "core/error.h"
+#include "tools/run/run_profile.h"
 
 namespace skidvio::ros_node {
 namespace {
@@ -59,6 +60,7 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh) {
     throw InputError("~config", "give the robot config, e.g. _config:=config/husky_rl_test1.yaml (docs/ros.md)");
   readParam(nh, "import_config", o.import_config_path);
   o.overrides = readOverrides(nh);
+  readParam(nh, "profile", o.profile);
   readParam(nh, "window_s", o.live.window_s);
   readSizeParam(nh, "max_queued_samples", o.live.max_queued_samples);
   readSizeParam(nh, "max_queued_frames", o.live.max_queued_frames);
@@ -78,7 +80,7 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh) {
   readParam(nh, "output_dir", o.output_dir);
   checkNodeOptions(o);
 
-  o.run = loadRunConfig(o.config_path, o.overrides);
+  o.run = loadRunConfig(o.config_path, withProfile(o.profile, o.overrides, "~profile"));
   // The node publishes the filter's IMU-rate prediction with its covariance
   // (Estimator::predictedAtLatestImu); the BA is for offline comparisons.
   if (o.run.estimator == EstimatorKind::kBa)

@@ -26,6 +26,7 @@ struct NodeOptions {
   std::string config_path;         ///< ~config: robot + filter + frontend YAML (as `run --config`)
   std::string import_config_path;  ///< ~import_config: bag-import YAML (topics, joints, IMU frame, b_eff)
   std::vector<std::string> overrides;  ///< ~set: "key=value" config overrides (as `run --set`)
+  std::string profile = "default";     ///< ~profile: config profile under ~set (as `run --profile`)
 
   RunConfig run;                   ///< loaded from config_path with the overrides
   bag::BagImportOptions import;    ///< loaded from import_config_path, completed by the robot config

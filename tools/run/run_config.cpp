@@ -1,5 +1,6 @@
 #include "tools/run/run_config.h"
 
+#include <filesystem>
 
 namespace skidvio {
 
@@ -22,6 +23,11 @@ RunConfig loadRunConfig(const std::string& path, const std::vector<std::string>&
   RunConfig config;
   loadConfigSections(loadYamlFile(path), path, overrides, runConfigSections(config));
   applyRobotConfig(config.base.robot, config.filter);
+  // A relative mask path is the config file's neighbour, wherever the run
+  // starts; config_used.yaml then records where it was found.
+  const std::filesystem::path mask = config.frontend.mask_path;
+  if (!mask.empty() && mask.is_relative())
+    config.frontend.mask_path = (std::filesystem::path(path).parent_path() / mask).lexically_normal().string();
   return config;
 }
 

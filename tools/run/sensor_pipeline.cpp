@@ -44,7 +44,10 @@ SensorPipelineOf<AnyEstimator>::SensorPipelineOf(const RunConfig& config, Camera
   if (feed_ == CameraFeed::kImages) {
     if (!calib_.camera) throw std::invalid_argument("SensorPipeline: images need the robot config's camera");
     loader_.emplace(config.frontend, calib_.camera->width(), calib_.camera->height());
-    tracker_.emplace(config.frontend, calib_.camera);
+    const FrontendOptions& f = config.frontend;
+    tracker_.emplace(f, calib_.camera,
+                     f.mask_path.empty() ? cv::Mat()
+                                         : loadMask(f.mask_path, calib_.camera->width(), calib_.camera->height()));
   }
 }
 
@@ -94,6 +97,7 @@ void SensorPipelineOf<AnyEstimator>::processFrame(const CameraSample& frame) {
   gyro_.restart(frame.t_ns);
   decode_ms_.add(1e3 * (t1 - t0));
   tracking_ms_.add(1e3 * (threadCpuSeconds() - t1));
+  if (sinks_.on_tracked_frame) sinks_.on_tracked_frame(features);
   estimator_.addFrame(features);
 }
 

@@ -33,6 +33,8 @@ struct PipelineSinks {
   /// go to on_keyframe first) the pose T_G_O predicted at it
   /// (Estimator::predictedPoseAtLatestImu). Unset, nothing is predicted.
   std::function<void(const StampedPose&)> on_imu_pose;
+  /// When set: every frame the frontend tracked, as the estimator gets it.
+  std::function<void(const FeatureFrame&)> on_tracked_frame;
 };
 
 /// Instantiated for Estimator (SensorPipeline, the one the node uses) and,

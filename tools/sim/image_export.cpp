@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "core/camera_model.h"
 #include "core/dataset.h"
 #include "core/sensor_files.h"
 
@@ -83,6 +84,18 @@ ImageExportStats writeRenderedImages(const ImageRenderer& renderer, const std::v
   stats.encode_cpu_s = 1e-9 * static_cast<double>(encode_ns.load());
   if (progress) progress(frames.size(), frames.size());
   return stats;
+}
+
+ImageExportStats writeSimulationImages(const SimulatedData& data, const RobotConfig& robot,
+                                       const std::filesystem::path& dataset_dir, const ImageExportOptions& options,
+                                       const ImageExportProgress& progress) {
+  const std::unique_ptr<CameraModel> camera = makeCamera(robot.camera.intrinsics);
+  std::vector<Vec3> path_G;
+  std::vector<TimeNs> stamps;
+  for (const Pose& T_G_C : data.camera_poses) path_G.push_back(T_G_C.p);
+  for (const FeatureFrame& f : data.frames) stamps.push_back(f.t_ns);
+  const ImageRenderer renderer(RenderOptions{}, *camera, *data.terrain, *data.world, data.render_seed, path_G);
+  return writeRenderedImages(renderer, stamps, data.camera_poses, dataset_dir, options, progress);
 }
 
 }  // namespace skidvio::sim

@@ -12,7 +12,9 @@
 
 #include "core/pose.h"
 #include "core/types.h"
+#include "core/config_file.h"
 #include "tools/sim/image_renderer.h"
+#include "tools/sim/simulator.h"
 
 namespace skidvio::sim {
 
@@ -39,5 +41,11 @@ using ImageExportProgress = std::function<void(std::size_t done, std::size_t tot
 ImageExportStats writeRenderedImages(const ImageRenderer& renderer, const std::vector<TimeNs>& t_ns,
                                      const std::vector<Pose>& T_G_C, const std::filesystem::path& dataset_dir,
                                      const ImageExportOptions& options, const ImageExportProgress& progress = {});
+
+/// The images of a whole simulation (`simulate --render`): its camera poses
+/// and frame stamps, rendered with the robot's camera and the simulated world.
+ImageExportStats writeSimulationImages(const SimulatedData& data, const RobotConfig& robot,
+                                       const std::filesystem::path& dataset_dir, const ImageExportOptions& options,
+                                       const ImageExportProgress& progress = {});
 
 }  // namespace skidvio::sim

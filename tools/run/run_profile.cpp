@@ -1,0 +1,46 @@
+#include "tools/run/run_profile.h"
+
+#include "core/error.h"
+
+namespace skidvio {
+
+const std::vector<RunProfile>& runProfiles() {
+  // low-cpu: chosen by CPU per second of data against drift on rendered
+  // images and over seeds (docs/config.md "Profiles"): fewer keyframes
+  // (every decoded image and every update is per keyframe), a shorter
+  // window, fewer MSCKF features, and a cheaper KLT.
+  static const std::vector<RunProfile> profiles = {
+      {"default", "the shipped defaults", {}},
+      {"low-cpu",
+       "about half the CPU per second of data, for small onboard computers",
+       {
+           "filter.keyframe.min_translation_m=0.4",
+           "filter.keyframe.min_rotation_deg=6",
+           "filter.max_clones=12",
+           "filter.msckf.max_features=25",
+           "frontend.num_features=80",
+           "frontend.klt_window_px=11",
+           "frontend.klt_pyramid_levels=3",
+       }},
+  };
+  return profiles;
+}
+
+std::string runProfileNames() {
+  std::string names;
+  for (const RunProfile& p : runProfiles()) names += (names.empty() ? "" : ", ") + p.name;
+  return names;
+}
+
+std::vector<std::string> withProfile(const std::string& name, const std::vector<std::string>& overrides,
+                                     const std::string& option) {
+  for (const RunProfile& p : runProfiles()) {
+    if (p.name != name) continue;
+    std::vector<std::string> all = p.overrides;
+    all.insert(all.end(), overrides.begin(), overrides.end());
+    return all;
+  }
+  throw InputError(option, "unknown profile '" + name + "' (valid: " + runProfileNames() + ")");
+}
+
+}  // namespace skidvio
