@@ -41,6 +41,10 @@ if(TARGET skidvio_ba)
   skidvio_test_suite(ba skidvio_ba skidvio_tools)
   list(APPEND _test_modules ba)
 endif()
+# Heap allocations in the hot paths (counting_allocator.cpp replaces malloc
+# for this executable only).
+skidvio_test_suite(allocation skidvio_tools)
+list(APPEND _test_modules allocation)
 if(TARGET skidvio_ros_node)
   skidvio_test_suite(ros skidvio_ros_node)
   list(APPEND _test_modules ros)

@@ -1,0 +1,94 @@
+// Heap use of the per-keyframe hot paths, counted at malloc level
+// (counting_allocator.h): the estimator over a whole simulated paper-loop
+// (570 s) and the tracker over a long synthetic sequence. What they
+// guarantee is bounded memory: the live heap and the allocations per
+// keyframe do not grow with the length of the run. The paths are not
+// allocation-free (issue 21's goal); docs/library.md "Memory" gives the
+// counts measured.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <limits>
+
+#include "allocation/counting_allocator.h"
+#include "filter/estimator.h"
+#include "frontend/feature_tracker.h"
+#include "support/synthetic_image.h"
+#include "tools/run/run_config.h"
+#include "tools/sim/simulator.h"
+
+using namespace skidvio;
+
+namespace {
+
+// Per third of the measured span: the largest live heap seen at a keyframe
+// (frame) and the allocations per keyframe (frame).
+struct Thirds {
+  long long live_max[3] = {0, 0, 0};
+  std::size_t allocations[3] = {0, 0, 0};
+  long units[3] = {0, 0, 0};
+  double perUnit(int k) const { return units[k] > 0 ? static_cast<double>(allocations[k]) / units[k] : 0.0; }
+};
+
+}  // namespace
+
+TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay flat over a 570 s run",
+          "[allocation]") {
+  const RunConfig config = loadRunConfig(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  const sim::SimulatedData data = sim::simulate(config.base.robot, sim::builtinScenario("paper-loop"), 3);
+  Estimator estimator(config.filter, calibrationFromRobot(config.base.robot));
+  const TimeNs never = std::numeric_limits<TimeNs>::max();
+  const TimeNs t0 = data.imu.front().t_ns, t1 = data.imu.back().t_ns;
+  const TimeNs warm = t0 + fromSeconds(60.0);  // the window filled, xi settled
+  Thirds thirds;
+  std::size_t i = 0, w = 0, f = 0;
+  while (i < data.imu.size() || w < data.wheels.size() || f < data.frames.size()) {
+    const TimeNs ti = i < data.imu.size() ? data.imu[i].t_ns : never;
+    const TimeNs tw = w < data.wheels.size() ? data.wheels[w].t_ns : never;
+    const TimeNs tf = f < data.frames.size() ? data.frames[f].t_ns : never;
+    const TimeNs t = std::min({ti, tw, tf});
+    const test::AllocationCounter counter;
+    if (ti == t) estimator.addImu(data.imu[i++]);
+    else if (tw == t) estimator.addWheel(data.wheels[w++]);
+    else estimator.addFrame(data.frames[f++]);
+    const long made = static_cast<long>(estimator.takeEstimates().size());
+    if (t < warm) continue;
+    const int k = std::min(2, static_cast<int>(3 * (t - warm) / (t1 - warm + 1)));
+    thirds.allocations[k] += counter.count();
+    thirds.units[k] += made;
+    if (made > 0) thirds.live_max[k] = std::max(thirds.live_max[k], test::liveHeapBytes());
+  }
+  for (int k = 0; k < 3; ++k)
+    WARN("third " << k << ": " << thirds.units[k] << " keyframes, " << thirds.perUnit(k)
+                  << " allocations per keyframe, live heap max " << thirds.live_max[k] / 1024 << " kB");
+  REQUIRE(thirds.units[0] > 100);
+  REQUIRE(thirds.units[2] > 100);
+  CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
+  CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
+}
+
+TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat over 300 frames", "[allocation]") {
+  const test::AnalyticTexture texture(3200.0, 900.0, 7u, 3000);
+  FeatureTracker tracker(FrontendOptions{}, test::syntheticCamera());
+  Thirds thirds;
+  const int warm = 10, frames = 300;
+  for (int n = 0; n < frames; ++n) {
+    // Back and forth along the texture, 8 px per frame, with a slow roll.
+    const double along = 8.0 * (n % 200 < 100 ? n % 200 : 200 - n % 200);
+    const cv::Mat grey = texture.render(
+        test::viewMap(0.05 * std::sin(0.05 * n), cv::Point2d(300.0 + along, 250.0), test::syntheticPrincipalPoint()),
+        test::syntheticViewSize());
+    const test::AllocationCounter counter;
+    const FeatureFrame frame = tracker.track(fromSeconds(0.1 * (n + 1)), grey);
+    if (n < warm) continue;
+    const int k = std::min(2, 3 * (n - warm) / (frames - warm));
+    thirds.allocations[k] += counter.count();
+    thirds.units[k] += 1;
+    thirds.live_max[k] = std::max(thirds.live_max[k], test::liveHeapBytes());
+  }
+  for (int k = 0; k < 3; ++k)
+    WARN("third " << k << ": " << thirds.units[k] << " frames, " << thirds.perUnit(k)
+                  << " allocations per frame, live heap max " << thirds.live_max[k] / 1024 << " kB");
+  CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
+  CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
+}
