@@ -1,5 +1,6 @@
 #include "core/config_file.h"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -54,6 +55,9 @@ SkidvioConfig parseConfig(const std::string& yaml_text, const std::string& sourc
 }
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "is a folder, expected the " + what + " file");
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot open the " + what + " file");
   std::ostringstream text;

@@ -225,6 +225,28 @@ TEST_CASE("cli: bad input exits non-zero with a message naming the file and line
       CHECK_THAT(r.output, Catch::Contains("bad.yaml:" + line + ":") && Catch::Contains("wheel_radius_typo"));
     }
   }
+  SECTION("a folder given as the config, a negative seed, an unknown profile") {
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"check-config data", "data: is a folder, expected the config file"},
+        {"run --dataset data --config data/imu0 --out R --quiet", "data/imu0: is a folder, expected the config file"},
+        {"simulate --scenario short --seed -1 --out S", "--seed: expected a non-negative integer, got '-1'"},
+        {"montecarlo --scenario short --seeds 1 --first-seed -2 --out M", "expected a non-negative integer, got '-2'"},
+        {"run --dataset data --out R --quiet --profile fast", "unknown profile 'fast' (valid: default, low-cpu)"}};
+    for (const auto& [command, message] : cases) {
+      const Result r = runSkidvio(command, dir.path());
+      INFO(command << "\n" << r.output);
+      CHECK(r.exit_code != 0);
+      CHECK_THAT(r.output, Catch::Contains(message));
+    }
+    CHECK_FALSE(fs::exists(dir.path() / "S"));
+  }
+  SECTION("eval of an estimate of two poses says the drift percentage means nothing") {
+    writeLines(dir.path() / "two.tum", {"0.0 0 0 0 0 0 0 1", "0.1 0 0 0 0 0 0 1"});
+    const Result r = runSkidvio("eval --est two.tum --dataset data", dir.path());
+    INFO(r.output);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.output, Catch::Contains("the drift percentage and the RPE are not meaningful"));
+  }
   SECTION("check-config accepts the dataset's config and prints the effective one") {
     const Result r = runSkidvio("check-config data/config.yaml", dir.path());
     INFO(r.output);

@@ -43,6 +43,16 @@ int rosbagSupportMissing(const char* command) {
   return 2;
 }
 
+const CLI::Validator& digitsOnly() {
+  static const CLI::Validator v(
+      [](const std::string& text) {
+        if (!text.empty() && text.find_first_not_of("0123456789") == std::string::npos) return std::string();
+        return "expected a non-negative integer, got '" + text + "'";
+      },
+      "UINT");
+  return v;
+}
+
 int runSelected(const Commands& commands) {
   for (const Command& c : commands) {
     if (c.app->parsed()) return c.run();

@@ -26,6 +26,10 @@ Commands registerCommands(CLI::App& app);
 /// without the ROS1 bag packages: what to install. Returns exit code 2.
 int rosbagSupportMissing(const char* command);
 
+/// For unsigned options (seeds): digits only. CLI11 alone reads "-1" into
+/// an unsigned integer as 2^64 - 1.
+const CLI::Validator& digitsOnly();
+
 /// Runs the subcommand that was parsed; its exit code.
 int runSelected(const Commands& commands);
 

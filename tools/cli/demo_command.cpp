@@ -85,7 +85,7 @@ void addDemoCommand(CLI::App& app, Commands& commands) {
   CLI::App* sub = app.add_subcommand("demo", "Simulate a skid-steer run, estimate with and without xi, print the drift table");
   sub->add_option("--out", args->out, "output folder (default runs/demo)");
   sub->add_option("--scenario", args->scenario, "simulator scenario (default paper-loop)");
-  sub->add_option("--seed", args->seed, "random seed (default 1)");
+  sub->add_option("--seed", args->seed, "random seed (default 1)")->check(digitsOnly());
   commands.push_back({sub, [args] { return runDemo(*args); }});
 }
 

@@ -69,7 +69,7 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
   for (const std::string& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
   sub->add_option("--scenario", args->options.scenario, "built-in scenario: " + names)->required();
   sub->add_option("--seeds", args->options.seeds, "number of seeds")->required()->check(CLI::PositiveNumber);
-  sub->add_option("--first-seed", args->options.first_seed, "first seed (default 1)");
+  sub->add_option("--first-seed", args->options.first_seed, "first seed (default 1)")->check(digitsOnly());
   sub->add_option("--variants", args->variants,
                   "comma-separated: xi, ordinary, ordinary-b, no-manifold, no-wheels, no-camera, no-zupt, and ba-<any "
                   "of them> for the sliding-window BA (default xi,ordinary; the first is the reference of the drift "

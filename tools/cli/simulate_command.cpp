@@ -50,6 +50,9 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
     if (root.read("seed", file_seed) && !seed_given) {
       try {
         std::size_t used = 0;
+        // stoull takes "-1" as 2^64 - 1: only digits are a seed.
+        if (file_seed.empty() || file_seed.find_first_not_of("0123456789") != std::string::npos)
+          throw std::invalid_argument("not digits");
         seed = std::stoull(file_seed, &used);
         if (used != file_seed.size()) throw std::invalid_argument("trailing text");
       } catch (const std::exception&) {
@@ -158,7 +161,8 @@ void addSimulateCommand(CLI::App& app, Commands& commands) {
   std::string names;
   for (const std::string& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
   CLI::Option* scenario = sub->add_option("--scenario", args->scenario, "built-in scenario: " + names);
-  CLI::Option* seed = sub->add_option("--seed", args->seed, "random seed (same seed, same bytes)");
+  CLI::Option* seed =
+      sub->add_option("--seed", args->seed, "random seed (same seed, same bytes)")->check(digitsOnly());
   sub->add_option("--out", args->out, "output dataset folder")->required();
   sub->add_option("--config", args->config, "robot config (default config/sim_robot.yaml)");
   sub->add_option("--scenario-file", args->scenario_file,

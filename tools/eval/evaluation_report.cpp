@@ -1,5 +1,6 @@
 #include "tools/eval/evaluation_report.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <stdexcept>
 
@@ -79,6 +80,19 @@ EvaluationReport evaluate(const EvaluationInputs& in, const EvaluationOptions& o
     if (t.associated < r.estimate_poses) {
       r.notes.push_back(std::to_string(r.estimate_poses - t.associated) +
                         " estimate poses have no ground-truth pose within max_diff and are not in ATE/RPE");
+    }
+    // Drift as a percentage of a path of a few steps says nothing (a 2-pose
+    // estimate gave "7433 % of length"); it is still printed, with this note.
+    std::vector<Pose> full;
+    for (const StampedPose& g : in.groundtruth) full.push_back(g.T);
+    const double full_length_m = pathLength(full);
+    if (t.groundtruth_length_m < std::max(1.0, 0.1 * full_length_m)) {
+      char buf[256];
+      std::snprintf(buf, sizeof(buf),
+                    "the estimate covers only %.2f m of the ground truth's %.2f m (%d poses): the drift percentage "
+                    "and the RPE are not meaningful",
+                    t.groundtruth_length_m, full_length_m, t.associated);
+      r.notes.push_back(buf);
     }
     for (const RpeSegments& s : t.rpe.lengths) {
       if (s.translation_m.count == 0) {
