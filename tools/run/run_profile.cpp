@@ -7,8 +7,9 @@ namespace skidvio {
 const std::vector<RunProfile>& runProfiles() {
   // low-cpu: chosen by CPU per second of data against drift on rendered
   // images and over seeds (docs/config.md "Profiles"): fewer keyframes
-  // (every decoded image and every update is per keyframe), a shorter
-  // window, fewer MSCKF features, and a cheaper KLT.
+  // (every decoded image and every update is per keyframe) and a cheaper
+  // frontend. The window and the MSCKF features stay: 12 clones and 25
+  // features halved the estimator's cost but doubled the drift on images.
   static const std::vector<RunProfile> profiles = {
       {"default", "the shipped defaults", {}},
       {"low-cpu",
@@ -16,8 +17,6 @@ const std::vector<RunProfile>& runProfiles() {
        {
            "filter.keyframe.min_translation_m=0.4",
            "filter.keyframe.min_rotation_deg=6",
-           "filter.max_clones=12",
-           "filter.msckf.max_features=25",
            "frontend.num_features=80",
            "frontend.klt_window_px=11",
            "frontend.klt_pyramid_levels=3",
