@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <cstdint>
@@ -15,6 +16,16 @@ namespace skidvio {
 namespace {
 
 std::string sizeText(int width, int height) { return std::to_string(width) + " x " + std::to_string(height) + " px"; }
+
+// A PNG cut short (the usual damage: a copy or a recording that stopped)
+// has no IEND chunk at its end. Caught here, libpng never sees it and never
+// prints "PNG input buffer is incomplete" to stderr for each such frame.
+bool truncatedPng(const std::vector<unsigned char>& bytes) {
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  static const unsigned char kIend[8] = {'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin())) return false;  // not a PNG
+  return bytes.size() < 16 || !std::equal(kIend, kIend + 8, bytes.end() - 8);
+}
 
 }  // namespace
 
@@ -70,6 +81,7 @@ cv::Mat loadGreyImage(const std::string& path) {
   if (!in) throw InputError(path, "cannot open image file");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.empty()) throw InputError(path, "image file is empty");
+  if (truncatedPng(bytes)) throw InputError(path, "truncated PNG (no IEND chunk at its end)");
   cv::Mat grey = decodeGreyImage(bytes);
   if (grey.empty()) throw InputError(path, "cannot decode image (not a PNG, JPEG or other OpenCV-readable image)");
   return grey;

@@ -129,6 +129,18 @@ TEST_CASE("loadGreyImage: errors name the file", "[frontend]") {
 
   CHECK(decodeGreyImage({}).empty());
   CHECK(decodeGreyImage({1, 2, 3, 4}).empty());
+
+  // A PNG cut anywhere before its end is "truncated", found before libpng reads it.
+  const std::string whole = write(dir, "whole.png", ramp(64, 48, 10, 200));
+  const std::string bytes = dir.read("whole.png");
+  CHECK(loadGreyImage(whole).cols == 64);
+  for (const std::size_t keep : {std::size_t(9), bytes.size() / 2, bytes.size() - 1}) {
+    INFO("first " << keep << " of " << bytes.size() << " bytes");
+    const std::string cut = dir.write("cut.png", bytes.substr(0, keep)).string();
+    message = inputErrorOf([&] { loadGreyImage(cut); });
+    CHECK(message.find(cut) != std::string::npos);
+    CHECK(message.find("truncated PNG") != std::string::npos);
+  }
 }
 
 TEST_CASE("loadMask: binary, size-checked, not empty", "[frontend]") {

@@ -2,6 +2,8 @@
 // binary (SKIDVIO_EXECUTABLE, from CMake) through the shell in its own
 // temporary folder and checks the exit code, the files and the messages.
 #include <catch2/catch.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <sys/wait.h>
 
@@ -303,6 +305,31 @@ TEST_CASE("cli: bad input exits non-zero with a message naming the file and line
     INFO(r.output);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.output, Catch::Contains("usable"));
+  }
+  SECTION("check-dataset --images decodes the listed images: truncated and wrong-sized ones are found") {
+    cv::Mat grey(400, 640, CV_8UC1, cv::Scalar(90));
+    cv::circle(grey, cv::Point(320, 200), 80, cv::Scalar(200), -1);
+    fs::create_directories(data / "cam0" / "data");
+    REQUIRE(cv::imwrite((data / "cam0" / "data" / "good.png").string(), grey));
+    REQUIRE(cv::imwrite((data / "cam0" / "data" / "small.png").string(), grey(cv::Rect(0, 0, 320, 200))));
+    const std::string png = dir.read("data/cam0/data/good.png");
+    dir.write("data/cam0/data/cut.png", png.substr(0, png.size() / 2));
+    writeLines(data / "cam0" / "data.csv",
+               {"#timestamp [ns],filename", "1000000000,good.png", "1100000000,cut.png", "1200000000,small.png"});
+    const Result listed = runSkidvio("check-dataset data", dir.path());
+    INFO(listed.output);
+    CHECK(listed.exit_code == 0);
+    CHECK_THAT(listed.output, !Catch::Contains("do not load"));  // without --images the files are only listed
+    const Result decoded = runSkidvio("check-dataset data --images", dir.path());
+    INFO(decoded.output);
+    CHECK(decoded.exit_code == 0);
+    CHECK_THAT(decoded.output, Catch::Contains("2 listed images do not load") && Catch::Contains("cut.png: truncated PNG"));
+    const Result strict = runSkidvio("check-dataset data --images --strict", dir.path());
+    CHECK(strict.exit_code == 2);
+    fs::remove(data / "cam0" / "data" / "cut.png");
+    const Result sized = runSkidvio("check-dataset data --images", dir.path());
+    INFO(sized.output);
+    CHECK_THAT(sized.output, Catch::Contains("small.png: 320x200 px, expected 640x400"));
   }
   SECTION("an unknown option is a usage error") {
     const Result r = runSkidvio("run --dataset data --no-such-option", dir.path());

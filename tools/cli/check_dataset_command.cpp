@@ -1,6 +1,7 @@
-// skidvio check-dataset DIR [--strict]: open a dataset folder, stream every
-// file through its strict reader and report, per file, rows, time span, mean
-// rate, dropped samples and the first warnings (docs/dataset_format.md).
+// skidvio check-dataset DIR [--strict] [--images]: open a dataset folder,
+// stream every file through its strict reader and report, per file, rows,
+// time span, mean rate, dropped samples and the first warnings
+// (docs/dataset_format.md); with --images also decode every listed image.
 // Exit 0 when the dataset is usable, 2 otherwise (the errors are printed).
 #include <algorithm>
 #include <cmath>
@@ -11,10 +12,12 @@
 #include <memory>
 #include <string>
 
+#include "core/config_file.h"
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/sensor_files.h"
 #include "filter/estimator_options.h"
+#include "frontend/image_loader.h"
 #include "tools/cli/commands.h"
 
 namespace skidvio::cli {
@@ -24,6 +27,10 @@ struct FileReport {
   ReadStats stats;
   std::size_t missing_images = 0;
   std::string first_missing_image;
+  /// With --images: listed images that exist but do not decode, or whose
+  /// size is not the camera's (config.yaml) or the first image's.
+  std::size_t unreadable_images = 0;
+  std::string first_unreadable_image;
   /// IMU and wheel rows beyond SampleRangeOptions (the estimator drops them).
   std::size_t out_of_range = 0;
   /// IMU: mean |a_m| over the file, m/s^2 (a robot's mean acceleration over
@@ -70,9 +77,42 @@ void printStats(DatasetFile file, const FileReport& report) {
     std::cout << "    warning: " << report.missing_images << " listed images are missing from cam0/data/, e.g. "
               << report.first_missing_image << "\n";
   }
+  if (report.unreadable_images > 0) {
+    std::cout << "    warning: " << report.unreadable_images
+              << " listed images do not load (each costs its frame in a run); the first: "
+              << report.first_unreadable_image << "\n";
+  }
 }
 
-FileReport checkFile(const Dataset& dataset, DatasetFile file) {
+// The camera size the dataset's config.yaml gives, {0, 0} without one.
+std::pair<int, int> configuredImageSize(const std::string& dir) {
+  const std::filesystem::path config = std::filesystem::path(dir) / "config.yaml";
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(config, ec)) return {0, 0};
+  try {
+    const CameraIntrinsics& c = loadConfigFile(config.string()).robot.camera.intrinsics;
+    return {c.width, c.height};
+  } catch (const InputError&) {
+    return {0, 0};  // check-config reports a bad config; the images are checked among themselves
+  }
+}
+
+// Decodes one listed image as a run would; its problem, or empty.
+std::string imageProblem(const std::string& path, std::pair<int, int>& expected_size) {
+  try {
+    const cv::Mat grey = loadGreyImage(path);
+    if (expected_size.first == 0) expected_size = {grey.cols, grey.rows};
+    if (grey.cols != expected_size.first || grey.rows != expected_size.second)
+      return path + ": " + std::to_string(grey.cols) + "x" + std::to_string(grey.rows) + " px, expected " +
+             std::to_string(expected_size.first) + "x" + std::to_string(expected_size.second);
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+FileReport checkFile(const Dataset& dataset, DatasetFile file, bool decode_images,
+                     std::pair<int, int> image_size) {
   FileReport report;
   switch (file) {
     case DatasetFile::kImu: {
@@ -115,8 +155,12 @@ FileReport checkFile(const Dataset& dataset, DatasetFile file) {
       ImageEntry image;
       while (reader.next(image)) {
         std::error_code ec;
-        if (!std::filesystem::is_regular_file(dataset.layout().imagePath(image), ec)) {
-          if (report.missing_images++ == 0) report.first_missing_image = dataset.layout().imagePath(image).string();
+        const std::string path = dataset.layout().imagePath(image).string();
+        if (!std::filesystem::is_regular_file(path, ec)) {
+          if (report.missing_images++ == 0) report.first_missing_image = path;
+        } else if (decode_images) {
+          const std::string problem = imageProblem(path, image_size);
+          if (!problem.empty() && report.unreadable_images++ == 0) report.first_unreadable_image = problem;
         }
       }
       report.stats = reader.stats();
@@ -126,7 +170,7 @@ FileReport checkFile(const Dataset& dataset, DatasetFile file) {
   return report;
 }
 
-int checkDataset(const std::string& dir, bool strict) {
+int checkDataset(const std::string& dir, bool strict, bool decode_images) {
   const Dataset dataset(dir, strict ? TimestampPolicy::kError : TimestampPolicy::kDropAndWarn);
   std::cout << "dataset " << dir << (strict ? " (strict: duplicated or out-of-order timestamps are errors)" : "")
             << "\n";
@@ -138,11 +182,11 @@ int checkDataset(const std::string& dir, bool strict) {
       continue;
     }
     try {
-      const FileReport report = checkFile(dataset, file);
+      const FileReport report = checkFile(dataset, file, decode_images, configuredImageSize(dir));
       printStats(file, report);
       if (file == DatasetFile::kImu) imu = report.stats;
       if (file == DatasetFile::kWheels) wheels = report.stats;
-      if (strict && report.missing_images > 0) ++errors;
+      if (strict && report.missing_images + report.unreadable_images > 0) ++errors;
       if (report.out_of_range > 0) {
         std::cout << "    warning: " << report.out_of_range
                   << " rows beyond the physical range (|w| > 10 rad/s, |a| > 100 m/s^2, |speed| > 10 m/s per axis"
@@ -189,9 +233,13 @@ void addCheckDatasetCommand(CLI::App& app, Commands& commands) {
   sub->add_option("DIR", *dir, "dataset folder (imu0/, wheel0/, optional cam0/, groundtruth/, gps0/, truth/)")
       ->required();
   sub->add_flag("--strict", *strict,
-                "treat duplicated or out-of-order timestamps, duplicate feature ids and missing images as errors "
+                "treat duplicated or out-of-order timestamps, duplicate feature ids and missing (with --images: unreadable) images as errors "
                 "(default: drop and warn)");
-  commands.push_back({sub, [dir, strict]() { return checkDataset(*dir, *strict); }});
+  auto images = std::make_shared<bool>(false);
+  sub->add_flag("--images", *images,
+                "also decode every listed image and check its size against config.yaml's camera (slow: a run's "
+                "decoding of every frame)");
+  commands.push_back({sub, [dir, strict, images]() { return checkDataset(*dir, *strict, *images); }});
 }
 
 }  // namespace skidvio::cli

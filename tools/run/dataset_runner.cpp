@@ -137,6 +137,8 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
   summary.estimator_cpu_s = pipeline.estimatorCpuS();
   summary.decode_ms = pipeline.decodeMs();
   summary.tracking_ms = pipeline.trackingMs();
+  summary.unreadable_images = pipeline.unreadableImages();
+  summary.first_unreadable_image = pipeline.firstUnreadableImage();
   summary.counters = pipeline.estimator().counters();
   summary.events = pipeline.estimator().events();
   summary.imu_stats = imu.stats();

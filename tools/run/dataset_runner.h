@@ -41,6 +41,8 @@ struct RunSummary {
   double estimator_cpu_s = 0.0;  ///< sum of the keyframe stage timings (s)
   LatencyHistogram decode_ms;    ///< per decoded image: reading and decoding (thread CPU, ms)
   LatencyHistogram tracking_ms;  ///< per decoded image: the frontend's track() (thread CPU, ms)
+  long unreadable_images = 0;        ///< images that could not be loaded: each cost its frame
+  std::string first_unreadable_image;  ///< the first one's error, empty if none
   EstimatorCounters counters;
   std::vector<HealthEvent> events;
   ReadStats imu_stats, wheel_stats, camera_stats;

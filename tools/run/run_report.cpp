@@ -55,7 +55,11 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << "| dropped by the readers (dup./out of order/jumped ahead) | " << s.imu_stats.dropped() << " IMU, " << s.wheel_stats.dropped()
       << " wheel, " << s.camera_stats.dropped() << " camera |\n"
       << "| dropped by the estimator (non-finite/order) | " << c.imu_dropped << " IMU, " << c.wheel_dropped << " wheel, "
-      << c.frames_dropped << " frames |\n\n";
+      << c.frames_dropped << " frames |\n";
+  if (s.unreadable_images > 0)
+    out << "| **images that could not be loaded** (each cost its frame) | " << s.unreadable_images << "; the first: "
+        << s.first_unreadable_image << " |\n";
+  out << "\n";
 
   std::vector<double> ms;
   for (const KeyframeRecord& r : records) ms.push_back(r.total_ms);

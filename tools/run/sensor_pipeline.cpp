@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/error.h"
 #include "filter/estimator_config.h"
 #include "tools/run/thread_cpu_clock.h"
 #ifdef SKIDVIO_HAVE_CERES
@@ -89,7 +90,16 @@ void SensorPipelineOf<AnyEstimator>::processFrame(const CameraSample& frame) {
     return;
   }
   const double t0 = threadCpuSeconds();
-  const cv::Mat grey = loader_->prepare(frame.load_grey(), frame.source);
+  cv::Mat grey;
+  try {
+    grey = loader_->prepare(frame.load_grey(), frame.source);
+  } catch (const InputError& e) {
+    // A camera that drops a frame costs that frame: tracking goes on from
+    // the last good image at the next one.
+    if (unreadable_images_++ == 0) first_unreadable_image_ = e.what();
+    estimator_.addFrame(FeatureFrame{frame.t_ns, {}});
+    return;
+  }
   const double t1 = threadCpuSeconds();
   std::optional<Mat3> R_Ccur_Cprev;
   if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(frame.t_ns), calib_.T_I_C.R);

@@ -48,7 +48,9 @@ class SensorPipelineOf {
 
   /// One sample, in time order (TimeOrderedQueue). A camera sample of the
   /// wrong kind for the feed (an image with kTracks, anything with kNone) is
-  /// std::invalid_argument; an image that cannot be loaded, InputError.
+  /// std::invalid_argument. An image that cannot be loaded (missing, corrupt,
+  /// wrong size) costs that frame only: the estimator gets it without
+  /// features, as a frame the camera dropped, and it is counted.
   void process(const SensorSample& sample);
   /// At the end of the data: what is still pending.
   void finish();
@@ -62,6 +64,9 @@ class SensorPipelineOf {
   double estimatorCpuS() const { return estimator_cpu_s_; }  ///< sum of the keyframe stage timings (s)
   const LatencyHistogram& decodeMs() const { return decode_ms_; }      ///< per decoded image (thread CPU, ms)
   const LatencyHistogram& trackingMs() const { return tracking_ms_; }  ///< per decoded image: track() (thread CPU, ms)
+  long unreadableImages() const { return unreadable_images_; }
+  /// The first unreadable image's error (file and problem); empty if none.
+  const std::string& firstUnreadableImage() const { return first_unreadable_image_; }
 
  private:
   void processImu(const ImuSample& sample);
@@ -77,6 +82,8 @@ class SensorPipelineOf {
   GyroRotationIntegrator gyro_;
   double estimator_cpu_s_ = 0.0;
   LatencyHistogram decode_ms_, tracking_ms_;
+  long unreadable_images_ = 0;
+  std::string first_unreadable_image_;
 };
 
 using SensorPipeline = SensorPipelineOf<Estimator>;
