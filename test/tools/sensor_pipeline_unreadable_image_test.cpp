@@ -7,7 +7,7 @@
 
 using namespace skidvio;
 
-TEST_CASE("sensor pipeline: unreadable images cost their frames, counted; the run goes on", "[tools][faults]") {
+TEST_CASE("sensor pipeline: unreadable images cost their frames, counted, and the run goes on", "[tools][faults]") {
   const RunConfig config = loadRunConfig(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   const test::SyntheticViewRun clean = test::runSyntheticViews(config, 8.0);
   // Every third frame from frame 20 on is corrupt on disk.
