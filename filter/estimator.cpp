@@ -114,6 +114,7 @@ void Estimator::addImu(const ImuSample& s) {
     event(s.t_ns, msg.str());
     return;
   }
+  repairGyroSpike(s);
   imu_.push_back(s);
   if (imu_spacing_.add(s.t_ns)) updateSamplingLimits(s.t_ns);
   if (!initialized()) {
@@ -121,6 +122,30 @@ void Estimator::addImu(const ImuSample& s) {
     return;
   }
   processPending();
+}
+
+void Estimator::repairGyroSpike(const ImuSample& next) {
+  // The newest buffered sample b between its neighbours a and next: a
+  // spike when b is far from both while they agree. Only while b is still
+  // ahead of the state (not yet integrated); a keyframe that already used it
+  // keeps it.
+  const double limit = options_.sample_range.max_gyro_spike_rad_s;
+  if (limit <= 0.0 || imu_.size() < 2) return;
+  ImuSample& b = imu_[imu_.size() - 1];
+  const ImuSample& a = imu_[imu_.size() - 2];
+  if (state_ && b.t_ns <= state_->timeNs()) return;
+  const Vec3 from_a = (b.w_m - a.w_m).cwiseAbs(), from_next = (b.w_m - next.w_m).cwiseAbs();
+  const Vec3 between = (next.w_m - a.w_m).cwiseAbs();
+  bool spike = false;
+  for (int i = 0; i < 3; ++i) spike |= from_a[i] > limit && from_next[i] > limit && between[i] < 0.5 * limit;
+  if (!spike) return;
+  const double u = static_cast<double>(b.t_ns - a.t_ns) / static_cast<double>(next.t_ns - a.t_ns);
+  std::ostringstream msg;
+  msg << "gyro spike interpolated away (" << b.w_m.transpose() << " rad/s between " << a.w_m.transpose() << " and "
+      << next.w_m.transpose() << ")";
+  b.w_m = a.w_m + u * (next.w_m - a.w_m);
+  ++counters_.gyro_spikes;
+  event(b.t_ns, msg.str());
 }
 
 void Estimator::addWheel(const WheelSample& s) {
@@ -375,7 +400,9 @@ KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
 // --- processing ---------------------------------------------------------------
 
 void Estimator::processPending() {
-  if (!pending_ || imu_.empty() || imu_.back().t_ns < pending_->t_ns) return;
+  // Strictly after: a sample at the keyframe time itself is integrated only
+  // once the one after it is in, so repairGyroSpike can still see it.
+  if (!pending_ || imu_.empty() || imu_.back().t_ns <= pending_->t_ns) return;
   const PendingKeyframe p = *pending_;
   pending_.reset();
   p.zupt ? processStill(p.t_ns) : processKeyframe(p);

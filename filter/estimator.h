@@ -100,6 +100,7 @@ struct EstimatorCounters {
   long imu_gaps = 0;             ///< IMU data gaps longer than the gap limit (from the data), each counted once
   long update_failures = 0, covariance_resets = 0;
   long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
+  long gyro_spikes = 0;  ///< one-sample gyro spikes interpolated away (SampleRangeOptions::max_gyro_spike_rad_s)
   long xi_resets = 0;  ///< xi left the ICR model's valid region and was put back to its prior
   long estimate_jumps = 0;
   long rejection_streaks = 0;  ///< runs of DivergenceOptions::rejection_streak rejected wheel intervals (reported)  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
@@ -166,6 +167,9 @@ class Estimator {
   };
 
   void tryInitialize();
+  /// Interpolates away a one-sample spike of the newest buffered gyro sample,
+  /// given the sample after it (SampleRangeOptions::max_gyro_spike_rad_s).
+  void repairGyroSpike(const ImuSample& next);
   StateInit makeStateInit(const InitialState& init);
   /// still: isStill(t_ns), computed once by the caller.
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;

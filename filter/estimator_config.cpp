@@ -81,6 +81,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     h.readPositive("max_gyro_rad_s", o.sample_range.max_gyro_rad_s);
     h.readPositive("max_accel_m_s2", o.sample_range.max_accel_m_s2);
     h.readPositive("max_wheel_speed_m_s", o.sample_range.max_wheel_speed_m_s);
+    h.readNonNegative("max_gyro_spike_rad_s", o.sample_range.max_gyro_spike_rad_s);
   }
   {
     // Initial uncertainty (filter/initializer.h): every sigma of the first state.
@@ -219,6 +220,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("max_gyro_rad_s", o.sample_range.max_gyro_rad_s, "rad/s per axis; beyond: the sample is dropped");
   out.write("max_accel_m_s2", o.sample_range.max_accel_m_s2, "m/s^2 per axis; beyond: the sample is dropped");
   out.write("max_wheel_speed_m_s", o.sample_range.max_wheel_speed_m_s, "m/s per track; beyond: the sample is dropped");
+  out.write("max_gyro_spike_rad_s", o.sample_range.max_gyro_spike_rad_s,
+            "rad/s per axis; a one-sample gyro spike beyond it is interpolated away; 0 = off");
   out.endSection();
   out.beginSection("initialization");
   const InitializerOptions& n = o.initialization;

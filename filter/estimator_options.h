@@ -87,6 +87,11 @@ struct SampleRangeOptions {
   double max_gyro_rad_s = 10.0;       ///< per axis; a skid-steer robot turns at a few rad/s at most
   double max_accel_m_s2 = 100.0;      ///< per axis, ~10 g
   double max_wheel_speed_m_s = 10.0;  ///< per track
+  /// rad/s per axis: a gyro sample this far from both neighbours, which agree
+  /// with each other within half of it, is a one-sample spike (no robot's
+  /// angular acceleration does that: 3 rad/s in 5 ms is 600 rad/s^2) and is
+  /// replaced by its neighbours' interpolation; 0 = off.
+  double max_gyro_spike_rad_s = 3.0;
 };
 
 struct EstimatorOptions {

@@ -2,8 +2,7 @@
 // meets, injected into the simulated `short` run (seed 2), with its expected
 // outcome: the run completes, the fault shows in the counters or events, and
 // the final drift stays within a stated bound of the clean run's. The WARN
-// lines print the table's numbers. Gyro spikes within the physical range
-// are not here: they are integrated (docs/health.md "Not yet").
+// lines print the table's numbers.
 #include <catch2/catch.hpp>
 
 #include <fstream>
@@ -151,6 +150,13 @@ TEST_CASE("fault table: each fault is survived, shows in the report, and costs b
     });
     CHECK(r.summary.imu_stats.out_of_order > 50);
     checkBound("IMU rows swapped every 100", clean, r, 1.2, 0.02);
+  }
+  SECTION("gyro spikes within the physical range, 1 sample in 1000") {
+    const Run r = runWithFault(dir, "gyro_spikes", [](sim::SimulatedData& d) {
+      for (std::size_t i = 500; i < d.imu.size(); i += 1000) d.imu[i].w_m.z() += 5.0;
+    });
+    CHECK(r.summary.counters.gyro_spikes >= 10);
+    checkBound("gyro +5 rad/s, 1 in 1000", clean, r, 1.2, 0.02);
   }
   SECTION("the left track slips: its encoder reads 3x for 2 s") {
     const Run r = runWithFault(dir, "slip", [](sim::SimulatedData& d) {

@@ -96,7 +96,8 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << c.camera_blackouts << " camera blackouts, "
       << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n"
       << "| health | " << c.imu_out_of_range << " IMU and " << c.wheel_out_of_range
-      << " wheel samples beyond their physical range dropped, " << c.estimate_jumps << " estimate jumps, "
+      << " wheel samples beyond their physical range dropped, " << c.gyro_spikes << " gyro spikes interpolated, "
+      << c.estimate_jumps << " estimate jumps, "
       << c.rejection_streaks << " rejection streaks, "
       << c.divergence_recoveries << " divergence recoveries, " << c.xi_resets << " xi resets to the prior |\n\n";
   if (offset) {
