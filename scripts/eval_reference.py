@@ -17,6 +17,7 @@ import json
 import math
 import os
 import random
+import shlex
 import shutil
 import subprocess
 import sys
@@ -406,7 +407,8 @@ def main():
 
     ref_rpe = rpe(pairs, lengths)
     for kind in ("se3", "posyaw", "none"):
-        cmd = [args.skidvio, "eval", "--est", est_path, "--gt", gt_path, "--gps", gps_path, "--align", kind, "--json"]
+        # A cross build's skidvio runs through its emulator (test/CMakeLists.txt).
+        cmd = shlex.split(os.environ.get("SKIDVIO_EMULATOR", "")) + [args.skidvio, "eval", "--est", est_path, "--gt", gt_path, "--gps", gps_path, "--align", kind, "--json"]
         run = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, universal_newlines=True)
         if run.returncode != 0:
             print("skidvio eval failed (%d): %s" % (run.returncode, run.stderr))

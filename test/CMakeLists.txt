@@ -45,9 +45,20 @@ if(TARGET skidvio_ros_node)
   skidvio_test_suite(ros skidvio_ros_node)
   list(APPEND _test_modules ros)
 endif()
+# A cross build (scripts/cross_aarch64.sh, scripts/aarch64-toolchain.cmake)
+# runs its executables through an emulator (qemu-aarch64-static): ctest and
+# catch_discover_tests do so by themselves through CMAKE_CROSSCOMPILING_EMULATOR;
+# the tests that start an executable themselves read it as SKIDVIO_EMULATOR
+# (a command line; empty in a native build).
+set(SKIDVIO_EMULATOR "")
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " SKIDVIO_EMULATOR)
+endif()
+
 # test/tools/cli_test.cpp runs the built executable.
 if(TARGET test_tools)
-  target_compile_definitions(test_tools PRIVATE SKIDVIO_EXECUTABLE="$<TARGET_FILE:skidvio>")
+  target_compile_definitions(test_tools PRIVATE SKIDVIO_EXECUTABLE="$<TARGET_FILE:skidvio>"
+                                                SKIDVIO_EMULATOR="${SKIDVIO_EMULATOR}")
   add_dependencies(test_tools skidvio)
 endif()
 
@@ -94,4 +105,19 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME meta:every_test_case_is_a_ctest_entry
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_test_registration.py
                    ${CMAKE_BINARY_DIR} ${_test_modules})
+endif()
+
+# The script tests start skidvio (or a test executable) themselves: in a cross
+# build they get the emulator, and the installed-tree test the toolchain to
+# build the example with (CMake reads CMAKE_TOOLCHAIN_FILE from the environment).
+# The ROS and real-bag tests are not here: the cross build has no ROS.
+if(SKIDVIO_EMULATOR)
+  foreach(_test tools:eval_matches_reference_computation install:example_from_installed_tree
+                meta:every_test_case_is_a_ctest_entry)
+    if(TEST ${_test})
+      set_property(TEST ${_test} APPEND PROPERTY ENVIRONMENT "SKIDVIO_EMULATOR=${SKIDVIO_EMULATOR}")
+    endif()
+  endforeach()
+  set_property(TEST install:example_from_installed_tree APPEND PROPERTY ENVIRONMENT
+               "CMAKE_TOOLCHAIN_FILE=${CMAKE_TOOLCHAIN_FILE}")
 endif()

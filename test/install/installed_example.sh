@@ -27,11 +27,14 @@ cmake -S "$src/examples/estimator_api" -B "$tmp/example" -DCMAKE_PREFIX_PATH="$p
   -DCMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-}" > "$tmp/configure.log"
 cmake --build "$tmp/example" -j2 > "$tmp/build.log" || { tail -n 30 "$tmp/build.log"; exit 1; }
 
+# A cross build's executables run through its emulator (SKIDVIO_EMULATOR, test/CMakeLists.txt);
+# its example is built with the same toolchain, which cmake reads from CMAKE_TOOLCHAIN_FILE.
+read -ra emulator <<< "${SKIDVIO_EMULATOR:-}"
 cd "$tmp"  # not the source tree: the installed skidvio must find share/skidvio itself
 printf 'max_duration_s: 20\n' > scenario.yaml
-"$prefix/bin/skidvio" simulate --scenario short --seed 5 --scenario-file scenario.yaml --out data > simulate.log
-"$tmp/example/estimator_api_example" data/config.yaml data example.tum
-"$prefix/bin/skidvio" run --dataset data --set filter.use_camera=false --out run --quiet > run.log
+"${emulator[@]}" "$prefix/bin/skidvio" simulate --scenario short --seed 5 --scenario-file scenario.yaml --out data > simulate.log
+"${emulator[@]}" "$tmp/example/estimator_api_example" data/config.yaml data example.tum
+"${emulator[@]}" "$prefix/bin/skidvio" run --dataset data --set filter.use_camera=false --out run --quiet > run.log
 if ! cmp example.tum run/trajectory.tum; then
   echo "FAILED: the example's keyframe poses differ from skidvio run's"
   exit 1

@@ -27,9 +27,12 @@ struct Result {
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
 /// Runs `skidvio ARGS` in `cwd` with no standard input; its exit code and output.
+/// In a cross build through the emulator (SKIDVIO_EMULATOR, test/CMakeLists.txt):
+/// the shell cannot start an aarch64 binary by itself.
 Result runSkidvio(const std::string& args, const fs::path& cwd) {
-  const std::string command =
-      "cd " + quoted(cwd) + " && " + quoted(SKIDVIO_EXECUTABLE) + " " + args + " </dev/null 2>&1";
+  const std::string emulator = SKIDVIO_EMULATOR;
+  const std::string command = "cd " + quoted(cwd) + " && " + (emulator.empty() ? "" : emulator + " ") +
+                              quoted(SKIDVIO_EXECUTABLE) + " " + args + " </dev/null 2>&1";
   Result r;
   FILE* pipe = popen(command.c_str(), "r");
   REQUIRE(pipe != nullptr);
