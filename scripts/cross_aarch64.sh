@@ -57,8 +57,10 @@ setup() {
     DEBIAN_FRONTEND=noninteractive as_root apt-get install -y -qq --no-install-recommends --no-remove "${missing[@]}"
   fi
 
-  local stamp=$sysroot/.skidvio-sysroot
-  if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "${sysroot_packages[*]}" ]; then
+  # The stamp names the packages and the fixups below (their version): a
+  # change to either makes the sysroot anew.
+  local stamp=$sysroot/.skidvio-sysroot want="fixups 3: ${sysroot_packages[*]}"
+  if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
     echo "cross_aarch64: sysroot $sysroot is up to date"
     return
   fi
@@ -76,19 +78,29 @@ setup() {
     "deb http://deb.debian.org/debian $codename-updates main" \
     "deb http://deb.debian.org/debian-security $codename-security main"
   # What the maintainer scripts would have done that the build needs:
-  # update-alternatives' libblas.so.3 and liblapack.so.3 (libopencv_core
-  # links them), here the reference implementations.
+  # update-alternatives' libblas.so(.3) and liblapack.so(.3) (libopencv_core
+  # and Ceres link them), set to ATLAS as apt sets them (priority 35 over the
+  # reference BLAS's 10; libceres-dev pulls in libatlas-base-dev).
   local lib=$sysroot.new/usr/lib/aarch64-linux-gnu l
-  for l in blas/libblas.so.3 blas/libblas.so lapack/liblapack.so.3 lapack/liblapack.so; do
+  for l in atlas/libblas.so.3 atlas/libblas.so atlas/liblapack.so.3 atlas/liblapack.so; do
     as_root ln -sfn "$l" "$lib/$(basename "$l")"
   done
+  # Some CMake packages name libraries by absolute path (Debian's
+  # CeresTargets.cmake: /usr/lib/aarch64-linux-gnu/liblapack.so, ...), which
+  # neither CMake's nor the linker's sysroot re-roots: point them into it.
+  local f
+  while read -r f; do
+    as_root sed -i "s#\([\";]\)/usr/lib/aarch64-linux-gnu/lib#\1$sysroot/usr/lib/aarch64-linux-gnu/lib#g" "$f"
+    echo "cross_aarch64: library paths re-rooted in ${f#"$sysroot.new"}"
+  done < <(grep -rlE '[";]/usr/lib/aarch64-linux-gnu/lib' "$sysroot.new/usr/lib/aarch64-linux-gnu/cmake" \
+             "$sysroot.new/usr/lib/cmake" "$sysroot.new/usr/share/cmake" 2>/dev/null || true)
   # qemu -L prefixes every path that exists in the sysroot: a /tmp or /dev
   # there would shadow the host's for the tests.
   as_root rm -rf "$sysroot.new/tmp" "$sysroot.new/dev"
   check_sysroot "$sysroot.new"
   as_root rm -rf "$sysroot"
   as_root mv "$sysroot.new" "$sysroot"
-  echo "${sysroot_packages[*]}" | as_root tee "$stamp" >/dev/null
+  echo "$want" | as_root tee "$stamp" >/dev/null
   echo "cross_aarch64: sysroot ready ($(du -sh "$sysroot" | cut -f1))"
 }
 
