@@ -23,7 +23,9 @@ if grep -rlE '#include "tools/|#include <ros/' "$prefix/include/skidvio"; then
   exit 1
 fi
 
+# skidvio_DIR as well: a cross toolchain re-roots CMAKE_PREFIX_PATH into its sysroot.
 cmake -S "$src/examples/estimator_api" -B "$tmp/example" -DCMAKE_PREFIX_PATH="$prefix" \
+  -Dskidvio_DIR="$prefix/lib/cmake/skidvio" \
   -DCMAKE_CXX_COMPILER_LAUNCHER="${CMAKE_CXX_COMPILER_LAUNCHER:-}" > "$tmp/configure.log"
 cmake --build "$tmp/example" -j2 > "$tmp/build.log" || { tail -n 30 "$tmp/build.log"; exit 1; }
 
