@@ -82,7 +82,7 @@ TEST_CASE("live: out-of-order arrivals within the window give run's keyframes bi
   std::vector<KeyframeEstimate> live;
   LiveOptions options;
   options.window_s = 0.1;
-  LiveRunner runner(config, CameraFeed::kTracks, options, {[&](const KeyframeEstimate& e) { live.push_back(e); }, {}});
+  LiveRunner runner(config, CameraFeed::kTracks, options, {[&](const KeyframeEstimate& e) { live.push_back(e); }, {}, {}});
   TimeNs newest_imu = -1;
   long predictions = 0;
   double worst_m = 0.0;
@@ -142,7 +142,7 @@ TEST_CASE("live: a window shorter than the delays degrades, counted, and still e
   LiveOptions options;
   options.window_s = 0.0;  // everything is late but the newest stream
   long keyframes = 0;
-  LiveRunner runner(config, CameraFeed::kTracks, options, {[&](const KeyframeEstimate&) { ++keyframes; }, {}});
+  LiveRunner runner(config, CameraFeed::kTracks, options, {[&](const KeyframeEstimate&) { ++keyframes; }, {}, {}});
   for (const Arrival& a : arrivalsOf(dataset, 25'000'000, 60'000'000)) runner.add(a.sample);
   runner.finish();
   const QueueStreamCounters& imu = runner.queue().counters(SensorStream::kImu);

@@ -62,7 +62,8 @@ SkidvioNode::SkidvioNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, NodeO
               {[this](const KeyframeEstimate& e) { onKeyframe(e); },
                options_.odometry == OdometrySource::kInOrder
                    ? std::function<void(const StampedPose&)>([this](const StampedPose& T) { onImuPose(T); })
-                   : nullptr}),
+                   : nullptr,
+               {}}),
       imu_convert_(options_.import),
       wheel_convert_(options_.import) {
   // In order, the odometry waits for the window: 1 ms bins.

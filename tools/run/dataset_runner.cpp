@@ -94,7 +94,7 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
   RunSummary summary;
   summary.camera_used = resolveSource(dataset, source, config);
   SensorPipelineOf<AnyEstimator> pipeline(config, feedOf(summary.camera_used),
-                                          {callbacks.on_keyframe, callbacks.on_imu_pose});
+                                          {callbacks.on_keyframe, callbacks.on_imu_pose, {}});
   TimeOrderedQueue queue(queueOptionsFor(config));
   Stream<ImuReader, ImuSample> imu;
   imu.reader.emplace(dataset.openImu());
