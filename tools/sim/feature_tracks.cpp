@@ -61,7 +61,10 @@ FeatureFrame FeatureTrackSimulator::observe(TimeNs t_ns, const Pose& T_G_C, std:
     Vec2 uv = v.uv;
     bool outlier = false;
     if (noise_) {
-      uv += sigma_ * Vec2(n01(rng_), n01(rng_));
+      // Named steps, second argument first: argument order is unspecified
+      // (simulator.cpp, gauss3); this is the order g++ took on x86-64.
+      const double dv = n01(rng_), du = n01(rng_);
+      uv += sigma_ * Vec2(du, dv);
       if (unit(rng_) < o_.outlier_fraction) {
         const double angle = 2.0 * M_PI * unit(rng_);
         const double size = o_.outlier_min_px + (o_.outlier_max_px - o_.outlier_min_px) * unit(rng_);

@@ -45,7 +45,10 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
     if (since_wall >= o.wall_spacing_m) {
       since_wall = 0.0;
       const double side = unit(rng) < 0.5 ? -1.0 : 1.0;
-      const Vec2 centre = b + side * uniform(5.0, 15.0) * left + uniform(-5.0, 15.0) * heading;
+      // Named steps: the order of two draws in one expression is unspecified
+      // (simulator.cpp, gauss3); this is the order g++ took on x86-64.
+      const double ahead = uniform(-5.0, 15.0), across = uniform(5.0, 15.0);
+      const Vec2 centre = b + side * across * left + ahead * heading;
       const double angle = std::atan2(heading.y(), heading.x()) + uniform(-0.5, 0.5);
       const Vec2 along(std::cos(angle), std::sin(angle));
       const double length = uniform(6.0, 15.0), height = uniform(2.0, 4.0);
@@ -60,7 +63,8 @@ LandmarkWorld::LandmarkWorld(const WorldOptions& o, const Terrain& terrain, cons
     if (since_object >= o.object_spacing_m) {
       since_object = 0.0;
       const double side = unit(rng) < 0.5 ? -1.0 : 1.0;
-      const Vec2 centre = b + side * uniform(2.5, 10.0) * left + uniform(0.0, 10.0) * heading;
+      const double ahead = uniform(0.0, 10.0), across = uniform(2.5, 10.0);
+      const Vec2 centre = b + side * across * left + ahead * heading;
       const double half = uniform(0.4, 1.0), height = uniform(0.5, 2.0);
       const double base = terrain.height(centre.x(), centre.y());
       boxes_.push_back({centre, half, height, base});

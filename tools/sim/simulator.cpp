@@ -122,7 +122,13 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   const bool noise = o.sensors.noise;
   std::mt19937_64 imu_rng(imu_seed), wheel_rng(wheel_seed), gps_rng(gps_seed);
   std::normal_distribution<double> n01(0.0, 1.0);
-  auto gauss3 = [&](std::mt19937_64& r) { return Vec3(n01(r), n01(r), n01(r)); };
+  // The draws in named steps: the order of a call's arguments is unspecified
+  // (g++ takes them right to left on x86-64, left to right on aarch64), and
+  // the same seed must give the same bytes everywhere. This is x86-64's order.
+  auto gauss3 = [&](std::mt19937_64& r) {
+    const double z = n01(r), y = n01(r), x = n01(r);
+    return Vec3(x, y, z);
+  };
   const double imu_dt = 1.0 / robot.imu.rate_hz;
   const double sigma_g = robot.imu.gyroscope_noise_density / std::sqrt(imu_dt);
   const double sigma_a = robot.imu.accelerometer_noise_density / std::sqrt(imu_dt);
