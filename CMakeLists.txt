@@ -15,6 +15,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(SKIDVIO_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SKIDVIO_BUILD_BENCHMARKS "Build Google Benchmark targets (if found)" ON)
+# libFuzzer targets (test/fuzz/README.md, scripts/fuzz.sh): everything is
+# then built with ASan, UBSan and libFuzzer's coverage, so clang only.
+option(SKIDVIO_FUZZ "Build the libFuzzer targets of test/fuzz (clang)" OFF)
+if(SKIDVIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SKIDVIO_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs video features2d calib3d)
@@ -38,4 +49,8 @@ if(SKIDVIO_BUILD_TESTS)
   include(CTest)
   enable_testing()
   add_subdirectory(test)
+endif()
+# The fuzz targets, or (tests on) their replays over corpus and regressions.
+if(SKIDVIO_FUZZ OR SKIDVIO_BUILD_TESTS)
+  add_subdirectory(test/fuzz)
 endif()
