@@ -3,43 +3,21 @@
 // temporary folder and checks the exit code, the files and the messages.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "support/skidvio_process.h"
 #include "support/temp_dir.h"
 
 namespace fs = std::filesystem;
 using skidvio::test::TempDir;
+using skidvio::test::runSkidvio;
+using Result = skidvio::test::SkidvioResult;
 
 namespace {
-
-struct Result {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr together
-};
-
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
-
-/// Runs `skidvio ARGS` in `cwd` with no standard input; its exit code and output.
-Result runSkidvio(const std::string& args, const fs::path& cwd) {
-  const std::string command =
-      "cd " + quoted(cwd) + " && " + quoted(SKIDVIO_EXECUTABLE) + " " + args + " </dev/null 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  REQUIRE(pipe != nullptr);
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), pipe)) > 0) r.output.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 /// The lines of a text file.
 std::vector<std::string> readLines(const fs::path& file) {

@@ -11,8 +11,8 @@ if(NOT SKIDVIO_WITH_ROSBAG)
 endif()
 
 skidvio_find_system(SKIDVIO_BAG
-  HEADERS rosbag/bag.h sensor_msgs/Imu.h nav_msgs/Odometry.h GeographicLib/LocalCartesian.hpp
-  LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge GeographicLib)
+  HEADERS rosbag/bag.h sensor_msgs/Imu.h nav_msgs/Odometry.h GeographicLib/LocalCartesian.hpp roslz4/lz4s.h bzlib.h
+  LIBRARIES rosbag_storage roscpp_serialization rostime cpp_common console_bridge GeographicLib roslz4 bz2)
 set(_bag_missing ${SKIDVIO_BAG_MISSING})
 set(_bag_libraries ${SKIDVIO_BAG_LIBRARIES})
 # rosbag/bag.h includes pluginlib, which Debian installs in nested folders.

@@ -22,6 +22,7 @@
 
 #include "core/dataset.h"
 #include "core/error.h"
+#include "tools/bag/bag_message_reader.h"
 #include "tools/bag/message_conversion.h"
 
 namespace skidvio::bag {
@@ -129,18 +130,18 @@ void Importer::checkOptions(const TopicSelection& s) const {
   if (!missing.empty()) throw InputError(path_, missing);
 }
 
-// One motion message: instantiated as Msg, converted (a conversion error
-// names the stream), buffered, or counted as skipped.
+// One motion message: read as Msg (a damaged one is an error naming the
+// stream and the message), converted, buffered, or counted as skipped.
 template <class Msg, class Converter, class Sample>
 void Importer::take(const rosbag::MessageInstance& m, Converter& convert, StreamBuffer<Sample>& buffer,
                     StreamReport& report) {
-  const typename Msg::ConstPtr msg = m.instantiate<Msg>();
   ++report.messages;
   std::optional<Sample> s;
   try {
-    s = convert.convert(*msg, stamp(msg->header.stamp, m, report));
+    const Msg msg = readBagMessage<Msg>(m);
+    s = convert.convert(msg, stamp(msg.header.stamp, m, report));
   } catch (const std::invalid_argument& e) {
-    throw error(report, e.what());
+    throw error(report, "message " + std::to_string(report.messages) + ": " + e.what());
   }
   if (s) buffer.add(*s, report);
   else ++report.skipped;
@@ -151,12 +152,14 @@ void Importer::onImage(const rosbag::MessageInstance& m, DatasetWriter& out) {
   cv::Mat image;
   TimeNs t_ns = 0;
   try {
-    if (const sensor_msgs::Image::ConstPtr raw = m.instantiate<sensor_msgs::Image>()) {
-      t_ns = stamp(raw->header.stamp, m, cam_report_);
-      image = imageFromMessage(*raw);
-    } else if (const sensor_msgs::CompressedImage::ConstPtr c = m.instantiate<sensor_msgs::CompressedImage>()) {
-      t_ns = stamp(c->header.stamp, m, cam_report_);
-      image = imageFromMessage(*c);
+    if (m.getDataType() == msg_type::kImage) {
+      const auto raw = readBagMessage<sensor_msgs::Image>(m);
+      t_ns = stamp(raw.header.stamp, m, cam_report_);
+      image = imageFromMessage(raw);
+    } else {
+      const auto c = readBagMessage<sensor_msgs::CompressedImage>(m);
+      t_ns = stamp(c.header.stamp, m, cam_report_);
+      image = imageFromMessage(c);
     }
   } catch (const std::invalid_argument& e) {
     throw error(cam_report_, "message " + std::to_string(cam_report_.messages) + ": " + e.what());
@@ -172,20 +175,25 @@ void Importer::onImage(const rosbag::MessageInstance& m, DatasetWriter& out) {
 }
 
 void Importer::onGps(const rosbag::MessageInstance& m) {
-  const sensor_msgs::NavSatFix::ConstPtr msg = m.instantiate<sensor_msgs::NavSatFix>();
   ++gps_report_.messages;
-  if (msg->status.status < sensor_msgs::NavSatStatus::STATUS_FIX) {
+  sensor_msgs::NavSatFix msg;
+  try {
+    msg = readBagMessage<sensor_msgs::NavSatFix>(m);
+  } catch (const std::invalid_argument& e) {
+    throw error(gps_report_, "message " + std::to_string(gps_report_.messages) + ": " + e.what());
+  }
+  if (msg.status.status < sensor_msgs::NavSatStatus::STATUS_FIX) {
     ++gps_no_fix_;
     ++gps_report_.skipped;
     return;
   }
-  if (!std::isfinite(msg->latitude) || !std::isfinite(msg->longitude) || !std::isfinite(msg->altitude) ||
-      std::abs(msg->latitude) > 90.0 || std::abs(msg->longitude) > 180.0) {
+  if (!std::isfinite(msg.latitude) || !std::isfinite(msg.longitude) || !std::isfinite(msg.altitude) ||
+      std::abs(msg.latitude) > 90.0 || std::abs(msg.longitude) > 180.0) {
     ++gps_invalid_;
     ++gps_report_.skipped;
     return;
   }
-  fixes_.add({stamp(msg->header.stamp, m, gps_report_), msg->latitude, msg->longitude, msg->altitude}, gps_report_);
+  fixes_.add({stamp(msg.header.stamp, m, gps_report_), msg.latitude, msg.longitude, msg.altitude}, gps_report_);
 }
 
 BagImportReport Importer::run(const std::filesystem::path& out_dir) {

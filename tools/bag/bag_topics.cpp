@@ -9,6 +9,7 @@
 #include <map>
 
 #include "core/error.h"
+#include "tools/bag/bag_structure_check.h"
 
 namespace skidvio::bag {
 
@@ -107,6 +108,7 @@ void checkIsRosBag(const std::string& bag_path) {
 
 std::vector<TopicInfo> listBagTopics(const std::string& bag_path) {
   checkIsRosBag(bag_path);
+  checkBagStructure(bag_path);  // rosbag trusts every length and offset it reads
   std::map<std::string, TopicInfo> by_topic;
   try {
     rosbag::Bag bag(bag_path, rosbag::bagmode::Read);

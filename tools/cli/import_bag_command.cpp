@@ -11,9 +11,11 @@
 #include <vector>
 
 #include "core/config_file.h"
-#include "tools/run/run_config.h"
 #include "core/error.h"
+#include "core/text_file.h"
 #include "tools/cli/commands.h"
+#include "tools/run/run_config.h"
+#include "tools/run/variant_run.h"
 
 #ifdef SKIDVIO_HAVE_ROSBAG
 #include "tools/bag/bag_import_options.h"
@@ -112,7 +114,13 @@ int runImportBag(const ImportBagArgs& a) {
     throw InputError(out.string(), "output folder exists and is not empty (use --force to overwrite)");
 
   std::cerr << "import-bag: reading " << a.bag << "\n";
+  // As `run` marks its folder (tools/run/variant_run.h): until every file is
+  // written, so a damaged bag never leaves a folder that looks like a dataset.
+  std::filesystem::create_directories(out);
+  writeTextFile(out / kIncompleteMarker,
+                "skidvio import-bag: started, not finished (failed or interrupted); the files here are partial\n");
   const bag::BagImportReport report = bag::importBag(a.bag, options, out);
+  std::filesystem::remove(out / kIncompleteMarker);
   std::cout << "dataset  " << out.string() << "\n";
   for (const bag::StreamReport& s : report.streams) {
     std::cout << std::left << std::setw(7) << s.stream << std::right << "  " << s.topic << " (" << s.type << ")\n"
