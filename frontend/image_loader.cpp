@@ -9,12 +9,15 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "frontend/encoded_image_size.h"
 
 namespace skidvio {
 
 namespace {
 
 std::string sizeText(int width, int height) { return std::to_string(width) + " x " + std::to_string(height) + " px"; }
+
+bool tooLarge(const cv::Size& size) { return static_cast<double>(size.width) * size.height > kMaxImagePixels; }
 
 }  // namespace
 
@@ -45,6 +48,7 @@ cv::Mat greyImage(const cv::Mat& image) {
 
 cv::Mat decodeGreyImage(const std::vector<unsigned char>& encoded) {
   if (encoded.empty()) return cv::Mat();
+  if (const auto size = encodedImageSize(encoded); size && tooLarge(*size)) return cv::Mat();
   // cv::imdecode reads from memory, so OpenCV never logs about the file path;
   // a failed decode is just an empty result. Decoded as stored, so that the
   // grey conversion is greyImage's, whatever the source.
@@ -70,6 +74,10 @@ cv::Mat loadGreyImage(const std::string& path) {
   if (!in) throw InputError(path, "cannot open image file");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.empty()) throw InputError(path, "image file is empty");
+  if (const auto size = encodedImageSize(bytes); size && tooLarge(*size))
+    throw InputError(path, "the image header states " + sizeText(size->width, size->height) + ", more than the " +
+                               std::to_string(static_cast<long>(kMaxImagePixels / (1024 * 1024))) +
+                               " Mpx an image may have (a damaged file?)");
   cv::Mat grey = decodeGreyImage(bytes);
   if (grey.empty()) throw InputError(path, "cannot decode image (not a PNG, JPEG or other OpenCV-readable image)");
   return grey;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "frontend/encoded_image_size.h"
 #include "frontend/image_loader.h"
 #include "support/synthetic_image.h"
 #include "support/temp_dir.h"
@@ -129,6 +130,30 @@ TEST_CASE("loadGreyImage: errors name the file", "[frontend]") {
 
   CHECK(decodeGreyImage({}).empty());
   CHECK(decodeGreyImage({1, 2, 3, 4}).empty());
+}
+
+TEST_CASE("encodedImageSize: PNG and JPEG headers, and a huge stated size refused before decoding", "[frontend]") {
+  const cv::Mat image(3, 5, CV_8UC3, cv::Scalar(10, 20, 30));
+  for (const char* format : {".png", ".jpg"}) {
+    std::vector<unsigned char> encoded;
+    REQUIRE(cv::imencode(format, image, encoded));
+    const auto size = encodedImageSize(encoded);
+    INFO(format);
+    REQUIRE(size);
+    CHECK(*size == cv::Size(5, 3));
+  }
+  CHECK_FALSE(encodedImageSize({'B', 'M', 0, 0}));
+
+  // A 33-byte PNG stating 30000 x 30000 px RGB: OpenCV would allocate 2.7 GB first.
+  const std::vector<unsigned char> huge = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                                           0, 0, 0x75, 0x30, 0, 0, 0x75, 0x30, 8, 2, 0, 0, 0, 0, 0, 0, 0};
+  REQUIRE(encodedImageSize(huge) == cv::Size(30000, 30000));
+  CHECK(decodeGreyImage(huge).empty());
+  TempDir dir;
+  const std::string file = dir.write("huge.png", std::string(huge.begin(), huge.end())).string();
+  const std::string message = inputErrorOf([&] { loadGreyImage(file); });
+  CHECK(message.find(file) != std::string::npos);
+  CHECK(message.find("30000 x 30000 px") != std::string::npos);
 }
 
 TEST_CASE("loadMask: binary, size-checked, not empty", "[frontend]") {
