@@ -403,7 +403,8 @@ TEST_CASE("bag import: clear errors for a missing topic, a wrong type and a non-
   CHECK_THAT(importError(ros2, jackalOptions(), dir.path() / "out5"), Catch::Contains("ROS2"));
   // A truncated bag: right magic, broken records.
   const std::string cut = dir.write("cut.bag", "#ROSBAG V2.0\n\x05\x00").string();
-  CHECK_THAT(importError(cut, jackalOptions(), dir.path() / "out6"), Catch::Contains("cannot read the ROS1 bag"));
+  CHECK_THAT(importError(cut, jackalOptions(), dir.path() / "out6"),
+             Catch::StartsWith(cut) && Catch::Contains("byte 13: ") && Catch::Contains("the bag is damaged"));
   CHECK_THROWS_AS(listBagTopics((dir.path() / "missing.bag").string()), InputError);
 }
 
