@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "frontend/encoded_image_size.h"
 
 namespace skidvio {
 
@@ -26,6 +27,8 @@ bool truncatedPng(const std::vector<unsigned char>& bytes) {
   if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin())) return false;  // not a PNG
   return bytes.size() < 16 || !std::equal(kIend, kIend + 8, bytes.end() - 8);
 }
+
+bool tooLarge(const cv::Size& size) { return static_cast<double>(size.width) * size.height > kMaxImagePixels; }
 
 }  // namespace
 
@@ -56,6 +59,7 @@ cv::Mat greyImage(const cv::Mat& image) {
 
 cv::Mat decodeGreyImage(const std::vector<unsigned char>& encoded) {
   if (encoded.empty()) return cv::Mat();
+  if (const auto size = encodedImageSize(encoded); size && tooLarge(*size)) return cv::Mat();
   // cv::imdecode reads from memory, so OpenCV never logs about the file path;
   // a failed decode is just an empty result. Decoded as stored, so that the
   // grey conversion is greyImage's, whatever the source.
@@ -81,6 +85,10 @@ cv::Mat loadGreyImage(const std::string& path) {
   if (!in) throw InputError(path, "cannot open image file");
   const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.empty()) throw InputError(path, "image file is empty");
+  if (const auto size = encodedImageSize(bytes); size && tooLarge(*size))
+    throw InputError(path, "the image header states " + sizeText(size->width, size->height) + ", more than the " +
+                               std::to_string(static_cast<long>(kMaxImagePixels / (1024 * 1024))) +
+                               " Mpx an image may have (a damaged file?)");
   if (truncatedPng(bytes)) throw InputError(path, "truncated PNG (no IEND chunk at its end)");
   cv::Mat grey = decodeGreyImage(bytes);
   if (grey.empty()) throw InputError(path, "cannot decode image (not a PNG, JPEG or other OpenCV-readable image)");
