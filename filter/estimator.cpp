@@ -222,12 +222,34 @@ void Estimator::addFrame(const FeatureFrame& frame) {
   const KeyframeReason reason = decide(frame.t_ns, still);
   if (reason != KeyframeReason::kNone) {
     pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
+    if (!still && frozenLike(frame)) pending_->frame->features.clear();  // a keyframe from the motion sensors only
+    last_keyframe_features_.assign(frame.features.begin(), frame.features.end());
   } else {
     ++counters_.frames_skipped;
     if (options_.use_zupt && toSeconds(frame.t_ns - last_still_update_ns_) >= options_.zupt_interval_s && still)
       pending_ = PendingKeyframe{frame.t_ns, std::nullopt, KeyframeReason::kNone, true};
   }
   processPending();
+}
+
+bool Estimator::frozenLike(const FeatureFrame& frame) {
+  // Real images, even of a still scene, never give the same subpixel tracks
+  // twice; a driver that repeats its last image does. While the robot moves
+  // they would tell the filter it stands still.
+  const bool same = !frame.features.empty() && frame.features.size() == last_keyframe_features_.size() &&
+                    std::equal(frame.features.begin(), frame.features.end(), last_keyframe_features_.begin(),
+                               [](const FeatureObservation& a, const FeatureObservation& b) {
+                                 return a.feature_id == b.feature_id && a.uv == b.uv;
+                               });
+  if (same) {
+    ++counters_.frozen_frames;
+    if (!camera_frozen_) event(frame.t_ns, "camera frozen: a frame identical to the last keyframe's while moving; "
+                                           "keyframes without features until it changes");
+  } else if (camera_frozen_) {
+    event(frame.t_ns, "camera unfrozen");
+  }
+  camera_frozen_ = same;
+  return same;
 }
 
 bool Estimator::imuSilentAt(TimeNs t_ns) const {

@@ -97,6 +97,7 @@ struct EstimatorCounters {
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
   long undistort_failed = 0;
   long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
+  long frozen_frames = 0;        ///< keyframe frames identical to the previous keyframe's while moving, used without features
   long imu_gaps = 0;             ///< IMU data gaps longer than the gap limit (from the data), each counted once
   long update_failures = 0, covariance_resets = 0;
   long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
@@ -170,6 +171,9 @@ class Estimator {
   /// Interpolates away a one-sample spike of the newest buffered gyro sample,
   /// given the sample after it (SampleRangeOptions::max_gyro_spike_rad_s).
   void repairGyroSpike(const ImuSample& next);
+  /// Whether `frame` repeats the last keyframe's features exactly (a frozen
+  /// camera); counts and reports it.
+  bool frozenLike(const FeatureFrame& frame);
   StateInit makeStateInit(const InitialState& init);
   /// still: isStill(t_ns), computed once by the caller.
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;
@@ -232,6 +236,10 @@ class Estimator {
   std::vector<WheelSample> wheels_;
   std::optional<PendingKeyframe> pending_;
   TimeNs last_keyframe_ns_ = 0;
+  /// The features of the last keyframe frame, to see a camera that repeats
+  /// its last image (a frozen driver); capacity kept, so no allocation.
+  std::vector<FeatureObservation> last_keyframe_features_;
+  bool camera_frozen_ = false;
   TimeNs last_frame_ns_ = -1;
   TimeNs last_still_update_ns_ = 0;
   TimeNs imu_gap_seen_ns_ = -1;    ///< start of the last IMU gap counted

@@ -125,8 +125,12 @@ TEST_CASE("fault table: each fault is survived, shows in the report, and costs b
         f.features = held->features;  // the driver repeats the last image with new stamps
       }
     });
-    // Not detected (docs/health.md "Not yet"): the repeated tracks are what
-    // a parked robot would see, and the wheels and the IMU carry the run.
+    // Detected: keyframes repeating the last one's tracks while moving are
+    // used without features.
+    CHECK(r.summary.counters.frozen_frames > 5);
+    CHECK(clean.summary.counters.frozen_frames == 0);
+    CHECK(test::eventsContaining(r.summary, "camera frozen") == 1);
+    CHECK(test::eventsContaining(r.summary, "camera unfrozen") == 1);
     checkBound("camera frozen 5 s", clean, r, 2.0, 0.05);
   }
   SECTION("every 50th IMU row repeated in the file") {

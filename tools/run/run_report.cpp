@@ -93,7 +93,7 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << "| MSCKF features | " << c.msckf_features_used << " used, " << c.msckf_gated_out << " gated out, "
       << c.msckf_triangulation_failed << " not triangulated |\n"
       << "| faults | " << c.imu_gaps << " IMU gaps (" << c.keyframes_deferred << " keyframes deferred), "
-      << c.camera_blackouts << " camera blackouts, "
+      << c.camera_blackouts << " camera blackouts, " << c.frozen_frames << " frozen camera frames, "
       << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n"
       << "| health | " << c.imu_out_of_range << " IMU and " << c.wheel_out_of_range
       << " wheel samples beyond their physical range dropped, " << c.gyro_spikes << " gyro spikes interpolated, "
