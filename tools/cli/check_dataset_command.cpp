@@ -176,13 +176,14 @@ int checkDataset(const std::string& dir, bool strict, bool decode_images) {
             << "\n";
   std::size_t errors = 0;
   ReadStats imu, wheels;
+  const std::pair<int, int> image_size = decode_images ? configuredImageSize(dir) : std::pair<int, int>{0, 0};
   for (DatasetFile file : kAllDatasetFiles) {
     if (!dataset.has(file)) {
       std::cout << "  " << datasetFileName(file) << ": absent (optional)\n";
       continue;
     }
     try {
-      const FileReport report = checkFile(dataset, file, decode_images, configuredImageSize(dir));
+      const FileReport report = checkFile(dataset, file, decode_images, image_size);
       printStats(file, report);
       if (file == DatasetFile::kImu) imu = report.stats;
       if (file == DatasetFile::kWheels) wheels = report.stats;
