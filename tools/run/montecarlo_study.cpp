@@ -10,6 +10,7 @@
 
 #include "core/config_file.h"
 #include "core/error.h"
+#include "tools/run/folder_lock.h"
 #include "tools/run/parallel_jobs.h"
 #include "tools/run/thread_cpu_clock.h"
 #include "tools/run/xi_init_offset.h"
@@ -177,7 +178,7 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
   if (options.draw_robots)
     for (int s = 0; s < options.seeds; ++s) study.robots.push_back(sim::drawRobot(options.first_seed + s));
   const std::filesystem::path data_root = options.out / "data", runs_root = options.out / "runs";
-  std::filesystem::create_directories(options.out);
+  const FolderLock lock(options.out);  // a second study into the same folder would delete this one's datasets
 
   // One job per seed (simulate, run each variant, delete): at most `jobs`
   // datasets exist at a time, so the disk stays bounded.
