@@ -8,12 +8,12 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
-#include <limits>
 
 #include "allocation/counting_allocator.h"
 #include "filter/estimator.h"
 #include "frontend/feature_tracker.h"
 #include "support/synthetic_image.h"
+#include "support/time_ordered_feed.h"
 #include "tools/run/run_config.h"
 #include "tools/sim/simulator.h"
 
@@ -37,27 +37,24 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
   const RunConfig config = loadRunConfig(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   const sim::SimulatedData data = sim::simulate(config.base.robot, sim::builtinScenario("paper-loop"), 3);
   Estimator estimator(config.filter, calibrationFromRobot(config.base.robot));
-  const TimeNs never = std::numeric_limits<TimeNs>::max();
   const TimeNs t0 = data.imu.front().t_ns, t1 = data.imu.back().t_ns;
   const TimeNs warm = t0 + fromSeconds(60.0);  // the window filled, xi settled
   Thirds thirds;
-  std::size_t i = 0, w = 0, f = 0;
-  while (i < data.imu.size() || w < data.wheels.size() || f < data.frames.size()) {
-    const TimeNs ti = i < data.imu.size() ? data.imu[i].t_ns : never;
-    const TimeNs tw = w < data.wheels.size() ? data.wheels[w].t_ns : never;
-    const TimeNs tf = f < data.frames.size() ? data.frames[f].t_ns : never;
-    const TimeNs t = std::min({ti, tw, tf});
+  // One sample into the estimator at time t, counted once warm.
+  const auto counted = [&](TimeNs t, const auto& add) {
     const test::AllocationCounter counter;
-    if (ti == t) estimator.addImu(data.imu[i++]);
-    else if (tw == t) estimator.addWheel(data.wheels[w++]);
-    else estimator.addFrame(data.frames[f++]);
+    add();
     const long made = static_cast<long>(estimator.takeEstimates().size());
-    if (t < warm) continue;
+    if (t < warm) return;
     const int k = std::min(2, static_cast<int>(3 * (t - warm) / (t1 - warm + 1)));
     thirds.allocations[k] += counter.count();
     thirds.units[k] += made;
     if (made > 0) thirds.live_max[k] = std::max(thirds.live_max[k], test::liveHeapBytes());
-  }
+  };
+  test::feedInTimeOrder(
+      data, [&](const ImuSample& s, std::size_t) { counted(s.t_ns, [&] { estimator.addImu(s); }); },
+      [&](const WheelSample& s, std::size_t) { counted(s.t_ns, [&] { estimator.addWheel(s); }); },
+      [&](const FeatureFrame& s, std::size_t) { counted(s.t_ns, [&] { estimator.addFrame(s); }); });
   for (int k = 0; k < 3; ++k)
     WARN("third " << k << ": " << thirds.units[k] << " keyframes, " << thirds.perUnit(k)
                   << " allocations per keyframe, live heap max " << thirds.live_max[k] / 1024 << " kB");

@@ -13,6 +13,7 @@
 #include "filter/estimator_config.h"
 #include "filter/msckf_updater.h"
 #include "filter/msckf_test_scene.h"
+#include "support/time_ordered_feed.h"
 #include "tools/sim/simulator.h"
 
 using namespace skidvio;
@@ -106,19 +107,16 @@ void BM_EstimatorShortRun(benchmark::State& st) {
   std::vector<double> total_ms, msckf_ms;
   for (auto _ : st) {
     Estimator estimator(options, calib);
-    std::size_t i = 0, w = 0, f = 0;
-    while (i < data.imu.size() || w < data.wheels.size() || f < data.frames.size()) {
-      const TimeNs ti = i < data.imu.size() ? data.imu[i].t_ns : INT64_MAX;
-      const TimeNs tw = w < data.wheels.size() ? data.wheels[w].t_ns : INT64_MAX;
-      const TimeNs tf = f < data.frames.size() ? data.frames[f].t_ns : INT64_MAX;
-      if (ti <= tw && ti <= tf) estimator.addImu(data.imu[i++]);
-      else if (tw <= tf) estimator.addWheel(data.wheels[w++]);
-      else estimator.addFrame(data.frames[f++]);
+    const auto take = [&] {
       for (const KeyframeEstimate& e : estimator.takeEstimates()) {
         total_ms.push_back(e.timing.total_ms);
         msckf_ms.push_back(e.timing.msckf_ms);
       }
-    }
+    };
+    test::feedInTimeOrder(
+        data, [&](const ImuSample& s, std::size_t) { estimator.addImu(s); take(); },
+        [&](const WheelSample& s, std::size_t) { estimator.addWheel(s); take(); },
+        [&](const FeatureFrame& s, std::size_t) { estimator.addFrame(s); take(); });
     estimator.finish();
     for (const KeyframeEstimate& e : estimator.takeEstimates()) {
       total_ms.push_back(e.timing.total_ms);

@@ -4,11 +4,11 @@
 /// 4 px per frame) instead of rendered images: the frontend runs on every
 /// frame the estimator wants, and no image is written to disk.
 #include <functional>
-#include <limits>
 #include <vector>
 
 #include "core/error.h"
 #include "support/synthetic_image.h"
+#include "support/time_ordered_feed.h"
 #include "tools/run/sensor_pipeline.h"
 #include "tools/sim/simulator.h"
 
@@ -33,30 +33,22 @@ inline SyntheticViewRun runSyntheticViews(const RunConfig& config, double durati
   sinks.on_tracked_frame = [&](const FeatureFrame& f) { run.tracked.push_back(f); };
   sinks.on_keyframe = [&](const KeyframeEstimate&) { ++run.keyframes; };
   SensorPipeline pipeline(config, CameraFeed::kImages, sinks);
-  const TimeNs never = std::numeric_limits<TimeNs>::max();
-  std::size_t i = 0, w = 0, f = 0;
-  while (i < data.imu.size() || w < data.wheels.size() || f < data.frames.size()) {
-    const TimeNs ti = i < data.imu.size() ? data.imu[i].t_ns : never;
-    const TimeNs tw = w < data.wheels.size() ? data.wheels[w].t_ns : never;
-    const TimeNs tf = f < data.frames.size() ? data.frames[f].t_ns : never;
-    if (ti <= tw && ti <= tf) {
-      pipeline.process(data.imu[i++]);
-    } else if (tw <= tf) {
-      pipeline.process(data.wheels[w++]);
-    } else {
-      CameraSample c;
-      c.t_ns = tf;
-      c.source = "synthetic view " + std::to_string(f);
-      const bool bad = unreadable && unreadable(f);
-      const double shift = 4.0 * static_cast<double>(f++);
-      c.load_grey = [shift, bad, source = c.source]() -> cv::Mat {
-        if (bad) throw InputError(source, "cannot decode the image");
-        return texture.render(viewMap(0.0, cv::Point2d(200.0 + shift, 250.0), syntheticPrincipalPoint()),
-                              syntheticViewSize());
-      };
-      pipeline.process(c);
-    }
-  }
+  feedInTimeOrder(
+      data, [&](const ImuSample& s, std::size_t) { pipeline.process(s); },
+      [&](const WheelSample& s, std::size_t) { pipeline.process(s); },
+      [&](const FeatureFrame& frame, std::size_t f) {
+        CameraSample c;
+        c.t_ns = frame.t_ns;
+        c.source = "synthetic view " + std::to_string(f);
+        const bool bad = unreadable && unreadable(f);
+        const double shift = 4.0 * static_cast<double>(f);
+        c.load_grey = [shift, bad, source = c.source]() -> cv::Mat {
+          if (bad) throw InputError(source, "cannot decode the image");
+          return texture.render(viewMap(0.0, cv::Point2d(200.0 + shift, 250.0), syntheticPrincipalPoint()),
+                                syntheticViewSize());
+        };
+        pipeline.process(c);
+      });
   pipeline.finish();
   run.unreadable_images = pipeline.unreadableImages();
   run.first_unreadable_image = pipeline.firstUnreadableImage();
