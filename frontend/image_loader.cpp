@@ -60,6 +60,7 @@ cv::Mat greyImage(const cv::Mat& image) {
 cv::Mat decodeGreyImage(const std::vector<unsigned char>& encoded) {
   if (encoded.empty()) return cv::Mat();
   if (const auto size = encodedImageSize(encoded); size && tooLarge(*size)) return cv::Mat();
+  if (truncatedPng(encoded)) return cv::Mat();  // a message cut short, too (ROS CompressedImage): no libpng stderr
   // cv::imdecode reads from memory, so OpenCV never logs about the file path;
   // a failed decode is just an empty result. Decoded as stored, so that the
   // grey conversion is greyImage's, whatever the source.
