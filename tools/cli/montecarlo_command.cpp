@@ -68,6 +68,9 @@ void addMonteCarloCommand(CLI::App& app, Commands& commands) {
   std::string names;
   for (const std::string& n : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + n;
   sub->add_option("--scenario", args->options.scenario, "built-in scenario: " + names)->required();
+  sub->add_option("--scenario-file", args->options.scenario_file,
+                  "YAML with simulator options over the scenario, as simulate --scenario-file (no seed: the "
+                  "study's seeds are used)");
   sub->add_option("--seeds", args->options.seeds, "number of seeds")->required()->check(CLI::PositiveNumber);
   sub->add_option("--first-seed", args->options.first_seed, "first seed (default 1)")->check(digitsOnly());
   sub->add_option("--variants", args->variants,

@@ -19,6 +19,7 @@
 #include "tools/cli/default_paths.h"
 #include "tools/sim/dataset_export.h"
 #include "tools/sim/image_export.h"
+#include "tools/sim/scenario_file.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio::cli {
@@ -44,29 +45,10 @@ int runSimulate(const SimulateArgs& a, bool seed_given, bool scenario_given) {
   sim::SimulatorOptions options;
   std::uint64_t seed = a.seed;
   if (!a.scenario_file.empty()) {
-    YAML::Node doc = loadYamlFile(a.scenario_file, "scenario");
-    ConfigReader root(doc, a.scenario_file);
-    std::string file_seed;
-    if (root.read("seed", file_seed) && !seed_given) {
-      try {
-        std::size_t used = 0;
-        // stoull takes "-1" as 2^64 - 1: only digits are a seed.
-        if (file_seed.empty() || file_seed.find_first_not_of("0123456789") != std::string::npos)
-          throw std::invalid_argument("not digits");
-        seed = std::stoull(file_seed, &used);
-        if (used != file_seed.size()) throw std::invalid_argument("trailing text");
-      } catch (const std::exception&) {
-        throw root.error("seed", "expected a non-negative integer");
-      }
-    }
-    if (scenario_given && root.has("scenario")) {
-      std::string named;
-      root.read("scenario", named);
-      if (named != a.scenario)
-        throw root.error("scenario", "'" + named + "' differs from --scenario " + a.scenario);
-    }
-    options = sim::readSimulatorOptions(root, a.scenario);
-    root.finish();
+    // A seed given on the command line wins over the file's.
+    const sim::ScenarioFile file = sim::loadScenarioFile(a.scenario_file, a.scenario, scenario_given, true);
+    options = file.options;
+    if (file.seed && !seed_given) seed = *file.seed;
   } else {
     try {
       options = sim::builtinScenario(a.scenario);

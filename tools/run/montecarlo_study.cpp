@@ -15,6 +15,7 @@
 #include "tools/run/thread_cpu_clock.h"
 #include "tools/run/xi_init_offset.h"
 #include "tools/sim/dataset_export.h"
+#include "tools/sim/scenario_file.h"
 #include "tools/sim/simulator.h"
 
 namespace skidvio {
@@ -144,6 +145,8 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
   } catch (const std::invalid_argument& e) {
     throw InputError("--scenario", e.what());
   }
+  if (!options.scenario_file.empty())
+    scenario = sim::loadScenarioFile(options.scenario_file, options.scenario, true, false).options;
   std::vector<Variant> variants;
   for (const std::string& name : options.variants) {
     Variant v = builtinVariant(name);
@@ -260,7 +263,9 @@ MonteCarloStudy runMonteCarloStudy(const MonteCarloOptions& options,
   for (const std::string& o : options.overrides) override_list += (override_list.empty() ? "`" : ", `") + o + "`";
   const std::uint64_t last_seed = options.first_seed + static_cast<std::uint64_t>(options.seeds) - 1;
   std::vector<std::string> notes = {
-      "Scenario `" + options.scenario + "`, seeds " + std::to_string(options.first_seed) + ".." +
+      "Scenario `" + options.scenario + "`" +
+          (options.scenario_file.empty() ? std::string() : " with `" + options.scenario_file + "` over it") +
+          ", seeds " + std::to_string(options.first_seed) + ".." +
           std::to_string(last_seed) + " (" + std::to_string(options.seeds) + "), variants " + variant_list + ".",
       "Robot (simulation): `" + options.robot_config + "`" +
           (options.draw_robots ? std::string(", drawn per seed around it (`--robots drawn`, docs/simulator.md)") : "") +

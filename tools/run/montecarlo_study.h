@@ -16,6 +16,8 @@ namespace skidvio {
 
 struct MonteCarloOptions {
   std::string scenario = "short";          ///< built-in simulator scenario (sim::scenarioNames())
+  /// Simulator options over the scenario (sim::loadScenarioFile; no `seed`); empty: none.
+  std::string scenario_file;
   int seeds = 1;                           ///< number of seeds, >= 1
   std::uint64_t first_seed = 1;            ///< seeds first_seed .. first_seed + seeds - 1
   std::vector<std::string> variants = {"xi", "ordinary"};  ///< builtinVariant names; the first is the reference

@@ -300,12 +300,21 @@ SimulatedData simulate(const RobotConfig& robot, const SimulatorOptions& options
   const LandmarkWorld& world = *world_ptr;
   const std::unique_ptr<CameraModel> camera = makeCamera(robot.camera.intrinsics);
   FeatureTrackSimulator tracker(o.camera, *camera, world, noise, robot.camera.pixel_noise_sigma, camera_seed);
+  const TimeNs camera_clock_offset_ns = fromSeconds(o.sensors.camera_clock_offset_s);
   for (std::size_t i = 0; i < cam_times.size(); ++i) {
     std::vector<ObservationTruth> truth;
     out.frames.push_back(tracker.observe(cam_times[i], out.camera_poses[i], &truth));
+    out.frames.back().t_ns -= camera_clock_offset_ns;  // the camera's own clock, after its true-time draws
     summary.observations += truth.size();
     out.frame_truth.push_back(std::move(truth));
   }
+  // A camera whose clock lags starts a little later on its own clock: frames
+  // that would be stamped before 0 were not recorded.
+  std::size_t first = 0;
+  while (first < out.frames.size() && out.frames[first].t_ns < 0) summary.observations -= out.frame_truth[first++].size();
+  out.frames.erase(out.frames.begin(), out.frames.begin() + first);
+  out.frame_truth.erase(out.frame_truth.begin(), out.frame_truth.begin() + first);
+  out.camera_poses.erase(out.camera_poses.begin(), out.camera_poses.begin() + first);
   out.landmarks_G = world.landmarks();
   out.terrain = terrain_ptr;
   out.terrain_map = map_ptr;

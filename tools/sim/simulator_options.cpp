@@ -197,6 +197,7 @@ void readSensors(ConfigReader in, SensorSimOptions& s) {
   in.readNonNegative("groundtruth_rate_hz", s.groundtruth_rate_hz);
   in.readNonNegative("xi_truth_rate_hz", s.xi_truth_rate_hz);
   in.readInRange("wheel_smoothing_s", s.wheel_smoothing_s, 0.0, 10.0);
+  in.readInRange("camera_clock_offset_s", s.camera_clock_offset_s, -1.0, 1.0);
 }
 
 }  // namespace
@@ -338,6 +339,8 @@ void writeSimulatorOptions(ConfigWriter& out, const SimulatorOptions& o) {
   out.write("groundtruth_rate_hz", o.sensors.groundtruth_rate_hz, "Hz, 0 = IMU rate");
   out.write("xi_truth_rate_hz", o.sensors.xi_truth_rate_hz, "Hz, 0 = wheel rate");
   out.write("wheel_smoothing_s", o.sensors.wheel_smoothing_s, "s, moving-average window of the wheel stream, 0 = none");
+  out.write("camera_clock_offset_s", o.sensors.camera_clock_offset_s,
+            "s, frames are stamped their capture time minus this (camera.time_offset_s undoes it)");
   out.endSection();
 }
 

@@ -47,6 +47,10 @@ struct SensorSimOptions {
   /// wheel stream carries (controller odometry; its lag is about half the
   /// window), s; 0: the true speeds (wheel_smoothing.h).
   double wheel_smoothing_s = 0.0;
+  /// How far the camera's clock lags the IMU's, s: every frame is stamped
+  /// its capture time minus this, so a run needs camera.time_offset_s equal
+  /// to it (or its online estimate) to see the frames at the right time.
+  double camera_clock_offset_s = 0.0;
 };
 
 struct SimulatorOptions {
