@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/sample_window.h"
+#include "filter/camera_time_offset.h"
 
 namespace skidvio {
 namespace {
@@ -221,7 +222,7 @@ void Estimator::addFrame(const FeatureFrame& frame) {
   const bool still = isStill(frame.t_ns);  // once: both decisions below need it
   const KeyframeReason reason = decide(frame.t_ns, still);
   if (reason != KeyframeReason::kNone) {
-    pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
+    pending_ = PendingKeyframe{captureKey(frame.t_ns), frame, reason, false};
     if (!still && frozenLike(frame)) pending_->frame->features.clear();  // a keyframe from the motion sensors only
     last_keyframe_features_.assign(frame.features.begin(), frame.features.end());
   } else {
@@ -269,7 +270,38 @@ void Estimator::deferForImuGap(const FeatureFrame& frame) {
   const KeyframeReason reason = decide(frame.t_ns, isStill(frame.t_ns));
   if (reason == KeyframeReason::kNone) return;
   ++counters_.keyframes_deferred;  // the request it replaces is dropped
-  pending_ = PendingKeyframe{frame.t_ns, frame, reason, false};
+  pending_ = PendingKeyframe{captureKey(frame.t_ns), frame, reason, false};
+}
+
+TimeNs Estimator::captureKey(TimeNs frame_t_ns) const {
+  if (!state_->hasCameraTimeOffset()) return frame_t_ns;
+  const double max_s = options_.camera_time_offset.max_abs_s;
+  const TimeNs key = frame_t_ns + fromSeconds(std::clamp(state_->cameraTimeOffset(), -max_s, max_s));
+  // A key at or before the state (t_d < 0 right after a keyframe) cannot be
+  // cloned; the next instant is the nearest pose that can.
+  return std::max(key, state_->timeNs() + 1);
+}
+
+Vec6 Estimator::captureJacobianNow() const {
+  const ImuState& x = state_->imu();
+  return captureTimeJacobian(imuSampleAt(imu_, state_->timeNs()).w_m - x.b_g, x.v_G_I);
+}
+
+void Estimator::checkCameraTimeOffset(TimeNs t_ns) {
+  if (!state_->hasCameraTimeOffset()) return;
+  const double t_d = state_->cameraTimeOffset();
+  if (std::abs(t_d) <= options_.camera_time_offset.max_abs_s) return;
+  // Past the bound the keys no longer follow it (captureKey clamps): a clock
+  // jump or a run away; start the estimate afresh rather than trust it.
+  VecX dx = VecX::Zero(state_->dim());
+  dx(state_->cameraTimeOffsetBlock().offset) = -t_d;
+  state_->boxplusInPlace(dx);
+  const double sigma = options_.camera_time_offset.sigma_s;
+  state_->addProcessNoise(state_->cameraTimeOffsetBlock(), VecX::Constant(1, sigma * sigma));
+  ++counters_.camera_time_offset_resets;
+  std::ostringstream msg;
+  msg << "camera time offset estimate " << t_d << " s beyond filter.camera_time_offset.max_abs_s: reset to 0";
+  event(t_ns, msg.str());
 }
 
 bool Estimator::wantsFrame(TimeNs t_ns) const {
@@ -375,6 +407,8 @@ StateInit Estimator::makeStateInit(const InitialState& init) {
       break;
     }
   }
+  s.use_camera_time_offset = options_.use_camera && options_.camera_time_offset.estimate;
+  s.P_camera_time_offset = options_.camera_time_offset.sigma_s * options_.camera_time_offset.sigma_s;
   s.use_manifold = options_.manifold.enabled;
   if (s.use_manifold) {
     // m is expressed about an anchor at the robot's odometer origin (docs/ground_manifold.md).
@@ -475,7 +509,8 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   timing.propagation_ms = msSince(t_start);
 
   const TimeNs previous = state_->clones().empty() ? -1 : state_->clones().rbegin()->first;
-  const TimeNs t = state_->augmentClone();
+  // A camera clone stands for the pose at the capture time (camera_time_offset.h).
+  const TimeNs t = state_->augmentClone(p.frame && state_->hasCameraTimeOffset() ? captureJacobianNow() : Vec6::Zero());
   // Across an IMU gap the terrain constraints are the only tilt information:
   // weaker odometry roll/pitch, no manifold (ImuGapConstraintOptions).
   const bool over_imu_gap = imu_gap_since_clone_;
@@ -572,6 +607,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   xi_degenerate_ = obs.degenerate;
   xi_observability_value_ = obs.excitation;
   checkHealthAndRecover(t);
+  checkCameraTimeOffset(t);
   if (options_.use_wheels) checkDivergence(t, odo);
 
   last_keyframe_ns_ = t;
@@ -603,6 +639,11 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
   e.reason = p.reason;
   e.from_camera = p.frame.has_value();
   e.num_clones = static_cast<int>(state_->clones().size());
+  if (state_->hasCameraTimeOffset()) {
+    e.camera_time_offset_s = state_->cameraTimeOffset();
+    e.camera_time_offset_sigma_s =
+        std::sqrt(std::max(0.0, state_->covarianceOf({state_->cameraTimeOffsetBlock()})(0, 0)));
+  }
   return e;
 }
 
@@ -619,6 +660,7 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
   if (mean_ok) {
     s.imu = state_->imu();
     s.xi = state_->xi();
+    if (std::isfinite(state_->cameraTimeOffset())) s.camera_time_offset_s = state_->cameraTimeOffset();
   }
   if (s.use_manifold) {
     // The old m belongs to the old anchor: start the surface afresh here.

@@ -67,6 +67,9 @@ struct KeyframeEstimate {
   KeyframeReason reason = KeyframeReason::kNone;
   bool from_camera = true;           ///< false in wheel-inertial mode
   int num_clones = 0;
+  /// The camera time offset t_d beyond camera.time_offset_s and its sigma, s
+  /// (both 0 when it is not estimated).
+  double camera_time_offset_s = 0.0, camera_time_offset_sigma_s = 0.0;
   MsckfStats msckf;
   OdometryUpdateStats odometry;
   ManifoldUpdateStats manifold;
@@ -103,8 +106,9 @@ struct EstimatorCounters {
   long imu_out_of_range = 0, wheel_out_of_range = 0;  ///< readings beyond SampleRangeOptions, dropped
   long gyro_spikes = 0;  ///< one-sample gyro spikes interpolated away (SampleRangeOptions::max_gyro_spike_rad_s)
   long xi_resets = 0;  ///< xi left the ICR model's valid region and was put back to its prior
-  long estimate_jumps = 0;
-  long rejection_streaks = 0;  ///< runs of DivergenceOptions::rejection_streak rejected wheel intervals (reported)  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
+  long estimate_jumps = 0;  ///< keyframes whose estimate moved far more than the wheels (divergence_monitor.h)
+  long rejection_streaks = 0;  ///< runs of DivergenceOptions::rejection_streak rejected wheel intervals (reported)
+  long camera_time_offset_resets = 0;  ///< t_d beyond CameraTimeOffsetOptions::max_abs_s, put back to 0
   long divergence_recoveries = 0;  ///< velocity re-initialized from the wheels (divergence_monitor.h)
 };
 
@@ -184,6 +188,13 @@ class Estimator {
   /// the pending request if it is a keyframe itself, so the one keyframe
   /// made across the gap comes as late in it as possible.
   void deferForImuGap(const FeatureFrame& frame);
+  /// Where a camera keyframe of a frame stamped t_ns (IMU clock, the config's
+  /// offset applied) is cloned: t_ns + t_d, within max_abs_s and after the state.
+  TimeNs captureKey(TimeNs frame_t_ns) const;
+  /// The clone's d(capture pose)/d(t_d) at the state's time (camera_time_offset.h).
+  Vec6 captureJacobianNow() const;
+  /// t_d beyond max_abs_s: back to 0 with the prior's variance, an event.
+  void checkCameraTimeOffset(TimeNs t_ns);
   KeyframeReason decide(TimeNs t_ns, bool still) const;
   void processPending();
   void processKeyframe(const PendingKeyframe& pending);

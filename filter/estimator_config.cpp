@@ -141,6 +141,12 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     d.readInRange("min_excitation", o.kinematics.degeneracy_min_excitation, 1.0, 1e12);
     d.read("hold_xi", o.kinematics.hold_xi_when_degenerate);
   }
+  {
+    ConfigReader t = in.child("camera_time_offset");
+    t.read("estimate", o.camera_time_offset.estimate);
+    t.readPositive("sigma_s", o.camera_time_offset.sigma_s);
+    t.readInRange("max_abs_s", o.camera_time_offset.max_abs_s, NumberRange{0.0, 1.0, false, true});
+  }
 }
 
 void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
@@ -276,6 +282,11 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("window_s", o.kinematics.degeneracy_window_s, "s");
   out.write("min_excitation", o.kinematics.degeneracy_min_excitation, "signal-to-noise energy of the least excited xi direction, 1 = noise only");
   out.write("hold_xi", o.kinematics.hold_xi_when_degenerate, "hold xi's random walk while degenerate");
+  out.endSection();
+  out.beginSection("camera_time_offset");
+  out.write("estimate", o.camera_time_offset.estimate, "estimate t_d, the offset beyond camera.time_offset_s, online");
+  out.write("sigma_s", o.camera_time_offset.sigma_s, "s, prior sigma of t_d");
+  out.write("max_abs_s", o.camera_time_offset.max_abs_s, "s, |t_d| beyond this is reset to 0");
   out.endSection();
 }
 

@@ -94,6 +94,16 @@ struct SampleRangeOptions {
   double max_gyro_spike_rad_s = 3.0;
 };
 
+/// The camera-IMU time offset t_d estimated in the state, beyond the
+/// config's camera.time_offset_s (docs/camera_time_offset.md).
+struct CameraTimeOffsetOptions {
+  bool estimate = false;
+  double sigma_s = 0.01;   ///< prior sigma of t_d, s
+  /// Keys are placed at most this far from the frame's stamp; an estimate
+  /// beyond it is reset to 0 with the prior sigma (an event), s.
+  double max_abs_s = 0.1;
+};
+
 struct EstimatorOptions {
   int max_clones = 20;
   bool use_camera = true;
@@ -112,6 +122,7 @@ struct EstimatorOptions {
   ZeroVelocityOptions zupt;
   ManifoldOptions manifold;  ///< ground-manifold pseudo-measurements (enabled: on/off)
   ImuGapConstraintOptions imu_gap;  ///< constraints across IMU gaps (the gap's process noise: propagation.gap)
+  CameraTimeOffsetOptions camera_time_offset;
   double still_window_s = 0.5;      ///< data that must be still for a zero-velocity update (at least sampling.still_*_samples)
   /// Without a camera frame for this long, keyframes come from the wheels
   /// alone (wheel-inertial mode), until frames return.

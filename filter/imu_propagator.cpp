@@ -189,6 +189,13 @@ void requireNonNegative(double v, const char* name) {
 
 }  // namespace
 
+ImuSample imuSampleAt(const std::vector<ImuSample>& samples, TimeNs t_ns) {
+  if (samples.empty()) throw std::invalid_argument("imuSampleAt: no samples");
+  const auto upper = std::upper_bound(samples.begin(), samples.end(), t_ns,
+                                      [](TimeNs t, const ImuSample& s) { return t < s.t_ns; });
+  return sampleAt(samples, static_cast<std::size_t>(upper - samples.begin()), t_ns);
+}
+
 ImuState integrateImuStep(const ImuState& x0, const Vec3& w_hat, const Vec3& a_hat, double dt_s, const Vec3& g_G) {
   const Vec3 phi = w_hat * dt_s;
   ImuState x1 = x0;

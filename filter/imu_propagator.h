@@ -111,6 +111,11 @@ Mat15 imuStepTransition(const ImuState& x0_lin, const ImuState& x1, const Vec3& 
 /// random walks add sigma_b^2 dt on the bias diagonal.
 Mat15 imuStepNoise(const Mat15& Phi_step, double dt_s, const ImuNoise& noise);
 
+/// The reading at t_ns: interpolated linearly between its neighbours, the
+/// nearest sample held outside the data (as the propagation does). Throws
+/// std::invalid_argument when samples is empty.
+ImuSample imuSampleAt(const std::vector<ImuSample>& samples, TimeNs t_ns);
+
 class ImuPropagator {
  public:
   /// Throws std::invalid_argument when a sigma is negative or not finite, or

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "filter/camera_time_offset.h"
 #include "filter/manifold_residual.h"
 
 namespace skidvio {
@@ -114,7 +115,8 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
     H << manifoldCloneJacobianWithoutGlobalXyYaw(res.H_clone, clone.T_G_I.R), res.H_m;
   else
     H << res.H_clone, res.H_m;
-  const std::vector<StateBlock> blocks = {clone.block(), state.manifoldBlock()};
+  std::vector<StateBlock> blocks = {clone.block(), state.manifoldBlock()};
+  addKeyTimeColumn(state, H, blocks);  // the surface holds the pose at the key
   const double var_p = options_.sigma_position_m * options_.sigma_position_m;
   const double var_n = options_.sigma_normal_rad * options_.sigma_normal_rad;
   const MatX R = Vec3(var_p, var_n, var_n).asDiagonal();
@@ -130,7 +132,7 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
   if (!gate.passed && options_.release_on_terrain_change) {
     // Retry with m released by its prior variances; keep the release only if it explains the clone.
     const Vec6 var_release = priorVariances(options_);
-    const Mat36 H_m = H.rightCols<StateLayout::kManifoldDim>();
+    const Mat36 H_m = H.middleCols<StateLayout::kManifoldDim>(StateLayout::kCloneDim);
     const MatX S_released = S + H_m * var_release.asDiagonal() * H_m.transpose();
     const ChiSquareTest retry = chiSquareTest(r, S_released, chi2_, options_.chi2_multiplier);
     if (retry.passed) {

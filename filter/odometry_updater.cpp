@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "core/so3.h"
+#include "filter/camera_time_offset.h"
 #include "filter/common_mode_speed_bias.h"
 #include "filter/odometry_residual.h"
 
@@ -53,7 +54,8 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
 
   MatX H(6, 6 + 6 + 5);
   H << res.H_clone0, res.H_clone1, res.H_xi;
-  const std::vector<StateBlock> blocks = {c0.block(), c1.block(), State::xiBlock()};
+  std::vector<StateBlock> blocks = {c0.block(), c1.block(), State::xiBlock()};
+  addKeyTimeColumn(state, H, blocks);  // the wheels drive between the keys, not the capture times
   const MatX R = inc.covariance;
   MatX S = state.projectCovariance(H, blocks) + R;
   if (xi_step_.enabled()) {
@@ -61,7 +63,9 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
     // every interval of the window, so the detector treats it apart.
     MatX H_clones(6, 12);
     H_clones << res.H_clone0, res.H_clone1;
-    const MatX N = state.projectCovariance(H_clones, {c0.block(), c1.block()}) + R;
+    std::vector<StateBlock> clone_blocks = {c0.block(), c1.block()};
+    addKeyTimeColumn(state, H_clones, clone_blocks);
+    const MatX N = state.projectCovariance(H_clones, clone_blocks) + R;
     // Planar rows: yaw, x, y of the increment.
     constexpr int yaw = kPoseRotOffset + 2, x = kPosePosOffset;
     const Vec3 r_planar(res.r(yaw), res.r(x), res.r(x + 1));

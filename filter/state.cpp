@@ -66,11 +66,16 @@ State::State(const StateInit& init)
       xi_fej_(init.xi),
       use_manifold_(init.use_manifold),
       m_(init.m),
-      m_fej_(init.m) {
+      m_fej_(init.m),
+      use_camera_time_offset_(init.use_camera_time_offset),
+      t_d_(init.use_camera_time_offset ? init.camera_time_offset_s : 0.0) {
   requirePrior(init.P_imu, "P_imu");
   requirePrior(init.P_xi, "P_xi");
   if (use_manifold_) requirePrior(init.P_m, "P_m");
-  const int n = StateLayout::kImuDim + StateLayout::kXiDim + (use_manifold_ ? StateLayout::kManifoldDim : 0);
+  if (use_camera_time_offset_) requirePrior(MatX::Constant(1, 1, init.P_camera_time_offset), "P_camera_time_offset");
+  if (!std::isfinite(t_d_)) throw std::invalid_argument("State: the camera time offset must be finite");
+  const int n = StateLayout::kImuDim + StateLayout::kXiDim + (use_manifold_ ? StateLayout::kManifoldDim : 0) +
+                (use_camera_time_offset_ ? StateLayout::kCameraTimeOffsetDim : 0);
   P_ = MatX::Zero(n, n);
   P_.block<StateLayout::kImuDim, StateLayout::kImuDim>(StateLayout::kImuOffset, StateLayout::kImuOffset) =
       init.P_imu;
@@ -79,12 +84,19 @@ State::State(const StateInit& init)
     P_.block<StateLayout::kManifoldDim, StateLayout::kManifoldDim>(StateLayout::kManifoldOffset,
                                                                    StateLayout::kManifoldOffset) = init.P_m;
   }
+  if (use_camera_time_offset_) P_(n - 1, n - 1) = init.P_camera_time_offset;
   mirrorLowerToUpper(P_);
 }
 
 StateBlock State::manifoldBlock() const {
   if (!use_manifold_) throw std::invalid_argument("State: the ground manifold is disabled");
   return {StateLayout::kManifoldOffset, StateLayout::kManifoldDim};
+}
+
+StateBlock State::cameraTimeOffsetBlock() const {
+  if (!use_camera_time_offset_) throw std::invalid_argument("State: the camera time offset is not estimated");
+  return {StateLayout::kManifoldOffset + (use_manifold_ ? StateLayout::kManifoldDim : 0),
+          StateLayout::kCameraTimeOffsetDim};
 }
 
 const Vec6& State::manifold() const {
@@ -193,23 +205,33 @@ void State::applyImuPropagation(TimeNs t_ns, const ImuState& imu_propagated, con
   t_ns_ = t_ns;
 }
 
-TimeNs State::augmentClone() {
+TimeNs State::augmentClone(const Vec6& d_capture_d_time_offset) {
   if (hasClone(t_ns_)) {
     throw std::invalid_argument("State: a clone at t_ns = " + std::to_string(t_ns_) + " exists already");
+  }
+  const bool with_t_d = !d_capture_d_time_offset.isZero(0.0);
+  if (with_t_d && (!use_camera_time_offset_ || !d_capture_d_time_offset.allFinite())) {
+    throw std::invalid_argument("State::augmentClone: a finite time-offset Jacobian needs the t_d block");
   }
   constexpr int kC = StateLayout::kCloneDim;
   const int n = dim();
   MatX P_new(n + kC, n + kC);
   P_new.topLeftCorner(n, n) = P_;
-  // The clone's error equals the IMU pose error: d_clone_d_x = [I_6 0 ...].
-  P_new.block(0, n, n, kC) = P_.middleCols<kC>(imuPoseBlock().offset);
-  P_new.block(n, 0, kC, n) = P_.middleRows<kC>(imuPoseBlock().offset);
-  P_new.block<kC, kC>(n, n) = P_.block<kC, kC>(imuPoseBlock().offset, imuPoseBlock().offset);
+  // The clone's error equals the IMU pose error: d_clone_d_x = [I_6 0 ...];
+  // a camera clone with t_d adds J dt_d: d_clone_d_x = [I_6 0 .. J ..].
+  MatX rows = P_.middleRows<kC>(imuPoseBlock().offset);
+  if (with_t_d) rows.noalias() += d_capture_d_time_offset * P_.row(cameraTimeOffsetBlock().offset);
+  P_new.block(n, 0, kC, n) = rows;
+  P_new.block(0, n, n, kC) = rows.transpose();
+  Mat6 P_cc = rows.middleCols<kC>(imuPoseBlock().offset);
+  if (with_t_d) P_cc += rows.col(cameraTimeOffsetBlock().offset) * d_capture_d_time_offset.transpose();
+  P_new.block<kC, kC>(n, n) = 0.5 * (P_cc + P_cc.transpose());
   P_.swap(P_new);
   Clone c;
   c.T_G_I = imu_.pose();
   c.T_G_I_fej = imu_.pose();
   c.offset = n;
+  c.d_capture_d_time_offset = d_capture_d_time_offset;
   clones_.emplace(t_ns_, c);
   return t_ns_;
 }
@@ -368,6 +390,7 @@ void State::boxplusInPlace(const VecX& dx) {
   imu_ = skidvio::boxplus(imu_, Vec15(dx.segment<StateLayout::kImuDim>(StateLayout::kImuOffset)));
   xi_ += dx.segment<StateLayout::kXiDim>(StateLayout::kXiOffset);
   if (use_manifold_) m_ += dx.segment<StateLayout::kManifoldDim>(StateLayout::kManifoldOffset);
+  if (use_camera_time_offset_) t_d_ += dx(cameraTimeOffsetBlock().offset);
   for (auto& kv : clones_) {
     Clone& c = kv.second;
     c.T_G_I = skidvio::boxplus(c.T_G_I, Vec6(dx.segment<StateLayout::kCloneDim>(c.offset)));
@@ -413,7 +436,8 @@ State boxplus(const State& x, const VecX& dx) {
 }
 
 VecX boxminus(const State& x1, const State& x0) {
-  if (x1.dim() != x0.dim() || x1.hasManifold() != x0.hasManifold() || x1.clones().size() != x0.clones().size()) {
+  if (x1.dim() != x0.dim() || x1.hasManifold() != x0.hasManifold() ||
+      x1.hasCameraTimeOffset() != x0.hasCameraTimeOffset() || x1.clones().size() != x0.clones().size()) {
     throw std::invalid_argument("boxminus(State): the two states have different layouts");
   }
   VecX d(x0.dim());
@@ -422,6 +446,7 @@ VecX boxminus(const State& x1, const State& x0) {
   if (x0.hasManifold()) {
     d.segment<StateLayout::kManifoldDim>(StateLayout::kManifoldOffset) = x1.manifold() - x0.manifold();
   }
+  if (x0.hasCameraTimeOffset()) d(x0.cameraTimeOffsetBlock().offset) = x1.cameraTimeOffset() - x0.cameraTimeOffset();
   auto it1 = x1.clones().begin();
   for (const auto& kv : x0.clones()) {
     if (it1->first != kv.first || it1->second.offset != kv.second.offset) {

@@ -3,8 +3,10 @@
 /// conventions and derivations in docs/filter_state.md).
 ///
 /// Error-state layout (rows/columns of the covariance):
-///   [ IMU (15) | xi (5) | m (6, only when the manifold is enabled) | clones (6 each) ]
-/// The IMU, xi and m blocks have fixed offsets (StateLayout); clones follow
+///   [ IMU (15) | xi (5) | m (6, only when the manifold is enabled) |
+///     t_d (1, only when the camera time offset is estimated) | clones (6 each) ]
+/// The IMU, xi and m blocks have fixed offsets (StateLayout), t_d follows m
+/// (or xi) and clones follow
 /// in the order they were added, and the offsets of later clones shift down
 /// when one is marginalized. Each variable has a boxplus: the IMU and clone
 /// rotations are perturbed on the right (R = R_hat Exp(dtheta)), everything
@@ -46,6 +48,7 @@ struct StateLayout {
   static constexpr int kXiDim = 5;
   static constexpr int kManifoldOffset = kXiOffset + kXiDim;  // 20, when enabled
   static constexpr int kManifoldDim = 6;
+  static constexpr int kCameraTimeOffsetDim = 1;
   static constexpr int kCloneDim = kPoseDim;  // [dtheta; dp]
 };
 
@@ -54,6 +57,11 @@ struct Clone {
   Pose T_G_I;      ///< current estimate
   Pose T_G_I_fej;  ///< first estimate: the IMU pose when the clone was made
   int offset = 0;  ///< of its [dtheta; dp] error in the covariance
+  /// A camera clone with the time offset t_d in the state stands for the
+  /// pose at the capture time, which is t_d after its key: its error is the
+  /// IMU pose error at the key plus this times dt_d ([w_I; v_G_I]: the
+  /// pose's rate of change, docs/camera_time_offset.md). Zero otherwise.
+  Vec6 d_capture_d_time_offset = Vec6::Zero();
   StateBlock block() const { return {offset, StateLayout::kCloneDim}; }
 };
 
@@ -67,6 +75,10 @@ struct StateInit {
   bool use_manifold = false;  ///< when false the state has no m block at all
   Vec6 m = Vec6::Zero();
   Mat6 P_m = Mat6::Identity();
+  /// When false the state has no t_d block at all.
+  bool use_camera_time_offset = false;
+  double camera_time_offset_s = 0.0;      ///< t_d, s: beyond camera.time_offset_s
+  double P_camera_time_offset = 1e-4;     ///< s^2
 };
 
 /// What checkHealth looks at.
@@ -139,6 +151,8 @@ class State {
   static constexpr StateBlock xiBlock() { return {StateLayout::kXiOffset, StateLayout::kXiDim}; }
   /// Throws std::invalid_argument when the manifold is disabled.
   StateBlock manifoldBlock() const;
+  /// The camera time offset t_d; throws std::invalid_argument when it is not estimated.
+  StateBlock cameraTimeOffsetBlock() const;
   /// Throws std::invalid_argument when there is no clone at t_ns.
   StateBlock cloneBlock(TimeNs t_ns) const { return clone(t_ns).block(); }
 
@@ -152,6 +166,10 @@ class State {
   /// Throws std::invalid_argument when the manifold is disabled.
   const Vec6& manifold() const;
   const Vec6& manifoldFej() const;
+  bool hasCameraTimeOffset() const { return use_camera_time_offset_; }
+  /// t_d, s (0 when it is not estimated): the frames' capture time on the
+  /// IMU clock is their stamp + camera.time_offset_s + t_d.
+  double cameraTimeOffset() const { return t_d_; }
 
   /// Clones by timestamp (oldest first).
   const std::map<TimeNs, Clone>& clones() const { return clones_; }
@@ -184,9 +202,12 @@ class State {
   /// Adds a clone of the current IMU pose T_G_I at timeNs(), appended at the
   /// end of the covariance: its rows/columns copy the IMU pose rows/columns
   /// (the clone's error is the IMU pose error), cross terms included.
+  /// With d_capture_d_time_offset (needs the t_d block; a camera clone, see
+  /// Clone) the clone's error is the IMU pose error + that times dt_d, and
+  /// its rows are those of the map [I_6 0 .. d_capture_d_time_offset ..].
   /// Returns the clone's key. Throws std::invalid_argument when a clone with
-  /// this timestamp exists.
-  TimeNs augmentClone();
+  /// this timestamp exists, or for a non-zero d_capture_d_time_offset without t_d.
+  TimeNs augmentClone(const Vec6& d_capture_d_time_offset = Vec6::Zero());
 
   /// Removes the clone at t_ns and its rows/columns; later clones' offsets
   /// shift down by 6. Throws std::invalid_argument when there is no such clone.
@@ -227,7 +248,7 @@ class State {
                                  InformationUpdateScratch* scratch = nullptr);
 
   /// x <- x [+] dx for the whole state (dx of size dim()): IMU and clones
-  /// through their boxplus, xi and m additively. First estimates unchanged.
+  /// through their boxplus, xi, m and t_d additively. First estimates unchanged.
   void boxplusInPlace(const VecX& dx);
 
   /// Adds `variance` (>= 0, block.size entries) to the diagonal of a block of
@@ -269,6 +290,8 @@ class State {
   bool use_manifold_ = false;
   Vec6 m_ = Vec6::Zero();
   Vec6 m_fej_ = Vec6::Zero();
+  bool use_camera_time_offset_ = false;
+  double t_d_ = 0.0;
   std::map<TimeNs, Clone> clones_;
   MatX P_;
 };
@@ -277,7 +300,7 @@ class State {
 State boxplus(const State& x, const VecX& dx);
 
 /// boxminus(boxplus(x0, d), x0) == d. Both states must have the same layout
-/// (same clone timestamps and offsets, manifold on/off); otherwise throws
+/// (same clone timestamps and offsets, manifold and t_d on/off); otherwise throws
 /// std::invalid_argument.
 VecX boxminus(const State& x1, const State& x0);
 

@@ -17,12 +17,13 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate)
               "odometry_outcome,xi_degenerate"),
       imu_state_(dir / "imu_state.csv",
                  "#timestamp [ns],v_x [m s^-1],v_y [m s^-1],v_z [m s^-1],b_gx [rad s^-1],b_gy [rad s^-1],"
-                 "b_gz [rad s^-1],b_ax [m s^-2],b_ay [m s^-2],b_az [m s^-2]") {
+                 "b_gz [rad s^-1],b_ax [m s^-2],b_ay [m s^-2],b_az [m s^-2],t_d [s],t_d_sigma [s]") {
   if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum");
 }
 
 KeyframeRecord keyframeRecord(const KeyframeEstimate& e) {
-  return {e.t_ns, e.T_G_O, e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms};
+  return {e.t_ns,   e.T_G_O,           e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms,
+          e.camera_time_offset_s, e.camera_time_offset_sigma_s};
 }
 
 void RunOutputs::write(const KeyframeEstimate& e) {
@@ -42,6 +43,7 @@ void RunOutputs::write(const KeyframeEstimate& e) {
   imu_state_.addInt(e.t_ns);
   for (const Vec3* v : {&e.v_G_I, &e.b_g, &e.b_a})
     for (int i = 0; i < 3; ++i) imu_state_.addReal((*v)(i));
+  imu_state_.addReal(e.camera_time_offset_s).addReal(e.camera_time_offset_sigma_s);
   imu_state_.endRow();
   records_.push_back(keyframeRecord(e));
   if (imu_rate_) imu_rate_->addKeyframePose({e.t_ns, e.T_G_O});

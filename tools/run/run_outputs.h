@@ -2,7 +2,8 @@
 /// The files `skidvio run` writes per keyframe into its output folder
 /// (docs/outputs.md): trajectory.tum (T_G_O), xi.csv (xi and sigma),
 /// pose_cov.csv (covariance of T_G_O, for NEES), timing.csv (per stage),
-/// imu_state.csv (velocity and IMU biases, to diagnose a run), and
+/// imu_state.csv (velocity, IMU biases and the camera time offset, to
+/// diagnose a run), and
 /// with imu_rate trajectory_imu.tum (T_G_O per IMU sample and keyframe,
 /// imu_rate_trajectory.h). Streams: nothing is kept in memory but a compact
 /// copy of the keyframe poses and covariances for the evaluation at the end.
@@ -28,6 +29,7 @@ struct KeyframeRecord {
   Xi xi_sigma = Xi::Zero();
   bool xi_degenerate = true;
   double total_ms = 0.0;
+  double camera_time_offset_s = 0.0, camera_time_offset_sigma_s = 0.0;  ///< 0, 0: not estimated
 };
 
 /// The record of one keyframe estimate.

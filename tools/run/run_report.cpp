@@ -109,6 +109,12 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
         << " |\n| wheels.time_offset_s of the run | " << offset->configured_s << " s"
         << (differs ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)" : "") << " |\n\n";
   }
+  if (!records.empty() && records.back().camera_time_offset_sigma_s > 0.0) {
+    out << "## Camera-IMU time offset\n\n| | |\n| --- | --- |\n"
+        << "| estimated t_d, beyond camera.time_offset_s (last keyframe) | " << 1e3 * records.back().camera_time_offset_s
+        << " ms, sigma " << 1e3 * records.back().camera_time_offset_sigma_s << " ms |\n"
+        << "| resets (beyond filter.camera_time_offset.max_abs_s) | " << c.camera_time_offset_resets << " |\n\n";
+  }
   if (!s.events.empty()) {
     out << "## Events (first " << s.events.size() << ")\n\n";
     for (const HealthEvent& e : s.events) out << "- " << toSeconds(e.t_ns) << " s: " << e.what << "\n";

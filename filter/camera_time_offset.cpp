@@ -1,0 +1,31 @@
+#include "filter/camera_time_offset.h"
+
+namespace skidvio {
+
+Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I) {
+  Vec6 J;
+  J << w_I, v_G_I;  // R(t + dt) = R Exp(w_I dt), p(t + dt) = p + v_G_I dt
+  return J;
+}
+
+void addKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks) {
+  if (!state.hasCameraTimeOffset()) return;
+  VecX column = VecX::Zero(H.rows());
+  bool any = false;
+  int col = 0;
+  for (const StateBlock& b : blocks) {
+    for (const auto& kv : state.clones()) {
+      const Clone& c = kv.second;
+      if (c.offset != b.offset || b.size != StateLayout::kCloneDim || c.d_capture_d_time_offset.isZero(0.0)) continue;
+      column.noalias() -= H.middleCols<StateLayout::kCloneDim>(col) * c.d_capture_d_time_offset;
+      any = true;
+    }
+    col += b.size;
+  }
+  if (!any) return;
+  H.conservativeResize(Eigen::NoChange, H.cols() + 1);
+  H.col(H.cols() - 1) = column;
+  blocks.push_back(state.cameraTimeOffsetBlock());
+}
+
+}  // namespace skidvio

@@ -1,0 +1,29 @@
+#pragma once
+/// The camera-IMU time offset t_d in the state (docs/camera_time_offset.md),
+/// the OpenVINS way: a camera keyframe is cloned at its key, the frame's
+/// stamp + t_d_hat on the IMU clock, and the clone stands for the pose at
+/// the true capture time, stamp + t_d. To first order that pose is the
+/// clone moved by the pose's rate of change times dt_d = t_d - t_d_hat, so
+/// the clone's error is the IMU pose error + J dt_d with J = [w_I; v_G_I]
+/// (State::augmentClone). The MSCKF, which sees the capture poses, needs
+/// nothing more; updates whose model takes a clone for the pose at its key
+/// (wheel odometry, the ground manifold) subtract J dt_d again
+/// (addKeyTimeColumn).
+#include <vector>
+
+#include "filter/state.h"
+
+namespace skidvio {
+
+/// J = d(capture pose)/d(t_d) at the key, in the clone's error [dtheta; dp]
+/// (right rotation error, additive position): [w_I; v_G_I], w_I the body
+/// rate (gyro minus bias) and v_G_I the velocity at the key.
+Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I);
+
+/// For a measurement h(poses at the clones' keys): with `blocks` naming the
+/// columns of H, appends the t_d column -sum_c H_c J_c over the camera
+/// clones among the blocks (the pose at a key is the clone minus J dt_d).
+/// Nothing happens without the t_d block, or when no block is such a clone.
+void addKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks);
+
+}  // namespace skidvio
