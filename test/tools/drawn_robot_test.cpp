@@ -37,7 +37,8 @@ std::map<std::string, double> valuesOf(const DrawnRobot& d) {
           {"yaw", d.camera_yaw_deg},
           {"roll", d.camera_roll_deg},
           {"track_width_error", d.track_width_error},
-          {"alpha_scale", d.alpha_scale}};
+          {"alpha_scale", d.alpha_scale},
+          {"camera_clock_offset_s", d.camera_clock_offset_s}};
 }
 
 }  // namespace
@@ -91,6 +92,8 @@ TEST_CASE("Every drawn robot value lies in its range", "[sim][drawn_robot]") {
     CHECK(d.track_width_error <= 1.2);
     CHECK(d.alpha_scale >= 0.8);
     CHECK(d.alpha_scale <= 1.0);
+    CHECK(d.camera_clock_offset_s >= 0.0);
+    CHECK(d.camera_clock_offset_s <= 0.05);
     // The mounting: a rotation whose optical axis looks forward, down by the pitch, left by the yaw.
     const Mat3 R_O_C = drawnCameraRotation(d);
     CHECK((R_O_C.transpose() * R_O_C - Mat3::Identity()).norm() < 1e-12);

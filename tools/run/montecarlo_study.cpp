@@ -46,7 +46,8 @@ std::string number(double v, const char* format = "%.4g") {
 /// The CSV columns after `error`: the health counts, then with drawn robots what was drawn.
 std::string extraCsvHeader(bool drawn) {
   std::string h = ",estimate_jumps,divergence_recoveries";
-  if (drawn) h += ",imu_noise_factor,imu_rate_hz,wheel_rate_hz,wheel_smoothing_s,track_width_error,alpha_scale";
+  if (drawn) h += ",imu_noise_factor,imu_rate_hz,wheel_rate_hz,wheel_smoothing_s,track_width_error,alpha_scale,"
+         "camera_clock_offset_s";
   return h;
 }
 
@@ -55,7 +56,7 @@ std::string extraCsvFields(const StudyRunHealth& health, const sim::DrawnRobot* 
                   (health.divergence_recoveries >= 0 ? std::to_string(health.divergence_recoveries) : std::string());
   if (robot) {
     for (double v : {robot->imu_noise_factor, robot->imu_rate_hz, robot->wheel_rate_hz, robot->wheel_smoothing_s,
-                     robot->track_width_error, robot->alpha_scale})
+                     robot->track_width_error, robot->alpha_scale, robot->camera_clock_offset_s})
       f += "," + number(v, "%.9g");
   }
   return f;

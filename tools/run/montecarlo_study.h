@@ -63,7 +63,7 @@ struct MonteCarloStudy {
 /// Runs the study and writes out/montecarlo.csv (one row per seed x variant,
 /// studyCsv, then the health columns estimate_jumps and divergence_recoveries,
 /// then with draw_robots the drawn robot's imu_noise_factor, imu_rate_hz,
-/// wheel_rate_hz, wheel_smoothing_s, track_width_error and alpha_scale) and
+/// wheel_rate_hz, wheel_smoothing_s, track_width_error, alpha_scale and camera_clock_offset_s) and
 /// out/montecarlo.md (studyMarkdown, with draw_robots a table of the robot and
 /// the first variant's numbers per seed); each run's own outputs go
 /// to out/runs/<scenario>-<seed>/<variant>/ and the datasets to

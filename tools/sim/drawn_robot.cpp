@@ -48,6 +48,7 @@ DrawnRobot drawRobot(std::uint64_t seed) {
   d.camera_roll_deg = uniform(rng, -3.0, 3.0);
   d.track_width_error = uniform(rng, 0.8, 1.2);
   d.alpha_scale = uniform(rng, 0.8, 1.0);
+  d.camera_clock_offset_s = uniform(rng, 0.0, 0.05);
   return d;
 }
 
@@ -94,6 +95,7 @@ RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& d) {
 SimulatorOptions applyDrawnRobot(SimulatorOptions options, const DrawnRobot& d) {
   options.xi.alpha_scale = d.alpha_scale;
   options.sensors.wheel_smoothing_s = d.wheel_smoothing_s;
+  options.sensors.camera_clock_offset_s = d.camera_clock_offset_s;
   return options;
 }
 
@@ -127,6 +129,8 @@ std::string drawnRobotYaml(const RobotConfig& base, const DrawnRobot& d) {
   w.write("camera_pitch_down_deg", d.camera_pitch_down_deg, "deg, uniform [0, 15]");
   w.write("camera_yaw_deg", d.camera_yaw_deg, "deg, uniform [-5, 5], positive left");
   w.write("camera_roll_deg", d.camera_roll_deg, "deg, uniform [-3, 3]");
+  w.write("camera_clock_offset_s", d.camera_clock_offset_s,
+          "s, the camera's clock lags the IMU's, uniform [0, 0.05] (config.yaml: camera.time_offset_s 0)");
   w.writeTransform("T_I_C", truth.camera.T_I_C, "the true camera in I (config.yaml holds it as T_cam_imu)");
   w.write("track_width_error", d.track_width_error, "-, nominal / true track width, uniform [0.8, 1.2]");
   w.write("true_track_width_m", base.kinematics.track_width, "m, what the simulator's terrain xi belong to");

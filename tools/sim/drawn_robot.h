@@ -34,6 +34,8 @@ struct DrawnRobot {
   double camera_roll_deg = 0.0;             ///< uniform [-3, 3], about the optical axis
   double track_width_error = 1.0;  ///< nominal (estimator's) / true track width, uniform [0.8, 1.2]
   double alpha_scale = 1.0;        ///< times the true alphas of every terrain, uniform [0.8, 1.0]
+  /// How far the camera's clock lags the IMU's, uniform [0, 0.05] s (not told to the estimator).
+  double camera_clock_offset_s = 0.0;
 };
 
 /// The robot of `seed`: the same seed, the same robot. Values are made from
@@ -56,7 +58,7 @@ Mat3 drawnCameraRotation(const DrawnRobot& drawn);
 /// reproduces a drawn robot's dataset byte for byte.
 RobotConfig simulatedRobot(const RobotConfig& base, const DrawnRobot& drawn);
 
-/// `options` with the drawn alpha_scale and wheel smoothing.
+/// `options` with the drawn alpha_scale, wheel smoothing and camera clock offset.
 SimulatorOptions applyDrawnRobot(SimulatorOptions options, const DrawnRobot& drawn);
 
 /// The nominal track width the estimator is told, m: base's times track_width_error.
@@ -66,7 +68,7 @@ double nominalTrackWidth(const RobotConfig& base, const DrawnRobot& drawn);
 /// (the IMU grade, rates and camera stated honestly) except kinematics:
 /// track_width = nominalTrackWidth and xi_prior = base's prior with Y_l, Y_r
 /// scaled by track_width_error (the same Y / b skid factor as base's).
-/// Nothing tells the estimator about the wheel smoothing.
+/// Nothing tells the estimator about the wheel smoothing or the camera's clock.
 SkidvioConfig estimatorConfig(const SkidvioConfig& base, const DrawnRobot& drawn);
 
 /// The text of truth/robot.yaml: every drawn value, the true and the nominal
