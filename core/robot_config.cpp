@@ -51,6 +51,7 @@ void readWheelOptions(ConfigReader& in, WheelOptions& wheels) {
   in.readPositive("rate_hz", wheels.rate_hz);
   in.readPositive("speed_noise_density", wheels.speed_noise_density);
   in.readInRange("time_offset_s", wheels.time_offset_s, -2.0, 2.0);
+  in.read("time_offset_from_data", wheels.time_offset_from_data);
 }
 
 void writeWheelOptions(ConfigWriter& out, const WheelOptions& wheels) {
@@ -58,6 +59,8 @@ void writeWheelOptions(ConfigWriter& out, const WheelOptions& wheels) {
   out.write("speed_noise_density", wheels.speed_noise_density,
             "m/s/sqrt(Hz); per sample: this * sqrt(rate_hz) m/s");
   out.write("time_offset_s", wheels.time_offset_s, "s, added to wheel stamps to put them on the IMU clock");
+  out.write("time_offset_from_data", wheels.time_offset_from_data,
+            "dataset runs: measure the offset from the yaw rates first and use it when reliable");
 }
 
 // --- kinematics ---------------------------------------------------------------

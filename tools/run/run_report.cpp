@@ -106,8 +106,11 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
     out << "## Wheel-IMU time offset\n\n| | |\n| --- | --- |\n"
         << "| from the yaw rates (gyro vs wheels) | " << offset->measured_s << " s, correlation "
         << offset->correlation << (offset->reliable ? "" : " (not reliable: too little turning or agreement)")
-        << " |\n| wheels.time_offset_s of the run | " << offset->configured_s << " s"
-        << (differs ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)" : "") << " |\n\n";
+        << " |\n| wheels.time_offset_s of the config | " << offset->configured_s << " s"
+        << (offset->applied ? ": the measurement was used instead (wheels.time_offset_from_data)"
+            : differs       ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)"
+                            : "")
+        << " |\n\n";
   }
   if (!records.empty() && records.back().camera_time_offset_sigma_s > 0.0) {
     out << "## Camera-IMU time offset\n\n| | |\n| --- | --- |\n"

@@ -60,6 +60,16 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
                 "skidvio run: started, not finished (interrupted or failed); the files here are partial\n");
   RunOutputs outputs(out_dir, imu_rate_trajectory);
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
+  std::optional<WheelTimeOffset> offset_from_data;
+  if (config.filter.use_wheels && config.base.robot.wheels.time_offset_from_data) {
+    // Read for the measurement and let go: the run itself streams.
+    const Dataset data(dataset, config.base.dataset.timestamp_policy);
+    offset_from_data = measureWheelTimeOffset(data.openImu().readAll(), data.openWheels().readAll(), config);
+    if (offset_from_data && offset_from_data->reliable) {
+      offset_from_data->applied = true;
+      effective.base.robot.wheels.time_offset_s = offset_from_data->measured_s;
+    }
+  }
   writeTextFile(out_dir / "config_used.yaml", runConfigToYaml(effective));
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) { outputs.write(e); };
@@ -70,7 +80,7 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   VariantResult r;
   r.dataset = datasetName(dataset);
   r.out_dir = out_dir;
-  r.summary = runDataset(dataset.string(), config, source, callbacks);
+  r.summary = runDataset(dataset.string(), effective, source, callbacks);
   outputs.close();
   r.accuracy = evaluateRun(outputs.records(), dataset.string());
   {
@@ -79,8 +89,12 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
     const std::vector<ImuSample> imu = data.openImu().readAll();
     const std::vector<WheelSample> wheels = data.openWheels().readAll();
     if (data.has(DatasetFile::kGps))
-      r.gps = compareWithGps(outputs.records(), data.openGps().readAll(), imu, wheels, config);
-    if (config.filter.use_wheels) r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
+      r.gps = compareWithGps(outputs.records(), data.openGps().readAll(), imu, wheels, effective);
+    if (offset_from_data) {
+      r.wheel_time_offset = offset_from_data;
+    } else if (config.filter.use_wheels) {
+      r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
+    }
   }
   std::vector<double> keyframe_ms;
   for (const KeyframeRecord& k : outputs.records()) keyframe_ms.push_back(k.total_ms);

@@ -18,6 +18,9 @@ struct WheelTimeOffset {
   double correlation = 0.0;   ///< of the yaw rates at that offset
   double configured_s = 0.0;  ///< wheels.time_offset_s of the run
   bool reliable = false;      ///< the robot turned enough and the rates agree (correlation >= 0.5)
+  /// Measured before the run and used as its wheels.time_offset_s
+  /// (wheels.time_offset_from_data); configured_s is then the config's.
+  bool applied = false;
 };
 
 /// nullopt when the streams are too short or the robot never turned.
