@@ -119,7 +119,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     g.readPositive("prior_sigma_offset_m", o.manifold.prior_sigma_offset_m);
     g.readPositive("chi2_multiplier", o.manifold.chi2_multiplier);
     g.read("remove_global_xy_yaw", o.manifold.remove_global_xy_yaw);
-    g.read("reset_after_gated", o.manifold.reset_after_gated);
+    g.readInRange("reset_after_gated", o.manifold.reset_after_gated, 0, 1000000);
     g.read("release_on_terrain_change", o.manifold.release_on_terrain_change);
     g.readNonNegative("random_walk_per_sqrt_m", o.manifold.sigma_rw_per_sqrt_m);
     {
