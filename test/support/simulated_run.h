@@ -32,11 +32,14 @@ inline SimulatedRun runDatasetFolder(const std::filesystem::path& dataset, const
   return out;
 }
 
-/// How many of the run's events contain `text`.
-inline long eventsContaining(const RunSummary& s, const std::string& text) {
+/// How many of the events contain `text`.
+inline long eventsContaining(const std::vector<HealthEvent>& events, const std::string& text) {
   long n = 0;
-  for (const HealthEvent& e : s.events) n += e.what.find(text) != std::string::npos;
+  for (const HealthEvent& e : events) n += e.what.find(text) != std::string::npos;
   return n;
 }
+
+/// How many of the run's events contain `text`.
+inline long eventsContaining(const RunSummary& s, const std::string& text) { return eventsContaining(s.events, text); }
 
 }  // namespace skidvio::test

@@ -34,6 +34,15 @@ struct EstimatorTraits<ba::BaEstimator> {
 };
 #endif
 
+// Without a camera feed (none in the dataset, `run --camera none`) the
+// estimator runs wheel-inertial from the start. The filter would anyway, as
+// no frame ever arrives; the BA has no camera timeout and made no keyframe.
+RunConfig forFeed(const RunConfig& config, CameraFeed feed) {
+  RunConfig c = config;
+  if (feed == CameraFeed::kNone) c.filter.use_camera = false;
+  return c;
+}
+
 }  // namespace
 
 template <class AnyEstimator>
@@ -41,7 +50,7 @@ SensorPipelineOf<AnyEstimator>::SensorPipelineOf(const RunConfig& config, Camera
     : feed_(feed),
       sinks_(std::move(sinks)),
       calib_(calibrationFromRobot(config.base.robot)),
-      estimator_(EstimatorTraits<AnyEstimator>::make(config, calib_)) {
+      estimator_(EstimatorTraits<AnyEstimator>::make(forFeed(config, feed), calib_)) {
   if (feed_ == CameraFeed::kImages) {
     if (!calib_.camera) throw std::invalid_argument("SensorPipeline: images need the robot config's camera");
     loader_.emplace(config.frontend, calib_.camera->width(), calib_.camera->height());
