@@ -6,6 +6,7 @@
 #include "core/so3.h"
 #include "filter/odometry_updater.h"
 #include "filter/state.h"
+#include "support/filter_config.h"
 
 using namespace skidvio;
 
@@ -246,4 +247,41 @@ TEST_CASE("odometry update: the roll/pitch floor of an IMU-gap interval only eve
   CHECK(gap(0) < 5.0e-4);
   CHECK(gap(1) > 3.0 * ordinary(1));
   CHECK(gap(1) < gap(0));
+}
+
+namespace {
+
+// The alphas after 60 intervals (12 s) straight at 1 m/s with wheels 4x
+// noisier than the simulated robot's, the odometry options from the config
+// with `overrides`.
+Vec2 alphasAfterNoisyStraight(std::vector<std::string> overrides) {
+  overrides.push_back("filter.odometry.release_xi_after_rejections=0");
+  overrides.push_back("wheels.speed_noise_density=0.02");
+  const OdometryUpdateOptions o = test::filterConfigWith(overrides).filter.odometry;
+  const int n = 60;
+  State s = straightLineState(n, 1.0);
+  const PlanarVelocity v = icrVelocity(kXi, 1.0, 1.0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, o.noise.speed_density * std::sqrt(100.0));
+  std::vector<WheelSample> wheels = constantWheels(0.2 * n, 1.0 / v(0), 1.0 / v(0));
+  for (WheelSample& w : wheels) {
+    w.v_left += noise(rng);
+    w.v_right += noise(rng);
+  }
+  OdometryUpdater updater(o, kT_I_O);
+  for (int k = 1; k <= n; ++k) updater.update(s, wheels, fromSeconds(0.2 * (k - 1)), fromSeconds(0.2 * k));
+  return s.xi().segment<2>(XiIndex::alpha_l);
+}
+
+}  // namespace
+
+TEST_CASE("filter.odometry.common_mode_bias_compensation keeps the alphas from shrinking, with the denoised Jacobian only",
+          "[odometry][config][keys]") {
+  const Vec2 compensated = alphasAfterNoisyStraight({});
+  const Vec2 plain = alphasAfterNoisyStraight({"filter.odometry.common_mode_bias_compensation=false"});
+  INFO("true alphas " << kXi.segment<2>(XiIndex::alpha_l).transpose() << ", compensated " << compensated.transpose() << ", not " << plain.transpose());
+  CHECK((compensated - plain).minCoeff() > 5e-4);  // without it both alphas shrink further
+  // Without the denoised Jacobian the compensation does nothing.
+  const std::string noisy = "filter.odometry.denoised_xi_jacobian=false";
+  CHECK(alphasAfterNoisyStraight({noisy}) == alphasAfterNoisyStraight({noisy, "filter.odometry.common_mode_bias_compensation=false"}));
 }
