@@ -9,6 +9,7 @@
 
 #include "core/so3.h"
 #include "frontend/feature_tracker.h"
+#include "support/frontend_config.h"
 #include "support/synthetic_image.h"
 
 using namespace skidvio;
@@ -59,6 +60,23 @@ std::vector<double> trackErrors(const FeatureFrame& first, const FeatureFrame& s
     errors.push_back(std::hypot(f.uv.x() - expected.x, f.uv.y() - expected.y));
   }
   return errors;
+}
+
+// One frame, then the same view shifted by `shift`: the second frame's
+// statistics and the median tracking error (px).
+struct ShiftTracked {
+  TrackingStats stats;
+  double median_error_px = 0.0;
+};
+
+ShiftTracked trackShift(const FrontendOptions& options, const cv::Point2d& shift) {
+  FeatureTracker tracker(options, syntheticCamera());
+  ShiftTracked out;
+  const FeatureFrame f1 = tracker.track(0, view(0.0, {0.0, 0.0}));
+  const FeatureFrame f2 = tracker.track(100, view(0.0, shift), &out.stats);
+  const std::vector<double> errors = trackErrors(f1, f2, mapOf(0.0, {0.0, 0.0}), mapOf(0.0, shift));
+  if (!errors.empty()) out.median_error_px = percentile(errors, 0.5);
+  return out;
 }
 
 int countPrevious(const TrackingStats& s) {
@@ -354,4 +372,37 @@ TEST_CASE("FeatureTracker: caller-predicted positions start the search, a wrong-
   CHECK(s.tracked >= 120);
   CHECK(s_wrong.tracked == s_plain.tracked);
   CHECK(s_plain.tracked < 90);
+}
+
+TEST_CASE("frontend KLT and RANSAC keys from the config: each changes what the tracker keeps", "[frontend][config][keys]") {
+  using test::frontendOptionsFrom;
+  const cv::Point2d small(3.37, -2.61), keyframe(-22.6, 14.3);
+  const ShiftTracked base = trackShift(FrontendOptions{}, small);
+  REQUIRE(base.stats.tracked >= 140);
+  REQUIRE(base.median_error_px < 0.02);
+  // The pyramid carries keyframe-sized motion; without it the window is lost.
+  CHECK(trackShift(frontendOptionsFrom("klt_pyramid_levels: 0"), keyframe).stats.tracked <
+        0.5 * trackShift(FrontendOptions{}, keyframe).stats.tracked);
+  // A larger window averages more pixels: a smaller error (and a 5 px one a larger).
+  CHECK(trackShift(frontendOptionsFrom("klt_window_px: 31"), small).median_error_px < 0.7 * base.median_error_px);
+  CHECK(trackShift(frontendOptionsFrom("klt_window_px: 5"), small).median_error_px > 2.0 * base.median_error_px);
+  // On the full image alone 3 px need several Gauss-Newton steps: one, or
+  // stopping at 2 px updates, leaves the features where the FB check fails.
+  const ShiftTracked one_step = trackShift(frontendOptionsFrom("klt_pyramid_levels: 0\nklt_max_iterations: 1"), small);
+  CHECK(one_step.stats.lost_fb > 100);
+  const ShiftTracked coarse = trackShift(frontendOptionsFrom("klt_pyramid_levels: 0\nklt_epsilon: 2"), small);
+  CHECK(coarse.stats.lost_fb > 50);
+  CHECK(trackShift(frontendOptionsFrom("klt_pyramid_levels: 0"), small).stats.lost_fb == 0);
+  // A forward-backward limit below the tracking noise drops good tracks.
+  CHECK(base.stats.lost_fb == 0);
+  CHECK(trackShift(frontendOptionsFrom("fb_threshold_px: 0.001"), small).stats.lost_fb > 15);
+  // RANSAC: a threshold below the tracking noise rejects good tracks; with it
+  // that tight, a low confidence stops before the best model is found.
+  CHECK(base.stats.lost_ransac == 0);
+  const int tight = trackShift(frontendOptionsFrom("ransac_threshold_px: 0.01"), small).stats.lost_ransac;
+  CHECK(tight > 30);
+  CHECK(trackShift(frontendOptionsFrom("ransac_threshold_px: 0.01\nransac_confidence: 0.01"), small).stats.lost_ransac >
+        tight + 5);
+  // (ransac_model: "a patch moving against the scene" above; klt_predict_rotation:
+  // "the gyro-predicted rotation keeps tracks"; mask_path: tools/sensor_pipeline_mask_test.cpp.)
 }

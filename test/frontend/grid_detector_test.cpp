@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "frontend/grid_detector.h"
+#include "support/frontend_config.h"
 #include "support/synthetic_image.h"
 
 using namespace skidvio;
@@ -181,4 +182,44 @@ TEST_CASE("GridDetector: scanning only the open cells finds what FAST over the w
     INFO("corner " << i);
     CHECK(got[i] == expected[i]);
   }
+}
+
+TEST_CASE("GridDetector keys from the config: count, thresholds, grid, spacing and border", "[frontend][config][keys]") {
+  using test::frontendOptionsFrom;
+  auto detect = [](const FrontendOptions& o) { return GridDetector(o, 640, 400).detect(richImage(), {}); };
+  const std::vector<cv::Point2f> base = detect(FrontendOptions{});
+  REQUIRE(base.size() == 150u);
+  CHECK(detect(frontendOptionsFrom("num_features: 60")).size() == 60u);
+
+  // The grid: capacity ceil(150 / cells); a 2 x 2 grid takes 38 a cell.
+  const FrontendOptions coarse = frontendOptionsFrom("grid_rows: 2\ngrid_cols: 2");
+  GridDetector coarse_detector(coarse, 640, 400);
+  CHECK(coarse_detector.numCells() == 4);
+  CHECK(coarse_detector.cellCapacity() == 38);
+  CHECK(GridDetector(frontendOptionsFrom("grid_rows: 10\ngrid_cols: 3"), 640, 400).numCells() == 30);
+
+  // Spacing and border.
+  CHECK(closestPair(base, base, true) < 40.0);
+  const std::vector<cv::Point2f> apart = detect(frontendOptionsFrom("min_distance_px: 40"));
+  CHECK(closestPair(apart, apart, true) >= 40.0);
+  auto nearestEdge = [](const std::vector<cv::Point2f>& corners) {
+    double d = 1e9;
+    for (const auto& p : corners) d = std::min({d, double(p.x), double(p.y), 639.0 - p.x, 399.0 - p.y});
+    return d;
+  };
+  CHECK(nearestEdge(base) < 20.0);
+  CHECK(nearestEdge(detect(frontendOptionsFrom("border_px: 50"))) >= 50.0);
+
+  // The FAST threshold: a low-contrast half has no corners at 20, some at 4
+  // (one pass each: fast_min_threshold equal to it; the second pass has its own case above).
+  cv::Mat image = richImage().clone();
+  cv::Mat right = image(cv::Rect(320, 0, 320, 400));
+  right.convertTo(right, CV_8U, 0.1, 115.0);
+  auto countRight = [&](const FrontendOptions& o) {
+    int n = 0;
+    for (const auto& p : GridDetector(o, 640, 400).detect(image, {})) n += p.x >= 320.0f;
+    return n;
+  };
+  CHECK(countRight(frontendOptionsFrom("fast_threshold: 20\nfast_min_threshold: 20")) == 0);
+  CHECK(countRight(frontendOptionsFrom("fast_threshold: 4\nfast_min_threshold: 4")) >= 50);
 }

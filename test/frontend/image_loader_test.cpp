@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "frontend/encoded_image_size.h"
 #include "frontend/image_loader.h"
+#include "support/frontend_config.h"
 #include "support/synthetic_image.h"
 #include "support/temp_dir.h"
 
@@ -254,4 +255,35 @@ TEST_CASE("ImageLoader: checks the camera resolution, equalizes", "[frontend]") 
 
   ImageLoader any_size(FrontendOptions{});
   CHECK(any_size.load(path).size() == cv::Size(64, 32));
+}
+
+TEST_CASE("ImageLoader equalization keys from the config: mode, CLAHE clip limit and tiles", "[frontend][config][keys]") {
+  using test::frontendOptionsFrom;
+  auto contrast = [](const std::string& yaml, const cv::Mat& image) {
+    ImageLoader loader(frontendOptionsFrom(yaml));
+    double lo, hi;
+    cv::minMaxLoc(loader.prepare(image, "test"), &lo, &hi);
+    return hi - lo;
+  };
+  const cv::Mat dull = ramp(256, 64, 100, 131);
+  CHECK(contrast("{}", dull) == 31.0);  // none: as decoded
+  CHECK(contrast("equalization: global", dull) >= 240.0);
+  const double clahe = contrast("equalization: clahe\nclahe_clip_limit: 1\nclahe_tile_size: 4", dull);
+  CHECK(clahe > 31.0);
+  CHECK(contrast("equalization: clahe\nclahe_clip_limit: 8\nclahe_tile_size: 4", dull) > clahe + 20.0);
+  // Tiles: CLAHE maps each tile on its own, so halves of 10 grey levels each
+  // overlap after it with one tile column per half, not with 32 per half.
+  cv::Mat halves(64, 256, CV_8UC1);
+  ramp(128, 64, 20, 30).copyTo(halves(cv::Rect(0, 0, 128, 64)));
+  ramp(128, 64, 200, 210).copyTo(halves(cv::Rect(128, 0, 128, 64)));
+  auto overlap = [&](const std::string& yaml) {
+    ImageLoader loader(frontendOptionsFrom("equalization: clahe\nclahe_clip_limit: 40\n" + yaml));
+    const cv::Mat out = loader.prepare(halves, "test");
+    double dark_lo, dark_hi, bright_lo, bright_hi;
+    cv::minMaxLoc(out(cv::Rect(32, 0, 64, 64)), &dark_lo, &dark_hi);
+    cv::minMaxLoc(out(cv::Rect(160, 0, 64, 64)), &bright_lo, &bright_hi);
+    return dark_hi - bright_lo;
+  };
+  CHECK(overlap("clahe_tile_size: 2") > 20.0);
+  CHECK(overlap("clahe_tile_size: 64") < overlap("clahe_tile_size: 2") - 20.0);
 }
