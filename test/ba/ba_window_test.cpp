@@ -1,7 +1,11 @@
 #include "ba_test.h"
 
 #include "circle_drive.h"
+#include "support/key_effect_run.h"
 #include "tools/ba/ba_estimator.h"
+#include "tools/ba/odometry_factor.h"
+#include "tools/ba/random_walk_factors.h"
+#include "tools/ba/reprojection_factor.h"
 #include "tools/ba/sliding_window.h"
 
 using namespace skidvio;
@@ -37,6 +41,73 @@ void feed(BaEstimator& estimator, const test::CircleDrive& drive, const std::vec
   estimator.finish();
 }
 
+// Starts the window at the circle's true state at t = 0 (IMU covariance
+// 1e-4 I, xi's prior sigma, the manifold's prior).
+void startAtTruth(SlidingWindow& window, const test::CircleDrive& drive, const EstimatorOptions& options) {
+  ImuState x0;
+  x0.R_G_I = drive.T_G_I(0.0).R;
+  x0.p_G_I = drive.T_G_I(0.0).p;
+  x0.v_G_I = drive.v_G_I(0.0);
+  window.start(0, x0, Mat15::Identity() * 1e-4, drive.xi,
+               MatX(options.kinematics.xi_prior_sigma.array().square().matrix().asDiagonal()),
+               manifoldPrior(drive.T_G_O(0.0), options.manifold));
+}
+
+// The `ba:` section read from the config with `overrides` ("ba.key=value").
+BaOptions baWith(const std::vector<std::string>& overrides) { return test::simRobotConfig(overrides).ba; }
+
+// A window of the circle drive over `duration_s` (a keyframe each 0.3 s),
+// each solve started off the truth, and the last solve's report.
+struct CircleWindow {
+  std::unique_ptr<ImuPropagator> propagator;
+  std::unique_ptr<SlidingWindow> window;
+  SolveReport last;
+};
+
+CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_offset_px = 0.0) {
+  const test::CircleDrive drive;
+  const EstimatorOptions options = circleOptions(drive);
+  CircleWindow w;
+  w.propagator = std::make_unique<ImuPropagator>(options.propagation);
+  w.window = std::make_unique<SlidingWindow>(windowOptions(options, ba, circleCalibration(drive), 0.1), *w.propagator,
+                                             drive.T_I_O, drive.T_I_C);
+  const std::vector<ImuSample> imu = drive.imu(duration_s + 0.5);
+  const std::vector<WheelSample> wheels = drive.wheels(duration_s + 0.5);
+  startAtTruth(*w.window, drive, options);
+  w.window->addObservations(undistorted(drive.frame(0.0), *drive.camera));
+  for (int k = 1; k * 0.3 <= duration_s + 1e-9; ++k) {
+    const double t = k * 0.3;
+    w.window->addKeyframe(fromSeconds(t), imu, wheels);
+    std::vector<std::pair<std::int64_t, Vec2>> observations = undistorted(drive.frame(t), *drive.camera);
+    // One observation of the newest keyframe off by pixel_offset_px (normalized: / focal length).
+    if (!observations.empty()) observations.front().second.x() += pixel_offset_px / drive.camera->intrinsics().fx;
+    w.window->addObservations(observations);
+    w.window->newest().speed_bias[0] += 0.05;
+    w.last = w.window->solve();
+    // The next IMU and odometry factors start at biases and an xi off the
+    // truth, which the next solve pulls back: their linearization points are
+    // then that far off (gyro bias 0.01 rad/s, accel bias 0.05 m/s^2, alpha_l 0.01).
+    WindowKeyframe& kf = w.window->newest();
+    kf.speed_bias[3] += 0.01;
+    kf.speed_bias[6] += 0.05;
+    kf.xi[XiIndex::alpha_l] += 0.01;
+  }
+  return w;
+}
+
+// rho(s) of each term's loss whose factor is a `Factor` (s: squared whitened residual); -1: no loss.
+template <class Factor>
+std::vector<double> lossesOf(const SlidingWindow& window, double s) {
+  std::vector<double> out;
+  for (const ResidualTerm& t : window.terms()) {
+    if (!dynamic_cast<const Factor*>(t.cost)) continue;
+    double rho[3];
+    if (t.loss) t.loss->Evaluate(s, rho);
+    out.push_back(t.loss ? rho[0] : -1.0);
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("BA window on noiseless data: every solve returns to the truth from a perturbed start (1e-6 m)",
@@ -53,13 +124,7 @@ TEST_CASE("BA window on noiseless data: every solve returns to the truth from a 
   const std::vector<ImuSample> imu = drive.imu(duration + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration + 0.5);
 
-  ImuState x0;
-  x0.R_G_I = drive.T_G_I(0.0).R;
-  x0.p_G_I = drive.T_G_I(0.0).p;
-  x0.v_G_I = drive.v_G_I(0.0);
-  Mat15 P = Mat15::Identity() * 1e-4;
-  window.start(0, x0, P, drive.xi, MatX(options.kinematics.xi_prior_sigma.array().square().matrix().asDiagonal()),
-               manifoldPrior(drive.T_G_O(0.0), options.manifold));
+  startAtTruth(window, drive, options);
   window.addObservations(undistorted(drive.frame(0.0), *drive.camera));
   double worst_m = 0.0, worst_xi = 0.0;
   int max_landmarks = 0;
@@ -154,4 +219,89 @@ TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the sto
   CHECK(last.T_G_O.p.norm() < 0.005);
   CHECK(last.v_G_I.norm() < 0.005);
   CHECK((last.b_g - b_g).norm() < 1e-3);
+}
+
+TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config][keys]") {
+  const double s = 100.0;  // a residual of 10 sigmas
+  auto huber = [](double a, double s) { return 2.0 * a * std::sqrt(s) - a * a; };
+  auto cauchy = [](double a, double s) { return a * a * std::log1p(s / (a * a)); };
+  const CircleWindow base = circleWindow(baWith({}), 1.8);
+  REQUIRE(lossesOf<ReprojectionFactor>(*base.window, s).size() > 20);
+  REQUIRE(!lossesOf<XiRandomWalkFactor>(*base.window, s).empty());
+  for (double rho : lossesOf<ReprojectionFactor>(*base.window, s)) CHECK(rho == Approx(huber(1.0, s)));  // 1 px at 1 px noise
+  for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
+  for (double rho : lossesOf<XiRandomWalkFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
+  REQUIRE(!lossesOf<OdometryFactor>(*base.window, s).empty());
+  const CircleWindow other = circleWindow(baWith({"ba.reprojection_loss=cauchy", "ba.reprojection_loss_px=2",
+                                                  "ba.odometry_loss=none", "ba.xi_walk_loss=cauchy",
+                                                  "ba.xi_walk_loss_sigma=5"}),
+                                          1.8);
+  const std::vector<double> reprojection = lossesOf<ReprojectionFactor>(*other.window, s);
+  REQUIRE(!reprojection.empty());
+  for (double rho : reprojection) CHECK(rho == Approx(cauchy(2.0, s)));
+  for (double rho : lossesOf<OdometryFactor>(*other.window, s)) CHECK(rho == -1.0);
+  for (double rho : lossesOf<XiRandomWalkFactor>(*other.window, s)) CHECK(rho == Approx(cauchy(5.0, s)));
+  const CircleWindow odometry = circleWindow(baWith({"ba.odometry_loss=cauchy", "ba.odometry_loss_sigma=2"}), 1.8);
+  for (double rho : lossesOf<OdometryFactor>(*odometry.window, s)) CHECK(rho == Approx(cauchy(2.0, s)));
+}
+
+TEST_CASE("ba window keys: landmarks, bearing, outliers, iterations, re-linearization, odometry floor",
+          "[ba][config][keys]") {
+  const CircleWindow base = circleWindow(baWith({}), 1.8);
+  REQUIRE(base.window->landmarkCount() > 20);
+  // min_observations: a track needs that many keyframes before it is a landmark (4 keyframes by 0.9 s).
+  CHECK(circleWindow(baWith({}), 0.9).window->landmarkCount() > 3);
+  CHECK(circleWindow(baWith({"ba.min_observations=5"}), 0.9).window->landmarkCount() == 0);
+  // landmark_bearing: each landmark's host observation becomes a factor of its own.
+  CHECK(lossesOf<HostBearingFactor>(*base.window, 1.0).empty());
+  const CircleWindow bearing = circleWindow(baWith({"ba.landmark_bearing=true"}), 1.8);
+  CHECK(lossesOf<HostBearingFactor>(*bearing.window, 1.0).size() == bearing.window->landmarkCount());
+  // max_reprojection_error_px: an observation 3 px off is kept at 4 px, removed at 1 px.
+  CHECK(circleWindow(baWith({}), 1.8, 3.0).last.outliers_removed == 0);
+  CHECK(circleWindow(baWith({"ba.max_reprojection_error_px=1"}), 1.8, 3.0).last.outliers_removed >= 1);
+  // max_iterations: the solve from the perturbed start stops there (Ceres counts the start as one more).
+  REQUIRE(base.last.iterations > 2);
+  CHECK(circleWindow(baWith({"ba.max_iterations=1"}), 1.8).last.iterations == 2);
+  // relinearize_*: factors re-preintegrated once their linearization point moved this far.
+  auto relinearized = [](const std::vector<std::string>& thresholds) {
+    return circleWindow(baWith(thresholds), 1.8).last.relinearized;
+  };
+  const std::string gyro = "ba.relinearize_gyro_bias=0.02", accel = "ba.relinearize_accel_bias=0.1",
+                    xi = "ba.relinearize_xi=0.02";
+  CHECK(relinearized({}) == 2);  // the IMU and the odometry factor into the newest keyframe
+  CHECK(relinearized({gyro, accel, xi}) == 0);
+  CHECK(relinearized({accel, xi}) == 1);  // the gyro bias alone trips the IMU factor
+  CHECK(relinearized({gyro, xi}) == 1);   // the accel bias alone
+  CHECK(relinearized({gyro, accel}) == 1);  // xi alone trips the odometry factor
+  // odometry_floor_sigma: a floor on the odometry factor's sigma; larger, the newest pose is less certain.
+  Mat6 P_base, P_floor;
+  Mat5 P_xi;
+  base.window->newestCovariance(&P_base, &P_xi);
+  circleWindow(baWith({"ba.odometry_floor_sigma=0.05"}), 1.8).window->newestCovariance(&P_floor, &P_xi);
+  CHECK(P_floor.trace() > 1.2 * P_base.trace());
+}
+
+TEST_CASE("ba estimator keys: window_keyframes is the window, covariance the sigmas", "[ba][config][keys]") {
+  const test::CircleDrive drive;
+  auto run = [&](const std::vector<std::string>& overrides) {
+    BaEstimator estimator(circleOptions(drive), baWith(overrides), circleCalibration(drive));
+    const double duration = 3.0;
+    feed(estimator, drive, drive.imu(duration), drive.wheels(duration), duration);
+    return estimator.takeEstimates();
+  };
+  auto largestWindow = [](const std::vector<KeyframeEstimate>& estimates) {
+    int n = 0;
+    for (const KeyframeEstimate& e : estimates) n = std::max(n, e.num_clones);
+    return n;
+  };
+  const std::vector<KeyframeEstimate> base = run({});
+  REQUIRE(base.size() > 8);
+  CHECK(largestWindow(base) == std::min<int>(15, static_cast<int>(base.size())));
+  CHECK(base.back().xi_sigma.minCoeff() > 0.0);
+  const std::vector<KeyframeEstimate> small = run({"ba.window_keyframes=4", "ba.covariance=false"});
+  CHECK(largestWindow(small) == 4);
+  CHECK(small.back().xi_sigma.isZero());
+  CHECK(small.back().P_O.isZero());
+  // (sparse_schur chooses Ceres's linear solver, the same solution either way;
+  // prior_fej: test/ba/marginalization_test.cpp, "FEJ point kept".)
 }
