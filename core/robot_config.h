@@ -42,8 +42,8 @@ struct WheelOptions {
   double time_offset_s = 0.0;
   /// A dataset run (run, compare, montecarlo; not the live node) measures the
   /// offset from the yaw rates before it starts and, when the measurement is
-  /// reliable, uses it instead of time_offset_s (docs/config.md).
-  bool time_offset_from_data = false;
+  /// reliable and clearly differs, uses it instead of time_offset_s (docs/config.md).
+  bool time_offset_from_data = true;
 
   /// Standard deviation of one speed sample, m/s.
   double speedSigmaPerSample() const { return speed_noise_density * std::sqrt(rate_hz); }

@@ -1,7 +1,7 @@
 // wheels.time_offset_from_data (docs/config.md "wheels:"): a dataset run
 // measures the wheel-IMU offset from the yaw rates before it starts and uses
 // it. The simulated wheel stream is a 0.6 s moving average (a lag of about
-// 0.3 s) that the config does not know.
+// 0.3 s) that the config does not know. (On by default; the first run turns it off.)
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -27,8 +27,8 @@ TEST_CASE("a run with wheels.time_offset_from_data uses the offset the yaw rates
   const std::string config_path = (dataset / "config.yaml").string();
 
   const VariantResult off =
-      runIntoFolder(dataset, loadRunConfig(config_path, {"filter.use_camera=false"}), CameraSource::kNone,
-                    dir.path() / "off");
+      runIntoFolder(dataset, loadRunConfig(config_path, {"filter.use_camera=false", "wheels.time_offset_from_data=false"}),
+                    CameraSource::kNone, dir.path() / "off");
   const VariantResult on = runIntoFolder(
       dataset, loadRunConfig(config_path, {"filter.use_camera=false", "wheels.time_offset_from_data=true"}),
       CameraSource::kNone, dir.path() / "on");

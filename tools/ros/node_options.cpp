@@ -85,9 +85,9 @@ NodeOptions readNodeOptions(const ros::NodeHandle& nh) {
   // (Estimator::predictedAtLatestImu); the BA is for offline comparisons.
   if (o.run.estimator == EstimatorKind::kBa)
     throw InputError(o.config_path, "estimator: ba runs only offline (skidvio run); the node runs the filter");
-  if (o.run.base.robot.wheels.time_offset_from_data)
-    throw InputError(o.config_path, "wheels.time_offset_from_data measures over a whole recording (dataset runs "
-                                    "only); live, set wheels.time_offset_s (skidvio doctor measures it)");
+  // wheels.time_offset_from_data measures over a whole recording, which a live
+  // node does not have: wheels.time_offset_s it is (docs/config.md "wheels:").
+  o.run.base.robot.wheels.time_offset_from_data = false;
   if (!o.import_config_path.empty()) o.import = bag::loadBagImportOptions(o.import_config_path);
   bag::applyRobotConfig(o.run.base.robot, o.import);
   o.imu_topic = topicOr(o.import.topics.imu, o.imu_topic);

@@ -102,14 +102,13 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
       << c.divergence_recoveries << " divergence recoveries, " << c.xi_resets << " xi resets to the prior |\n\n";
   if (offset) {
     // The measurement is on the recorded stamps: it should equal the config's offset.
-    const bool differs = offset->reliable && std::abs(offset->measured_s - offset->configured_s) > 0.05;
     out << "## Wheel-IMU time offset\n\n| | |\n| --- | --- |\n"
         << "| from the yaw rates (gyro vs wheels) | " << offset->measured_s << " s, correlation "
         << offset->correlation << (offset->reliable ? "" : " (not reliable: too little turning or agreement)")
         << " |\n| wheels.time_offset_s of the config | " << offset->configured_s << " s"
-        << (offset->applied ? ": the measurement was used instead (wheels.time_offset_from_data)"
-            : differs       ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)"
-                            : "")
+        << (offset->applied    ? ": the measurement was used instead (wheels.time_offset_from_data)"
+            : offset->differs() ? ": **differs from the data by more than 0.05 s** (skidvio doctor explains)"
+                                : "")
         << " |\n\n";
   }
   if (!records.empty() && records.back().camera_time_offset_sigma_s > 0.0) {

@@ -62,10 +62,11 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
   std::optional<WheelTimeOffset> offset_from_data;
   if (config.filter.use_wheels && config.base.robot.wheels.time_offset_from_data) {
-    // Read for the measurement and let go: the run itself streams.
+    // Read for the measurement and let go: the run itself streams. Used only
+    // where it clearly differs from the config (WheelTimeOffset::differs).
     const Dataset data(dataset, config.base.dataset.timestamp_policy);
     offset_from_data = measureWheelTimeOffset(data.openImu().readAll(), data.openWheels().readAll(), config);
-    if (offset_from_data && offset_from_data->reliable) {
+    if (offset_from_data && offset_from_data->differs()) {
       offset_from_data->applied = true;
       effective.base.robot.wheels.time_offset_s = offset_from_data->measured_s;
     }

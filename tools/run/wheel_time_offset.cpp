@@ -1,10 +1,15 @@
 #include "tools/run/wheel_time_offset.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "tools/doctor/yaw_rate_alignment.h"
 
 namespace skidvio {
+
+bool WheelTimeOffset::differs() const {
+  return reliable && std::abs(measured_s - configured_s) > kMaxOffsetDisagreementS;
+}
 
 std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::vector<ImuSample>& imu,
                                                       const std::vector<WheelSample>& wheels, const RunConfig& config) {

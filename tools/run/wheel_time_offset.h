@@ -21,7 +21,13 @@ struct WheelTimeOffset {
   /// Measured before the run and used as its wheels.time_offset_s
   /// (wheels.time_offset_from_data); configured_s is then the config's.
   bool applied = false;
+  /// Reliable and more than kMaxOffsetDisagreementS from configured_s.
+  bool differs() const;
 };
+
+/// s: closer than this the yaw rates do not tell the offset better than a
+/// configured value (without any lag they scatter by up to ~0.02 s).
+constexpr double kMaxOffsetDisagreementS = 0.05;
 
 /// nullopt when the streams are too short or the robot never turned.
 std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::vector<ImuSample>& imu,
