@@ -205,8 +205,10 @@ void Estimator::addFrame(const FeatureFrame& frame) {
   camera_silent_ = false;
   last_frame_ns_ = frame.t_ns;
   if (!options_.use_camera || !initialized()) return;
+  // Decisions compare keys with keys: last_keyframe_ns_ is a key, and with
+  // t_d estimated a frame's key is not its stamp (captureKey).
   if (pending_ && imuSilentAt(frame.t_ns) &&
-      toSeconds(frame.t_ns - last_keyframe_ns_) <= options_.keyframes.max_interval_s) {
+      toSeconds(captureKey(frame.t_ns) - last_keyframe_ns_) <= options_.keyframes.max_interval_s) {
     // An IMU gap (docs/filter_state.md "IMU gaps"): no keyframe from held
     // readings. The newest keyframe waits for the samples after the gap, as
     // long as the keyframe interval allows.
@@ -220,9 +222,10 @@ void Estimator::addFrame(const FeatureFrame& frame) {
     p.zupt ? processStill(p.t_ns) : processKeyframe(p);
   }
   const bool still = isStill(frame.t_ns);  // once: both decisions below need it
-  const KeyframeReason reason = decide(frame.t_ns, still);
+  const TimeNs key = captureKey(frame.t_ns);
+  const KeyframeReason reason = decide(key, still);
   if (reason != KeyframeReason::kNone) {
-    pending_ = PendingKeyframe{captureKey(frame.t_ns), frame, reason, false};
+    pending_ = PendingKeyframe{key, frame, reason, false};
     if (!still && frozenLike(frame)) pending_->frame->features.clear();  // a keyframe from the motion sensors only
     last_keyframe_features_.assign(frame.features.begin(), frame.features.end());
   } else {
@@ -267,19 +270,19 @@ void Estimator::deferForImuGap(const FeatureFrame& frame) {
     event(frame.t_ns, msg.str());
   }
   ++counters_.frames_skipped;
-  const KeyframeReason reason = decide(frame.t_ns, isStill(frame.t_ns));
+  const TimeNs key = captureKey(frame.t_ns);
+  const KeyframeReason reason = decide(key, isStill(frame.t_ns));
   if (reason == KeyframeReason::kNone) return;
   ++counters_.keyframes_deferred;  // the request it replaces is dropped
-  pending_ = PendingKeyframe{captureKey(frame.t_ns), frame, reason, false};
+  pending_ = PendingKeyframe{key, frame, reason, false};
 }
 
 TimeNs Estimator::captureKey(TimeNs frame_t_ns) const {
   if (!state_->hasCameraTimeOffset()) return frame_t_ns;
   const double max_s = options_.camera_time_offset.max_abs_s;
-  const TimeNs key = frame_t_ns + fromSeconds(std::clamp(state_->cameraTimeOffset(), -max_s, max_s));
-  // A key at or before the state (t_d < 0 right after a keyframe) cannot be
-  // cloned; the next instant is the nearest pose that can.
-  return std::max(key, state_->timeNs() + 1);
+  // A key at or before the state's time (t_d < 0 right after a keyframe or a
+  // still update) is skipped as any such request is (processKeyframe).
+  return frame_t_ns + fromSeconds(std::clamp(state_->cameraTimeOffset(), -max_s, max_s));
 }
 
 Vec6 Estimator::captureJacobianNow() const {
@@ -305,7 +308,7 @@ void Estimator::checkCameraTimeOffset(TimeNs t_ns) {
 }
 
 bool Estimator::wantsFrame(TimeNs t_ns) const {
-  return options_.use_camera && initialized() && decide(t_ns, isStill(t_ns)) != KeyframeReason::kNone;
+  return options_.use_camera && initialized() && decide(captureKey(t_ns), isStill(t_ns)) != KeyframeReason::kNone;
 }
 
 void Estimator::finish() {

@@ -189,7 +189,7 @@ class Estimator {
   /// made across the gap comes as late in it as possible.
   void deferForImuGap(const FeatureFrame& frame);
   /// Where a camera keyframe of a frame stamped t_ns (IMU clock, the config's
-  /// offset applied) is cloned: t_ns + t_d, within max_abs_s and after the state.
+  /// offset applied) is cloned: t_ns + t_d, t_d held within max_abs_s.
   TimeNs captureKey(TimeNs frame_t_ns) const;
   /// The clone's d(capture pose)/d(t_d) at the state's time (camera_time_offset.h).
   Vec6 captureJacobianNow() const;
