@@ -20,7 +20,8 @@ struct ReadStats {
   std::size_t duplicated = 0;         ///< rows dropped: timestamp equal to the previous sample's
   std::size_t out_of_order = 0;       ///< rows dropped: timestamp before the previous sample's
   std::size_t duplicate_ids = 0;      ///< tracks.csv rows dropped: feature_id repeated within one frame
-  std::size_t jumps = 0;              ///< rows dropped: stamped far ahead of the rows before and after it (timestamp_jump.h)
+  std::size_t jumps = 0;              ///< rows dropped: stamped far ahead of the samples before and after it
+                                      ///< (timestamp_jump.h; tracks.csv: every row of such a frame)
   TimeNs first_t_ns = 0;              ///< first delivered sample (valid when samples > 0)
   TimeNs last_t_ns = 0;               ///< last delivered sample
   std::size_t warning_count = 0;      ///< all warnings, kept or not

@@ -9,7 +9,6 @@
 ///   static void format(const Sample& s, CsvWriter& out);  // the fields of one row
 ///
 /// The reader streams: it holds one line, never the file.
-#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -68,10 +67,8 @@ class StampedCsvReader {
       return deliver(sample);
     }
     if (held_) {
-      // The last row jumped and no row tells what it was: kept unless the
-      // jump is longer than both the data before it and an hour.
-      const double jump_s = (static_cast<double>(held_->sample.t_ns) - static_cast<double>(check_.lastNs())) * 1e-9;
-      if (jump_s <= std::max(toSeconds(stats_.spanNs()), TimestampJumpLimit::kMaxFinalJumpS)) {
+      // The last row jumped and no row tells what it was.
+      if (TimestampJumpLimit::keepsFinalJump(check_.lastNs(), held_->sample.t_ns, stats_.spanNs())) {
         check_.acceptConfirmed(held_->sample.t_ns, held_->line);
         ready_ = std::move(held_->sample);
         held_.reset();
@@ -111,11 +108,8 @@ class StampedCsvReader {
   /// The held row was a glitch: the row at next_line (0: end of file) came
   /// back to the stream's time.
   void dropHeld(std::size_t next_line) {
-    const std::string problem =
-        "timestamp " + std::to_string(held_->sample.t_ns) + " ns jumps ahead of the row before it (line " +
-        std::to_string(check_.lastLine()) + ", " + std::to_string(check_.lastNs()) + " ns) and " +
-        (next_line > 0 ? "the row after it (line " + std::to_string(next_line) + ")" : std::string("the data's span")) +
-        " does not follow it";
+    const std::string problem = TimestampJumpLimit::glitchProblem("row", held_->sample.t_ns, check_.lastLine(),
+                                                                  check_.lastNs(), next_line);
     const InputError error(csv_.file(), held_->line, problem + "; row dropped");
     held_.reset();
     if (check_.policy() == TimestampPolicy::kError) throw InputError(error.file(), error.line(), problem);

@@ -5,10 +5,12 @@
 ///
 /// one row per observation (distorted pixels), the rows of one camera frame
 /// consecutive. The reader groups them into one FeatureFrame per timestamp,
-/// streaming (it holds one frame plus one row). A timestamp that reappears
+/// streaming (it holds the frame being read). A timestamp that reappears
 /// after a later one is out of order, and a feature_id repeated within a
 /// frame is a duplicate: both are dropped and counted, or thrown, by the
-/// TimestampPolicy.
+/// TimestampPolicy. A frame stamped far ahead of the frames before and after
+/// it is dropped with all its rows (timestamp_jump.h): one absurd stamp costs
+/// one frame, not the rest of the file.
 #include <cstddef>
 #include <filesystem>
 #include <string>
@@ -19,6 +21,7 @@
 #include "core/read_stats.h"
 #include "core/sensor_data.h"
 #include "core/timestamp_check.h"
+#include "core/timestamp_jump.h"
 #include "core/timestamp_policy.h"
 
 namespace skidvio {
@@ -45,12 +48,27 @@ class TracksReader {
     FeatureObservation feature;
   };
   static Observation parse(const CsvRow& row);
+  /// Starts the open frame at row (held: its stamp jumped, not yet accepted).
+  void open(const Observation& o, const CsvRow& row, bool held);
+  /// Adds a row of the open frame's stamp (a repeated feature_id is dropped).
+  void addToOpen(const Observation& o, const CsvRow& row);
+  /// Hands the open frame out as frame and closes it.
+  void deliverOpen(FeatureFrame& frame);
+  /// The held frame was a glitch: the row at next_line (0: end of file) came
+  /// back to the stream's time. Its rows are dropped and counted (kError: thrown).
+  void dropHeld(std::size_t next_line);
 
   CsvReader csv_;
   TimestampCheck check_;
+  TimestampJumpLimit jump_;
   ReadStats stats_;
-  bool has_pending_ = false;
-  Observation pending_;  ///< first row of the next frame, already accepted
+  /// The frame whose rows are being read; held while its stamp jumped and the
+  /// next frame has not shown whether it was a gap or a glitch.
+  FeatureFrame open_;
+  bool has_open_ = false;
+  bool open_held_ = false;
+  std::size_t open_line_ = 0;  ///< line of the open frame's first row
+  std::size_t open_rows_ = 0;  ///< rows in the open frame
   std::unordered_set<std::int64_t> ids_in_frame_;
 };
 
