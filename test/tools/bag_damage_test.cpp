@@ -1,8 +1,9 @@
 // A damaged ROS1 bag never crashes `skidvio import-bag` (issue 22): every
 // length and offset rosbag follows without checking is damaged in turn, and
 // each import must end in a clear error naming the bag and the byte, exit 2,
-// never a signal, with the output folder marked INCOMPLETE. Compiled only
-// with the ROS1 bag packages (SKIDVIO_HAVE_ROSBAG).
+// never a signal, and leave no output folder (nor its staging folder,
+// tools/run/staged_folder.h). Compiled only with the ROS1 bag packages
+// (SKIDVIO_HAVE_ROSBAG).
 #ifdef SKIDVIO_HAVE_ROSBAG
 
 #include <catch2/catch.hpp>
@@ -92,7 +93,9 @@ TEST_CASE("import-bag: a damaged length or offset is an error naming the bag and
     CHECK(r.exit_code == 2);  // -1: ended by a signal
     CHECK(r.output.find("damaged.bag") != std::string::npos);
     CHECK(r.output.find("the bag is damaged") != std::string::npos);
-    CHECK(fs::exists(dir.path() / "out" / "INCOMPLETE"));
+    CHECK_FALSE(fs::exists(dir.path() / "out"));
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      CHECK(e.path().filename().string().rfind("out.", 0) == std::string::npos);
   }
 }
 

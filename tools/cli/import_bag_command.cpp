@@ -11,10 +11,11 @@
 #include <vector>
 
 #include "core/config_file.h"
+#include "core/dataset.h"
 #include "core/error.h"
-#include "core/text_file.h"
 #include "tools/cli/commands.h"
 #include "tools/run/run_config.h"
+#include "tools/run/staged_folder.h"
 #include "tools/run/variant_run.h"
 
 #ifdef SKIDVIO_HAVE_ROSBAG
@@ -110,17 +111,28 @@ int runImportBag(const ImportBagArgs& a) {
   if (a.list) return listTopics(a, options);
   if (a.out.empty()) throw InputError("--out", "give the output dataset folder (or --list to only list the topics)");
   const std::filesystem::path out(a.out);
-  if (std::filesystem::exists(out) && !std::filesystem::is_empty(out) && !a.force)
-    throw InputError(out.string(), "output folder exists and is not empty (use --force to overwrite)");
+  if (std::filesystem::exists(out) && !std::filesystem::is_empty(out)) {
+    if (!a.force) throw InputError(out.string(), "output folder exists and is not empty (use --force to replace it)");
+    // --force deletes the folder: only one that an import wrote, never a
+    // home or project folder given as --out by mistake.
+    const DatasetLayout earlier(out);
+    if (!std::filesystem::exists(earlier.path(DatasetFile::kImu)) &&
+        !std::filesystem::exists(earlier.path(DatasetFile::kWheels)) &&
+        !std::filesystem::exists(out / kIncompleteMarker))
+      throw InputError(out.string(), std::string("is not a dataset folder (no ") + datasetFileName(DatasetFile::kImu) + ", " +
+                                         datasetFileName(DatasetFile::kWheels) + " or " + kIncompleteMarker +
+                                         "); --force replaces only an earlier dataset: remove it yourself or choose "
+                                         "another --out");
+  }
 
   std::cerr << "import-bag: reading " << a.bag << "\n";
-  // As `run` marks its folder (tools/run/variant_run.h): until every file is
-  // written, so a damaged bag never leaves a folder that looks like a dataset.
-  std::filesystem::create_directories(out);
-  writeTextFile(out / kIncompleteMarker,
-                "skidvio import-bag: started, not finished (failed or interrupted); the files here are partial\n");
-  const bag::BagImportReport report = bag::importBag(a.bag, options, out);
-  std::filesystem::remove(out / kIncompleteMarker);
+  // Written beside `out` and renamed into place when complete: a damaged bag
+  // leaves `out` as it was, and --force leaves no file of an earlier import
+  // (e.g. cam0/ of a bag that had a camera) beside the new one's.
+  StagedFolder staged(out, "skidvio import-bag: into " + out.string() +
+                               ", started, not finished (the process died); the files here are partial\n");
+  const bag::BagImportReport report = bag::importBag(a.bag, options, staged.path());
+  staged.commit();
   std::cout << "dataset  " << out.string() << "\n";
   for (const bag::StreamReport& s : report.streams) {
     std::cout << std::left << std::setw(7) << s.stream << std::right << "  " << s.topic << " (" << s.type << ")\n"
@@ -152,7 +164,7 @@ void addImportBagCommand(CLI::App& app, Commands& commands) {
   sub->add_option("BAG", a->bag, "ROS1 bag file (.bag; uncompressed, bz2 or lz4)")->required();
   sub->add_option("--out", a->out, "output dataset folder (DESIGN.md section 10)");
   sub->add_flag("--list", a->list, "only list the bag's topics and which stream each would feed");
-  sub->add_flag("--force", a->force, "write into a non-empty output folder");
+  sub->add_flag("--force", a->force, "replace a non-empty output folder (everything in it)");
   sub->add_option("--config", a->config, "robot config (kinematics.wheel_radius and track_width), e.g. config/jackal.yaml");
   sub->add_option("--import-config", a->import_config,
                   "bag-import YAML (topics, imu, wheels, time), e.g. config/bag_import/jackal.yaml");
