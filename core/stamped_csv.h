@@ -49,11 +49,15 @@ class StampedCsvReader {
       Sample parsed = Format::parse(*row);
       if (held_ && parsed.t_ns > check_.lastNs()) {
         if (parsed.t_ns > held_->sample.t_ns) {
-          // A real gap: the held row is kept, this one follows it.
+          // A real gap: the held row is kept, this one follows it, unless it
+          // jumps ahead again (an absurd stamp right after the gap).
           check_.acceptConfirmed(held_->sample.t_ns, held_->line);
           ready_ = std::move(held_->sample);
           held_.reset();
-          if (check_.accept(parsed.t_ns, *row, stats_)) pending_after_ready_ = std::move(parsed);
+          if (jump_.isJump(check_.lastNs(), parsed.t_ns))
+            held_ = Held{std::move(parsed), row->line()};
+          else if (check_.accept(parsed.t_ns, *row, stats_))
+            pending_after_ready_ = std::move(parsed);
           return deliver(sample);
         }
         dropHeld(row->line());

@@ -88,3 +88,18 @@ TEST_CASE("timestamp jump: under the strict policy the absurd row is an error na
   CHECK_THROWS_WITH(read(dir, imuRows(1000, {{400, std::to_string(INT64_MAX)}}), &stats, TimestampPolicy::kError),
                     Contains("imu0/data.csv:402") && Contains("jumps ahead"));
 }
+
+TEST_CASE("timestamp jump: an absurd stamp right after a real gap costs that row only", "[dataset]") {
+  TempDir dir;
+  ReadStats stats;
+  // Rows 500.. 30 s later (a driver restart), and row 501 absurd.
+  std::vector<std::pair<int, std::string>> shifted;
+  for (int i = 500; i < 1000; ++i) shifted.push_back({i, std::to_string(5'000'000LL * i + 30'000'000'000LL)});
+  shifted.push_back({501, std::to_string(INT64_MAX)});
+  const auto samples = read(dir, imuRows(1000, shifted), &stats);
+  CHECK(samples.size() == 999);
+  CHECK(stats.jumps == 1);
+  CHECK(stats.out_of_order == 0);
+  CHECK(samples[500].t_ns == 5'000'000LL * 500 + 30'000'000'000LL);
+  CHECK(samples[501].t_ns == 5'000'000LL * 502 + 30'000'000'000LL);
+}

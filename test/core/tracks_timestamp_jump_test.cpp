@@ -106,3 +106,17 @@ TEST_CASE("tracks timestamp jump: under the strict policy the absurd frame is an
                                TimestampPolicy::kError),
                     Contains("cam0/tracks.csv:" + lineOfFrame(100)) && Contains("jumps ahead"));
 }
+
+TEST_CASE("tracks timestamp jump: an absurd frame right after a real gap costs that frame only", "[dataset]") {
+  TempDir dir;
+  ReadStats stats;
+  std::map<int, std::string> shifted;
+  for (int i = 100; i < 200; ++i) shifted[i] = std::to_string(kSpacingNs * i + 30'000'000'000LL);
+  shifted[101] = std::to_string(INT64_MAX);
+  const auto frames = readFrames(dir, trackRows(200, shifted), &stats);
+  REQUIRE(frames.size() == 199);
+  CHECK(stats.jumps == kFeatures);
+  CHECK(stats.out_of_order == 0);
+  CHECK(frames[100].t_ns == kSpacingNs * 100 + 30'000'000'000LL);
+  CHECK(frames[101].t_ns == kSpacingNs * 102 + 30'000'000'000LL);
+}
