@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/pose.h"
 #include "core/types.h"
 
 namespace skidvio::fuzz {
@@ -54,16 +55,24 @@ inline std::filesystem::path writeInputFile(const std::uint8_t* data, std::size_
   std::abort();
 }
 
+/// No promise beyond the stamps (drainStamped's default).
+struct NoSampleCheck {
+  template <class Sample>
+  void operator()(const Sample&) const {}
+};
+
 /// Reads every sample of a StampedCsvReader-like reader and checks what it
-/// promises: timestamps >= 0 and strictly increasing (stamped_csv.h).
-template <class Reader>
-std::size_t drainStamped(Reader& reader) {
+/// promises: timestamps >= 0 and strictly increasing (stamped_csv.h), and
+/// whatever the format promises besides, through check(sample).
+template <class Reader, class Check = NoSampleCheck>
+std::size_t drainStamped(Reader& reader, const Check& check = {}) {
   typename Reader::Sample sample;
   std::size_t n = 0;
   TimeNs last = 0;
   while (reader.next(sample)) {
     if (sample.t_ns < 0) violated("timestamps are >= 0");
     if (n > 0 && sample.t_ns <= last) violated("timestamps strictly increase");
+    check(sample);
     last = sample.t_ns;
     ++n;
   }
@@ -73,14 +82,21 @@ std::size_t drainStamped(Reader& reader) {
 /// A whole stamped-file target: the input as file `name` through a fresh
 /// Reader, every sample checked by drainStamped, InputError the one
 /// accepted failure.
-template <class Reader>
-void readStampedFile(const std::uint8_t* data, std::size_t size, const std::string& name) {
+template <class Reader, class Check = NoSampleCheck>
+void readStampedFile(const std::uint8_t* data, std::size_t size, const std::string& name, const Check& check = {}) {
   const std::filesystem::path path = writeInputFile(data, size, name);
   try {
     Reader reader(path);
-    drainStamped(reader);
+    drainStamped(reader, check);
   } catch (const InputError&) {
   }
+}
+
+/// What a pose read from a file promises (the quaternion is normalized on
+/// read, numbers are finite): a finite position and an orthonormal rotation.
+inline void checkPose(const Pose& T) {
+  if (!T.p.allFinite()) violated("positions are finite");
+  if (!((T.R.transpose() * T.R - Mat3::Identity()).norm() < 1e-9)) violated("rotations are orthonormal");
 }
 
 }  // namespace skidvio::fuzz
