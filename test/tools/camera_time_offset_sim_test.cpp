@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "core/config_file.h"
 #include "support/temp_dir.h"
@@ -24,7 +26,8 @@ struct OffsetRun {
   long resets = 0;
 };
 
-OffsetRun runWithClockOffset(double camera_clock_offset_s, std::uint64_t seed) {
+OffsetRun runWithClockOffset(double camera_clock_offset_s, std::uint64_t seed,
+                              std::vector<std::string> overrides = {}) {
   const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
   sim::SimulatorOptions scenario = sim::builtinScenario("short");
   scenario.max_duration_s = 30.0;
@@ -33,8 +36,8 @@ OffsetRun runWithClockOffset(double camera_clock_offset_s, std::uint64_t seed) {
   const std::filesystem::path dataset = dir.path() / "data";
   sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, seed), dataset);
   sim::writeSimulationConfig(robot, scenario, seed, dataset);
-  const RunConfig config =
-      loadRunConfig((dataset / "config.yaml").string(), {"filter.camera_time_offset.estimate=true"});
+  overrides.insert(overrides.begin(), "filter.camera_time_offset.estimate=true");
+  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
   OffsetRun out;
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
@@ -57,4 +60,12 @@ TEST_CASE("a camera clock offset the config does not know is estimated online", 
     CHECK(std::abs(r.t_d_s - offset_s) < 0.003);
     CHECK(std::abs(r.t_d_s - offset_s) < 3.0 * r.sigma_s);
   }
+}
+
+TEST_CASE("a camera time offset beyond max_abs_s is reset, counted and reported", "[estimator][camera_time_offset]") {
+  // A 25 ms lag with a 10 ms bound: the estimate crosses it and is put back
+  // to 0 (more than once: the lag is real), never left beyond the bound.
+  const OffsetRun r = runWithClockOffset(0.025, 61, {"filter.camera_time_offset.max_abs_s=0.01"});
+  CHECK(r.resets >= 1);
+  CHECK(std::abs(r.t_d_s) <= 0.01);
 }
