@@ -50,6 +50,28 @@ TEST_CASE("trajectory_imu.tum: time order, one pose per time, the keyframe's pos
   }
 }
 
+TEST_CASE("trajectory_imu.tum: with a hold-back, a keyframe that comes after later samples goes in its place",
+          "[imu_rate]") {
+  const test::TempDir dir;
+  const std::filesystem::path file = dir.path() / "trajectory_imu.tum";
+  ImuRateTrajectoryWriter writer(file, 2.5e-6);  // 2'500 ns
+  for (TimeNs t = 1'000; t <= 5'000; t += 1'000) writer.addImuPose(poseAt(t, 0.001 * static_cast<double>(t)));
+  CHECK(writer.rows() == 2);                   // 1'000 and 2'000 are written; 3'000..5'000 held
+  writer.addKeyframePose(poseAt(3'500, 9.0));  // 1.5 us before the latest: goes between 3'000 and 4'000
+  writer.addKeyframePose(poseAt(4'000, 8.0));  // replaces the held prediction at 4'000
+  writer.addKeyframePose(poseAt(1'500, 7.0));  // before every held pose: left out
+  CHECK(writer.keyframesOutOfOrder() == 1);
+  writer.close();
+  const std::vector<StampedPose> poses = readTum(file);
+  const std::vector<TimeNs> times = {1'000, 2'000, 3'000, 3'500, 4'000, 5'000};
+  const std::vector<double> xs = {1.0, 2.0, 3.0, 9.0, 8.0, 5.0};
+  REQUIRE(poses.size() == times.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    CHECK(poses[i].t_ns == times[i]);
+    CHECK(poses[i].T.p.x() == Approx(xs[i]));
+  }
+}
+
 TEST_CASE("run --imu-rate: a pose per IMU sample, the keyframes' updated poses, the rest of the run unchanged",
           "[imu_rate]") {
   const test::TempDir dir;

@@ -1,34 +1,43 @@
 #include "tools/run/imu_rate_trajectory.h"
 
+#include <algorithm>
+
 namespace skidvio {
 
-ImuRateTrajectoryWriter::ImuRateTrajectoryWriter(const std::filesystem::path& file) : tum_(file) {}
+ImuRateTrajectoryWriter::ImuRateTrajectoryWriter(const std::filesystem::path& file, double hold_s)
+    : tum_(file), hold_ns_(fromSeconds(std::max(0.0, hold_s))) {}
 
-void ImuRateTrajectoryWriter::hold(const StampedPose& pose) {
-  if (held_) tum_.write(*held_);
-  held_ = pose;
+void ImuRateTrajectoryWriter::writeOld() {
+  while (held_.size() > 1 && held_.front().t_ns < held_.back().t_ns - hold_ns_) {
+    tum_.write(held_.front());
+    held_.pop_front();
+  }
 }
 
 void ImuRateTrajectoryWriter::addImuPose(const StampedPose& T_G_O) {
-  if (held_ && T_G_O.t_ns <= held_->t_ns) return;
-  hold(T_G_O);
+  if (!held_.empty() && T_G_O.t_ns <= held_.back().t_ns) return;
+  held_.push_back(T_G_O);
+  writeOld();
 }
 
 void ImuRateTrajectoryWriter::addKeyframePose(const StampedPose& T_G_O) {
-  if (held_ && T_G_O.t_ns < held_->t_ns) {
+  if (!held_.empty() && T_G_O.t_ns < held_.front().t_ns) {
     ++keyframes_out_of_order_;
     return;
   }
-  if (held_ && T_G_O.t_ns == held_->t_ns) {
-    held_ = T_G_O;  // the updated pose wins over the prediction
+  const auto at = std::lower_bound(held_.begin(), held_.end(), T_G_O.t_ns,
+                                   [](const StampedPose& p, TimeNs t) { return p.t_ns < t; });
+  if (at != held_.end() && at->t_ns == T_G_O.t_ns) {
+    *at = T_G_O;  // the updated pose wins over the prediction
     return;
   }
-  hold(T_G_O);
+  held_.insert(at, T_G_O);
+  writeOld();
 }
 
 void ImuRateTrajectoryWriter::close() {
-  if (held_) tum_.write(*held_);
-  held_.reset();
+  for (const StampedPose& p : held_) tum_.write(p);
+  held_.clear();
   tum_.close();
 }
 

@@ -6,10 +6,13 @@
 /// one pose per timestamp. A keyframe at the time of an IMU-rate pose
 /// replaces it, so the file holds the updated pose at every keyframe.
 ///
-/// Streams: only the latest pose is held back (a keyframe at the same time
-/// may still replace it), so memory does not grow with the run.
+/// Streams: only the poses of the last `hold_s` before the latest one are
+/// held back (a keyframe at one of their times may still replace it, or one
+/// between them be put in its place: with the camera time offset estimated,
+/// a keyframe's time may lie before the frame that made it,
+/// docs/camera_time_offset.md), so memory does not grow with the run.
+#include <deque>
 #include <filesystem>
-#include <optional>
 
 #include "core/sensor_data.h"
 #include "core/tum_file.h"
@@ -18,14 +21,16 @@ namespace skidvio {
 
 class ImuRateTrajectoryWriter {
  public:
-  /// Creates (truncates) `file` and writes the TUM header comment.
-  explicit ImuRateTrajectoryWriter(const std::filesystem::path& file);
+  /// Creates (truncates) `file` and writes the TUM header comment. hold_s
+  /// (>= 0): how far before the latest pose a keyframe may still come.
+  explicit ImuRateTrajectoryWriter(const std::filesystem::path& file, double hold_s = 0.0);
 
   /// The predicted pose at an IMU sample. Ignored when its time is not after
   /// the latest pose given (a dropped sample repeats the previous time).
   void addImuPose(const StampedPose& T_G_O);
-  /// The updated pose of a keyframe: replaces a held IMU-rate pose of the
-  /// same time; ignored (and counted) when older than the latest pose given.
+  /// The updated pose of a keyframe: replaces a held pose of the same time,
+  /// or goes between the held poses; ignored (and counted) when older than
+  /// every held pose.
   void addKeyframePose(const StampedPose& T_G_O);
 
   /// Writes the held pose, flushes and closes; std::runtime_error naming the
@@ -38,10 +43,12 @@ class ImuRateTrajectoryWriter {
   long keyframesOutOfOrder() const { return keyframes_out_of_order_; }
 
  private:
-  void hold(const StampedPose& pose);
+  /// Writes the held poses older than hold_s before the latest one.
+  void writeOld();
 
   TumWriter tum_;
-  std::optional<StampedPose> held_;  ///< the latest pose, not yet written
+  TimeNs hold_ns_ = 0;
+  std::deque<StampedPose> held_;  ///< not yet written, in time order; the latest last
   long keyframes_out_of_order_ = 0;
 };
 

@@ -8,7 +8,7 @@ std::filesystem::path created(const std::filesystem::path& dir) {
 }
 }  // namespace
 
-RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate)
+RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate, double imu_rate_hold_s)
     : trajectory_(created(dir) / "trajectory.tum"),
       xi_(dir / "xi.csv", true),
       pose_cov_(dir / "pose_cov.csv"),
@@ -18,7 +18,7 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate)
       imu_state_(dir / "imu_state.csv",
                  "#timestamp [ns],v_x [m s^-1],v_y [m s^-1],v_z [m s^-1],b_gx [rad s^-1],b_gy [rad s^-1],"
                  "b_gz [rad s^-1],b_ax [m s^-2],b_ay [m s^-2],b_az [m s^-2],t_d [s],t_d_sigma [s]") {
-  if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum");
+  if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum", imu_rate_hold_s);
 }
 
 KeyframeRecord keyframeRecord(const KeyframeEstimate& e) {

@@ -37,8 +37,9 @@ KeyframeRecord keyframeRecord(const KeyframeEstimate& e);
 
 class RunOutputs {
  public:
-  /// Creates `dir` and the files (trajectory_imu.tum only with imu_rate).
-  explicit RunOutputs(const std::filesystem::path& dir, bool imu_rate = false);
+  /// Creates `dir` and the files (trajectory_imu.tum only with imu_rate;
+  /// imu_rate_hold_s as ImuRateTrajectoryWriter's hold_s).
+  explicit RunOutputs(const std::filesystem::path& dir, bool imu_rate = false, double imu_rate_hold_s = 0.0);
   void write(const KeyframeEstimate& e);
   /// The pose predicted at an IMU sample (Estimator::predictedPoseAtLatestImu)
   /// into trajectory_imu.tum; ignored without imu_rate.
