@@ -459,9 +459,15 @@ KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
 // --- processing ---------------------------------------------------------------
 
 void Estimator::processPending() {
-  // Strictly after: a sample at the keyframe time itself is integrated only
-  // once the one after it is in, so repairGyroSpike can still see it.
-  if (!pending_ || imu_.empty() || imu_.back().t_ns <= pending_->t_ns) return;
+  // The propagation to the key reads the samples up to the first at or after
+  // it; that one is integrated only once its successor is in, so that
+  // repairGyroSpike has checked it. (A key between two samples, as camera
+  // stamps on real data or a key moved by t_d are, would otherwise integrate
+  // the newest, unchecked sample.)
+  if (!pending_) return;
+  const auto first_at_or_after = std::lower_bound(
+      imu_.begin(), imu_.end(), pending_->t_ns, [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
+  if (first_at_or_after == imu_.end() || std::next(first_at_or_after) == imu_.end()) return;
   const PendingKeyframe p = *pending_;
   pending_.reset();
   p.zupt ? processStill(p.t_ns) : processKeyframe(p);
