@@ -14,6 +14,7 @@
 #include "frontend/image_loader.h"
 #include "tools/bag/bag_topics.h"
 #include "tools/run/dataset_runner.h"
+#include "tools/run/imu_rate_trajectory.h"
 #include "tools/run/run_report.h"
 #include "tools/run/thread_cpu_clock.h"
 
@@ -71,7 +72,8 @@ SkidvioNode::SkidvioNode(ros::NodeHandle& nh, ros::NodeHandle& private_nh, NodeO
   const double imu_rate_hz = options_.run.filter.sampling.imu_rate_hz;
   gyro_noise_variance_ = std::pow(options_.run.filter.propagation.noise.sigma_gyro, 2) * imu_rate_hz;
   if (!options_.output_dir.empty()) {
-    outputs_.emplace(options_.output_dir, options_.odometry == OdometrySource::kInOrder);
+    outputs_.emplace(options_.output_dir, options_.odometry == OdometrySource::kInOrder,
+                     imuRateHoldS(options_.run.filter.camera_time_offset));
     RunConfig effective = options_.run;
     writeTextFile(std::filesystem::path(options_.output_dir) / "config_used.yaml", runConfigToYaml(effective));
   }

@@ -41,4 +41,9 @@ void ImuRateTrajectoryWriter::close() {
   tum_.close();
 }
 
+double imuRateHoldS(const CameraTimeOffsetOptions& t_d) {
+  constexpr double kImuSpacingS = 0.25;
+  return kImuSpacingS + (t_d.estimate ? t_d.max_abs_s : 0.0);
+}
+
 }  // namespace skidvio

@@ -16,6 +16,7 @@
 
 #include "core/sensor_data.h"
 #include "core/tum_file.h"
+#include "filter/estimator_options.h"
 
 namespace skidvio {
 
@@ -51,5 +52,13 @@ class ImuRateTrajectoryWriter {
   std::deque<StampedPose> held_;  ///< not yet written, in time order; the latest last
   long keyframes_out_of_order_ = 0;
 };
+
+/// The hold_s that run and the node give the writer: how far before the
+/// latest IMU-rate pose a keyframe's pose may come. A keyframe is processed
+/// once the sample after the first one at or after its key is in
+/// (Estimator::processPending), one IMU spacing (at most 0.25 s: IMUs of
+/// 4 Hz and faster) after the pose there; with t_d estimated its key may also
+/// lie up to max_abs_s before its frame.
+double imuRateHoldS(const CameraTimeOffsetOptions& t_d);
 
 }  // namespace skidvio

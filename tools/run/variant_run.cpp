@@ -58,9 +58,7 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   std::filesystem::create_directories(out_dir);
   writeTextFile(out_dir / kIncompleteMarker,
                 "skidvio run: started, not finished (interrupted or failed); the files here are partial\n");
-  // With t_d estimated a keyframe may come up to max_abs_s after later IMU-rate poses.
-  const CameraTimeOffsetOptions& t_d = config.filter.camera_time_offset;
-  RunOutputs outputs(out_dir, imu_rate_trajectory, t_d.estimate ? t_d.max_abs_s : 0.0);
+  RunOutputs outputs(out_dir, imu_rate_trajectory, imuRateHoldS(config.filter.camera_time_offset));
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
   std::optional<WheelTimeOffset> offset_from_data;
   if (config.filter.use_wheels && config.base.robot.wheels.time_offset_from_data) {
