@@ -97,7 +97,7 @@ struct SampleRangeOptions {
 /// The camera-IMU time offset t_d estimated in the state, beyond the
 /// config's camera.time_offset_s (docs/camera_time_offset.md).
 struct CameraTimeOffsetOptions {
-  bool estimate = false;
+  bool estimate = true;
   double sigma_s = 0.01;   ///< prior sigma of t_d, s
   /// Keys are placed at most this far from the frame's stamp; an estimate
   /// beyond it is reset to 0 with the prior sigma (an event), s.

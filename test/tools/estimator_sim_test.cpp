@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "core/config_file.h"
 #include "support/simulated_run.h"
 #include "support/temp_dir.h"
@@ -135,9 +137,15 @@ TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and 
   }
   CHECK(silent);
   CHECK(bridged);
-  // At most one keyframe inside the gap (the latest one the keyframe interval allows).
+  // At most one keyframe from a frame inside the gap (the latest one the
+  // keyframe interval allows). By frame stamp, key - t_d to the nearest ms:
+  // with t_d estimated the key of the frame at 21 s, the first after the gap,
+  // lies just before it, between the held sample and the first new one.
   int inside = 0;
-  for (const KeyframeRecord& k : r.records) inside += k.t_ns > fromSeconds(20.0) && k.t_ns < fromSeconds(21.0);
+  for (const KeyframeRecord& k : r.records) {
+    const TimeNs stamp_ms = std::llround(toSeconds(k.t_ns - fromSeconds(k.camera_time_offset_s)) * 1e3);
+    inside += stamp_ms > 20'000 && stamp_ms < 21'000;
+  }
   CHECK(inside <= 1);
 }
 

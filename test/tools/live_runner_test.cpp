@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <random>
 #include <vector>
@@ -66,7 +67,15 @@ bool sameEstimate(const KeyframeEstimate& a, const KeyframeEstimate& b) {
 TEST_CASE("live: out-of-order arrivals within the window give run's keyframes bit for bit", "[tools][live]") {
   const test::TempDir dir;
   const std::filesystem::path path = simulatedDataset(dir, 1, 25.0);
-  const RunConfig config = loadRunConfig((path / "config.yaml").string());
+  RunConfig config = loadRunConfig((path / "config.yaml").string());
+  // The look-ahead differs from run's pose by the corrections of the updates
+  // still queued. The 5 cm bound below is their size with a fixed camera
+  // offset; with t_d estimated the correction as the robot starts at 15.6 s
+  // is 7.7 cm (3.7 cm fixed), so there the bound is that of the corrections
+  // run's own IMU-rate poses show.
+  const bool estimate_t_d = GENERATE(false, true);
+  config.filter.camera_time_offset.estimate = estimate_t_d;
+  INFO("filter.camera_time_offset.estimate " << estimate_t_d);
 
   std::vector<KeyframeEstimate> offline;
   std::map<TimeNs, StampedPose> offline_imu_rate;
@@ -130,7 +139,16 @@ TEST_CASE("live: out-of-order arrivals within the window give run's keyframes bi
   INFO("look-ahead pose against run's IMU-rate pose: median " << median(ahead_m) << " m, largest " << worst_m
                                                                << " m; motion over the window: median "
                                                                << median(behind_m) << " m");
-  CHECK(worst_m < 0.05);
+  // A keyframe's correction shows in run's IMU-rate poses as a jump of the
+  // second difference; at most two keyframes fit in the 0.1 s window.
+  double largest_correction_m = 0.0;
+  for (auto c = std::next(offline_imu_rate.begin()); std::next(c) != offline_imu_rate.end(); ++c) {
+    const Vec3 second = std::next(c)->second.T.p - 2.0 * c->second.T.p + std::prev(c)->second.T.p;
+    largest_correction_m = std::max(largest_correction_m, second.norm());
+  }
+  INFO("largest correction in run's IMU-rate poses " << largest_correction_m << " m");
+  CHECK(worst_m <= 2.0 * largest_correction_m);
+  if (!estimate_t_d) CHECK(worst_m < 0.05);
   CHECK(median(ahead_m) < 0.1 * median(behind_m));
 }
 
