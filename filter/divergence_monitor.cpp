@@ -19,6 +19,12 @@ std::string DivergenceMonitor::observe(const DivergenceInput& in) {
           << " m/s for " << speed_streak_ << " keyframes";
     }
   }
+  const double speed = in.v_filter_O.head<2>().norm();
+  limit_streak_ = in.speed_limit_m_s > 0.0 && speed > in.speed_limit_m_s ? limit_streak_ + 1 : 0;
+  if (why.str().empty() && limit_streak_ >= options_.speed_keyframes) {
+    why << "filter speed " << speed << " m/s beyond the robot's top speed " << in.speed_limit_m_s << " m/s for "
+        << limit_streak_ << " keyframes";
+  }
   jumped_ = false;
   if (in.estimate_step_m >= 0.0 && in.wheel_distance_m >= 0.0) {
     jumped_ = in.estimate_step_m >

@@ -1,7 +1,8 @@
 #pragma once
 /// Divergence detection from what the filter can see (issue 17, docs/health.md):
 /// the filter's speed against the wheels' and its estimate jumping further
-/// between keyframes than the wheels moved; a streak of rejected wheel
+/// between keyframes than the wheels moved, or without wheels its speed
+/// beyond the robot's top speed; a streak of rejected wheel
 /// intervals is reported beside them. Either means the IMU-propagated velocity (or a bias or the
 /// attitude behind it) has left what the wheels allow, and the chi-square
 /// gate then keeps rejecting the one measurement that could bring it back:
@@ -24,7 +25,9 @@ struct DivergenceOptions {
   /// of the past, not motion) ...
   double jump_abs_m = 0.5;
   double jump_rel = 1.0;
-  /// ... either at this many consecutive keyframes (one is a slip or a jolt).
+  /// ... either at this many consecutive keyframes (one is a slip or a jolt);
+  /// and the same for a filter speed beyond DivergenceInput::speed_limit_m_s,
+  /// the one sign left without wheels.
   int speed_keyframes = 3;
   /// This many wheel intervals rejected in a row (slips last a few; the xi
   /// release acts after release_xi_after_rejections) is reported, and
@@ -37,6 +40,9 @@ struct DivergenceInput {
   Vec3 v_filter_O = Vec3::Zero();  ///< the filter's velocity of O, in O (m/s)
   Vec3 v_wheels_O = Vec3::Zero();  ///< the wheels' velocity of O through xi, in O (m/s)
   bool wheels_valid = false;       ///< v_wheels_O is from recent samples
+  /// The robot's top speed (m/s): a filter speed beyond it is impossible,
+  /// with or without wheels; 0 = no limit.
+  double speed_limit_m_s = 0.0;
   bool odometry_rejected = false;  ///< this keyframe's interval was gated out
   bool odometry_used = false;      ///< applied (false: rejected, skipped or none)
   /// Planar distance between this keyframe's estimate and the previous one's (m),
@@ -51,7 +57,7 @@ class DivergenceMonitor {
   /// Empty while healthy; otherwise why the state has diverged. The streaks
   /// restart after a detection.
   std::string observe(const DivergenceInput& in);
-  void reset() { speed_streak_ = rejection_streak_ = jump_streak_ = 0; }
+  void reset() { speed_streak_ = limit_streak_ = rejection_streak_ = jump_streak_ = 0; }
   /// Whether the last observe() saw a jump (reported even when no recovery follows).
   bool jumped() const { return jumped_; }
   /// Whether the last observe() completed a streak of rejection_streak rejections.
@@ -60,6 +66,7 @@ class DivergenceMonitor {
  private:
   DivergenceOptions options_;
   int speed_streak_ = 0;
+  int limit_streak_ = 0;
   int rejection_streak_ = 0;
   int jump_streak_ = 0;
   bool jumped_ = false;

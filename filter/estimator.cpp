@@ -617,7 +617,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   xi_observability_value_ = obs.excitation;
   checkHealthAndRecover(t);
   checkCameraTimeOffset(t);
-  if (options_.use_wheels) checkDivergence(t, odo);
+  checkDivergence(t, odo);
 
   last_keyframe_ns_ = t;
   ++counters_.keyframes;
@@ -719,7 +719,9 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
   in.v_filter_O = R_G_O.transpose() * (x.v_G_I + x.R_G_I * w_I.cross(calib_.T_I_O.p));
   // Over a few wheel samples: one sample of encoder noise is not a velocity.
   const double window_s = std::max(0.3, 3.0 * wheel_spacing_.spacingS());
-  const std::optional<PlanarVelocity> wheels = wheelVelocity(t_ns, window_s);
+  const std::optional<PlanarVelocity> wheels =
+      options_.use_wheels ? wheelVelocity(t_ns, window_s) : std::optional<PlanarVelocity>();
+  in.speed_limit_m_s = options_.sample_range.max_wheel_speed_m_s;
   if (wheels) {
     in.wheels_valid = true;
     in.v_wheels_O = Vec3((*wheels)(0), (*wheels)(1), 0.0);
@@ -748,18 +750,24 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
         << " intervals in a row (a model that does not fit, or a diverging state)";
     event(t_ns, msg.str());
   }
-  if (why.empty() || !wheels) return;
+  if (why.empty()) return;
   if (!options_.divergence.enabled) {
     event(t_ns, "divergence: " + why + " (recovery disabled: filter.health.divergence_recovery)");
     return;
   }
 
-  // Repair: the velocity the wheels give, and the uncertainty of a start in
+  // Repair: the velocity the wheels give (without them, none: zero, with a
+  // third of the top speed as its sigma), and the uncertainty of a start in
   // motion on everything that could have carried the filter away.
-  const Vec3 w_O(0.0, 0.0, (*wheels)(2));
-  const Vec3 v_G_I = R_G_O * in.v_wheels_O - x.R_G_I * (calib_.T_I_O.R * w_O).cross(calib_.T_I_O.p);
   const InitializerOptions& init = options_.initialization;
-  state_->resetVelocity(v_G_I, init.sigma_velocity_moving * init.sigma_velocity_moving);
+  if (wheels) {
+    const Vec3 w_O(0.0, 0.0, (*wheels)(2));
+    const Vec3 v_G_I = R_G_O * in.v_wheels_O - x.R_G_I * (calib_.T_I_O.R * w_O).cross(calib_.T_I_O.p);
+    state_->resetVelocity(v_G_I, init.sigma_velocity_moving * init.sigma_velocity_moving);
+  } else {
+    const double sigma = in.speed_limit_m_s / 3.0;
+    state_->resetVelocity(Vec3::Zero(), sigma * sigma);
+  }
   auto widen = [&](int offset, int size, double sigma) {
     state_->addProcessNoise({StateLayout::kImuOffset + offset, size}, VecX::Constant(size, sigma * sigma));
   };
@@ -769,8 +777,8 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
   if (options_.kinematics.mode == KinematicsMode::kXi)
     state_->addProcessNoise(State::xiBlock(), options_.kinematics.xi_prior_sigma.array().square().matrix());
   ++counters_.divergence_recoveries;
-  event(t_ns, "divergence: " + why + ": velocity re-initialized from the wheels, attitude, IMU-bias and xi "
-              "covariances widened");
+  event(t_ns, "divergence: " + why + (wheels ? ": velocity re-initialized from the wheels" : ": velocity re-initialized to 0 (no wheel speed)") +
+                 ", attitude, IMU-bias and xi covariances widened");
 }
 
 void Estimator::trimBuffers() {
