@@ -53,6 +53,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
+      features_(static_cast<std::size_t>(options.max_clones) + 1),  // a track's longest: the whole window
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
                         XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}),
       divergence_(options.divergence),
@@ -583,15 +584,14 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
       features_.add(f.feature_id, t, *xy);
     }
   }
-  std::vector<FeatureTrack> tracks = features_.takeLost(t);
+  std::vector<const FeatureTrack*>& tracks = msckf_tracks_;
+  tracks.clear();
+  features_.takeLost(t, &tracks);
   const bool window_full = static_cast<int>(state_->clones().size()) > options_.max_clones;
   const TimeNs oldest = state_->clones().begin()->first;
-  if (window_full) {
-    std::vector<FeatureTrack> spanning = features_.takeObservedAt(oldest);
-    tracks.insert(tracks.end(), std::make_move_iterator(spanning.begin()), std::make_move_iterator(spanning.end()));
-  }
+  if (window_full) features_.takeObservedAt(oldest, &tracks);
   if (msckf_ && !tracks.empty()) {
-    msckf = msckf_->update(*state_, std::move(tracks));
+    msckf = msckf_->update(*state_, tracks);
     counters_.msckf_features_used += msckf.used;
     counters_.msckf_gated_out += msckf.gated_out;
     counters_.msckf_triangulation_failed += msckf.triangulation_failed;
@@ -600,6 +600,8 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
       event(t, "MSCKF update failed");
     }
   }
+  tracks.clear();
+  features_.recycleTaken();
   if (window_full) {
     state_->marginalizeClone(oldest);
     features_.removeCloneTime(oldest);
@@ -672,7 +674,7 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
     s.P_m = prior.P_m;
   }
   state_ = std::make_unique<State>(s);
-  features_ = FeatureDatabase();
+  features_.clear();
   last_keyframe_ns_ = s.t_ns;
 }
 

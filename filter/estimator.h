@@ -228,6 +228,7 @@ class Estimator {
   ManifoldUpdater manifold_;
   std::unique_ptr<MsckfUpdater> msckf_;
   FeatureDatabase features_;
+  std::vector<const FeatureTrack*> msckf_tracks_;  ///< of one keyframe, into features_; capacity kept
   XiObservabilityWindow xi_observability_;
   DivergenceMonitor divergence_;
   std::optional<Vec3> last_estimate_p_G_O_;  ///< O's position at the previous keyframe estimate

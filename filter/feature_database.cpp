@@ -1,11 +1,27 @@
 #include "filter/feature_database.h"
 
 #include <algorithm>
+#include <utility>
 
 namespace skidvio {
 
 void FeatureDatabase::add(std::int64_t id, TimeNs t_ns, const Vec2& xy) {
-  FeatureTrack& track = tracks_[id];
+  auto it = tracks_.find(id);
+  if (it == tracks_.end()) {
+    if (spare_.empty()) {
+      FeatureTrack fresh;
+      fresh.clone_times.reserve(max_track_length_);
+      fresh.xy.reserve(max_track_length_);
+      it = tracks_.emplace(id, std::move(fresh)).first;
+    } else {
+      // A node of a track that left: its vectors keep their capacity.
+      Map::node_type node = std::move(spare_.back());
+      spare_.pop_back();
+      node.key() = id;
+      it = tracks_.insert(std::move(node)).position;
+    }
+  }
+  FeatureTrack& track = it->second;
   track.id = id;
   if (!track.clone_times.empty() && track.clone_times.back() == t_ns) {
     track.xy.back() = xy;  // a second observation in the same frame replaces the first
@@ -15,31 +31,42 @@ void FeatureDatabase::add(std::int64_t id, TimeNs t_ns, const Vec2& xy) {
   track.xy.push_back(xy);
 }
 
-std::vector<FeatureTrack> FeatureDatabase::takeLost(TimeNs t_latest) {
-  std::vector<FeatureTrack> lost;
+FeatureDatabase::Map::iterator FeatureDatabase::extract(Map::iterator it, std::vector<Map::node_type>* into) {
+  const auto next = std::next(it);
+  into->push_back(tracks_.extract(it));
+  return next;
+}
+
+void FeatureDatabase::takeLost(TimeNs t_latest, std::vector<const FeatureTrack*>* out) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     if (it->second.clone_times.back() != t_latest) {
-      lost.push_back(std::move(it->second));
-      it = tracks_.erase(it);
+      it = extract(it, &taken_);
+      out->push_back(&taken_.back().mapped());  // the node does not move with its handle
     } else {
       ++it;
     }
   }
-  return lost;
 }
 
-std::vector<FeatureTrack> FeatureDatabase::takeObservedAt(TimeNs t_oldest) {
-  std::vector<FeatureTrack> spanning;
+void FeatureDatabase::takeObservedAt(TimeNs t_oldest, std::vector<const FeatureTrack*>* out) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     const auto& times = it->second.clone_times;
     if (std::find(times.begin(), times.end(), t_oldest) != times.end()) {
-      spanning.push_back(std::move(it->second));
-      it = tracks_.erase(it);
+      it = extract(it, &taken_);
+      out->push_back(&taken_.back().mapped());
     } else {
       ++it;
     }
   }
-  return spanning;
+}
+
+void FeatureDatabase::recycleTaken() {
+  for (Map::node_type& node : taken_) {
+    node.mapped().clone_times.clear();
+    node.mapped().xy.clear();
+    spare_.push_back(std::move(node));
+  }
+  taken_.clear();
 }
 
 void FeatureDatabase::removeCloneTime(TimeNs t_ns) {
@@ -53,8 +80,14 @@ void FeatureDatabase::removeCloneTime(TimeNs t_ns) {
         ++i;
       }
     }
-    it = track.clone_times.empty() ? tracks_.erase(it) : std::next(it);
+    it = track.clone_times.empty() ? extract(it, &spare_) : std::next(it);
   }
+}
+
+void FeatureDatabase::clear() {
+  recycleTaken();
+  for (auto it = tracks_.begin(); it != tracks_.end();) it = extract(it, &taken_);
+  recycleTaken();
 }
 
 }  // namespace skidvio

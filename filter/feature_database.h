@@ -4,6 +4,11 @@
 /// observations. A track leaves the database when it is used (lost, or
 /// spanning the window) or when all its observations are marginalized, so
 /// its size is bounded by the window, not by the run.
+///
+/// No heap allocation once warm (issue 21): the hash map's nodes of the
+/// tracks that leave are kept, with their vectors' capacity, and reused for
+/// new feature ids; taken tracks stay alive (and their pointers valid) until
+/// recycleTaken().
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -22,24 +27,44 @@ struct FeatureTrack {
 
 class FeatureDatabase {
  public:
+  /// max_track_length: observations a track can reach (the clone window);
+  /// each new track's vectors reserve it, so that they never grow later.
+  explicit FeatureDatabase(std::size_t max_track_length = 0) : max_track_length_(max_track_length) {}
+
   /// Adds the observation of feature `id` at clone time t_ns (times must not
   /// decrease for one feature).
   void add(std::int64_t id, TimeNs t_ns, const Vec2& xy);
 
-  /// Removes and returns the tracks that were not observed at t_latest (lost).
-  std::vector<FeatureTrack> takeLost(TimeNs t_latest);
+  /// Moves the tracks that were not observed at t_latest (lost) out of the
+  /// database and appends pointers to them to `out`; they stay valid until
+  /// recycleTaken().
+  void takeLost(TimeNs t_latest, std::vector<const FeatureTrack*>* out);
 
-  /// Removes and returns the tracks with an observation at t_oldest: the clone
+  /// As takeLost, for the tracks with an observation at t_oldest: the clone
   /// about to be marginalized, so these tracks span the window.
-  std::vector<FeatureTrack> takeObservedAt(TimeNs t_oldest);
+  void takeObservedAt(TimeNs t_oldest, std::vector<const FeatureTrack*>* out);
+
+  /// Ends the life of the taken tracks (their pointers dangle from here): their
+  /// storage is kept for new feature ids.
+  void recycleTaken();
 
   /// Drops every observation at t_ns (a marginalized clone); tracks left empty go.
   void removeCloneTime(TimeNs t_ns);
 
+  /// Forgets every track (a filter reset), keeping the storage.
+  void clear();
+
   std::size_t size() const { return tracks_.size(); }
 
  private:
-  std::unordered_map<std::int64_t, FeatureTrack> tracks_;
+  using Map = std::unordered_map<std::int64_t, FeatureTrack>;
+  /// Removes *it from the map into `into`; returns the next iterator.
+  Map::iterator extract(Map::iterator it, std::vector<Map::node_type>* into);
+
+  std::size_t max_track_length_;
+  Map tracks_;
+  std::vector<Map::node_type> taken_;  ///< handed out by take*, until recycleTaken
+  std::vector<Map::node_type> spare_;  ///< emptied nodes, for new ids
 };
 
 }  // namespace skidvio

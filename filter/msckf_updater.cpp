@@ -14,11 +14,18 @@ MsckfUpdater::MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, doubl
     : options_(options), T_I_C_(T_I_C), sigma_normalized_(options.pixel_sigma / focal_px) {}
 
 MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) const {
+  std::vector<const FeatureTrack*> pointers;
+  for (const FeatureTrack& track : tracks) pointers.push_back(&track);
+  return update(state, pointers);
+}
+
+MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& tracks) const {
   MsckfStats stats;
   stats.candidates = static_cast<int>(tracks.size());
   // Longest tracks carry the most information; ties by id keep runs reproducible.
-  std::sort(tracks.begin(), tracks.end(), [](const FeatureTrack& a, const FeatureTrack& b) {
-    return a.clone_times.size() != b.clone_times.size() ? a.clone_times.size() > b.clone_times.size() : a.id < b.id;
+  std::sort(tracks.begin(), tracks.end(), [](const FeatureTrack* a, const FeatureTrack* b) {
+    return a->clone_times.size() != b->clone_times.size() ? a->clone_times.size() > b->clone_times.size()
+                                                          : a->id < b->id;
   });
 
   constexpr int kC = StateLayout::kCloneDim;
@@ -57,7 +64,8 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) 
   std::vector<CloneObservation> obs;
   std::vector<Pose> fej;
   std::vector<int> columns;
-  for (const FeatureTrack& track : tracks) {
+  for (const FeatureTrack* track_ptr : tracks) {
+    const FeatureTrack& track = *track_ptr;
     if (stats.used >= options_.max_features) break;
     // Observations whose clone is still in the window.
     obs.clear();

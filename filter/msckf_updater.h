@@ -62,6 +62,10 @@ class MsckfUpdater {
 
   /// Updates `state` with `tracks` (consumed: each track is used once).
   MsckfStats update(State& state, std::vector<FeatureTrack> tracks) const;
+  /// The same with tracks owned by the caller (the estimator's
+  /// FeatureDatabase); reorders `tracks`, longest first. Once the workspace
+  /// has grown to the window, it does not allocate.
+  MsckfStats update(State& state, std::vector<const FeatureTrack*>& tracks) const;
 
   /// Re-linearizes the clones of `state` whose correction since their first
   /// estimate exceeds MsckfOptions::fej_reset_correction_m (all of them at 0,
