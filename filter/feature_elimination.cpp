@@ -38,23 +38,36 @@ int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eig
 
 }  // namespace
 
-void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g) {
+void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
+                          FeatureEliminationScratch* scratch) {
   if (Lambda->rows() != Lambda->cols() || g->size() != Lambda->rows()) {
     throw std::invalid_argument("addEliminatedFeature: Lambda is " + std::to_string(Lambda->rows()) + "x" +
                                 std::to_string(Lambda->cols()) + ", g " + std::to_string(g->size()));
   }
   const int n = checkFeature(fj, columns, Lambda->rows(), "addEliminatedFeature");
   const Eigen::Index rows = 2 * n;
+  FeatureEliminationScratch local;
+  FeatureEliminationScratch& w = scratch != nullptr ? *scratch : local;
   // One Householder QR of [H_f r]: Q^T [H_f r] = [R_f  Q1^T r; 0  *], so the
   // same factorization gives Q1 (the first 3 columns of Q) and Q1^T r.
-  MatX4 Hf_r(rows, 4);
+  auto Hf_r = w.Hf_r.view<MatX4>(rows);
   Hf_r << fj.H_f, fj.r;
-  const Eigen::HouseholderQR<MatX4> qr(Hf_r);
-  const MatX3 Q1 = qr.householderQ() * MatX::Identity(rows, 3);
+  const Eigen::HouseholderQR<Eigen::Ref<MatX4>> qr(Hf_r);  // in place
+  {
+    // Q1 = Q [I_3; 0], applied as to a MatX (dynamic columns) with a fixed
+    // workspace: a Dynamic x 3 destination takes other product kernels, whose
+    // rounding differs from the MatX product this replaced.
+    auto Q = w.Q1.view<MatX>(rows, 3);
+    Q.setIdentity();
+    Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 3> reflector_work(3);
+    qr.householderQ().applyThisOnTheLeft(Q, reflector_work);
+  }
+  const auto Q1 = w.Q1.view<MatX3>(rows);  // the same storage
   const Vec3 Q1t_r = qr.matrixQR().col(3).head<3>();
 
   // U = H_x^T Q1, block k = H_k^T Q1(2k:2k+1, :) (H_x is block diagonal).
-  std::vector<Mat63, Eigen::aligned_allocator<Mat63>> U(static_cast<std::size_t>(n));
+  auto& U = w.U;
+  U.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
     U[static_cast<std::size_t>(k)].noalias() = H_k.transpose() * Q1.middleRows<2>(2 * k);
@@ -80,9 +93,16 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
 
 MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
                                double variance) {
+  MatX C(fj.r.size(), fj.r.size());
+  featureResidualCovarianceInto(fj, P_clones, columns, variance, C);
+  return C;
+}
+
+void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+                                   double variance, Eigen::Ref<MatX> C) {
   if (P_clones.rows() != P_clones.cols()) throw std::invalid_argument("featureResidualCovariance: P is not square");
   const int n = checkFeature(fj, columns, P_clones.rows(), "featureResidualCovariance");
-  MatX C(2 * n, 2 * n);
+  if (C.rows() != 2 * n || C.cols() != 2 * n) throw std::invalid_argument("featureResidualCovariance: C is not 2n x 2n");
   for (int k = 0; k < n; ++k) {
     const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
     for (int l = 0; l <= k; ++l) {
@@ -94,13 +114,22 @@ MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, 
       C.block<2, 2>(2 * l, 2 * k) = C_kl.transpose();
     }
   }
-  // The diagonal blocks H_k P_kk H_k^T are symmetric up to rounding: make them exact.
-  C = (0.5 * (C + C.transpose())).eval();
+  // The diagonal blocks H_k P_kk H_k^T are symmetric up to rounding: make
+  // them exact (0.5 (C + C^T) entry by entry, without a temporary).
+  for (Eigen::Index j = 0; j < C.cols(); ++j) {
+    for (Eigen::Index i = j + 1; i < C.rows(); ++i) C(i, j) = C(j, i) = 0.5 * (C(i, j) + C(j, i));
+  }
   C.diagonal().array() += variance;
-  return C;
 }
 
 bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2) {
+  MatX C_factor = C;
+  FeatureEliminationScratch scratch;
+  return projectedMahalanobisSquaredInPlace(C_factor, H_f, r, d2, &scratch);
+}
+
+bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const MatX& H_f, const VecX& r, double* d2,
+                                        FeatureEliminationScratch* scratch) {
   const Eigen::Index rows = r.size();
   if (C.rows() != rows || C.cols() != rows || H_f.rows() != rows || H_f.cols() != 3) {
     throw std::invalid_argument("projectedMahalanobisSquared: C is " + std::to_string(C.rows()) + "x" +
@@ -108,15 +137,15 @@ bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, 
                                 std::to_string(H_f.cols()) + ", r " + std::to_string(rows));
   }
   if (rows < 4) throw std::invalid_argument("projectedMahalanobisSquared: needs at least 4 rows");
-  const Eigen::LLT<MatX> llt(C);
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(C);  // in place
   if (llt.info() != Eigen::Success) return false;
   // Whitened [H_f r]; the least-squares residual of r on H_f in the C^-1 metric
   // is |R(3, 3)| of its QR factor (Q^T [A b] = [R_A  Q1^T b; 0  |b - A y*|; 0  0]
   // up to the sign of that entry), with no cancellation.
-  MatX4 w(rows, 4);
+  auto w = scratch->Hf_r.view<MatX4>(rows);
   w << H_f, r;
   llt.matrixL().solveInPlace(w);
-  const Eigen::HouseholderQR<MatX4> qr(w);
+  const Eigen::HouseholderQR<Eigen::Ref<MatX4>> qr(w);  // in place
   const double rho = qr.matrixQR()(3, 3);
   if (!std::isfinite(rho)) return false;
   *d2 = rho * rho;

@@ -15,10 +15,19 @@
 /// few 6x6 blocks and a rank-3 correction instead of rotating 2n x 6n rows.
 #include <vector>
 
+#include "core/matrix_buffer.h"
 #include "core/types.h"
 #include "filter/msckf_feature_jacobian.h"
 
 namespace skidvio {
+
+/// Work storage of the functions below, kept by a caller that eliminates a
+/// feature every keyframe (the MSCKF updater) so that they do not allocate.
+struct FeatureEliminationScratch {
+  MatrixBuffer Hf_r;  ///< [H_f r] (2n x 4), factorized in place
+  MatrixBuffer Q1;    ///< 2n x 3
+  std::vector<Eigen::Matrix<double, kPoseDim, 3>, Eigen::aligned_allocator<Eigen::Matrix<double, kPoseDim, 3>>> U;
+};
 
 /// Adds one feature's H_o^T H_o to `Lambda` and H_o^T r_o to `g` (the normal
 /// equations of the stacked projected measurement, noise not applied: divide
@@ -29,7 +38,8 @@ namespace skidvio {
 /// fj.H_x must be block diagonal as computeFeatureJacobian makes it (its other
 /// blocks are not read). Throws std::invalid_argument on inconsistent sizes, a
 /// column outside Lambda, or fewer than 4 rows (2 observations).
-void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g);
+void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
+                          FeatureEliminationScratch* scratch = nullptr);
 
 /// The covariance of the feature's residual before elimination,
 /// C = H_x P_f H_x^T + sigma^2 I (2n x 2n), with P_f the covariance of its
@@ -38,6 +48,9 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
 /// C_kl = H_k P_kl H_l^T, lower blocks computed, upper mirrored.
 MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
                                double variance);
+/// The same into C, 2n x 2n already (e.g. a MatrixBuffer view).
+void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+                                   double variance, Eigen::Ref<MatX> C);
 
 /// The chi-square gate statistic of the projected measurement,
 /// r_o^T (N^T C N)^-1 r_o with r_o = N^T r (dof = rows - 3), from the
@@ -48,5 +61,9 @@ MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, 
 /// positive definite. Throws std::invalid_argument on inconsistent sizes or
 /// fewer than 4 rows.
 bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2);
+/// The same with C factorized in place (its content is lost) and the
+/// whitened [H_f r] in `scratch`: no allocation once the scratch has grown.
+bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const MatX& H_f, const VecX& r, double* d2,
+                                        FeatureEliminationScratch* scratch);
 
 }  // namespace skidvio

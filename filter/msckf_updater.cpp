@@ -1,7 +1,6 @@
 #include "filter/msckf_updater.h"
 
 #include <algorithm>
-#include <map>
 
 #include "filter/clone_relinearization.h"
 #include "filter/fej_linearization_check.h"
@@ -33,14 +32,18 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   // before any Jacobian or covariance of this update is taken.
   stats.fej_resets = relinearizeClones(state);
   // Column layout of the stacked H: every clone of the state, in time order.
-  std::vector<StateBlock> blocks;
-  std::map<TimeNs, int> column_of;
-  int cols = 0;
+  std::vector<StateBlock>& blocks = work_.blocks;
+  std::vector<TimeNs>& column_times = work_.column_times;
+  blocks.clear();
+  column_times.clear();
   for (const auto& [t, clone] : state.clones()) {
     blocks.push_back(clone.block());
-    column_of[t] = cols;
-    cols += kC;
+    column_times.push_back(t);
   }
+  const int cols = kC * static_cast<int>(blocks.size());
+  const auto column_of = [&](TimeNs t) {
+    return kC * static_cast<int>(std::lower_bound(column_times.begin(), column_times.end(), t) - column_times.begin());
+  };
   const double var = sigma_normalized_ * sigma_normalized_;
   // The clones' covariance, taken out of the state once per update.
   MatX& P_clones = work_.P_clones;
@@ -61,9 +64,9 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   Lambda.setZero(cols, cols);
   g.setZero(cols);
   int total_rows = 0;
-  std::vector<CloneObservation> obs;
-  std::vector<Pose> fej;
-  std::vector<int> columns;
+  std::vector<CloneObservation>& obs = work_.obs;
+  std::vector<Pose>& fej = work_.fej;
+  std::vector<int>& columns = work_.columns;
   for (const FeatureTrack* track_ptr : tracks) {
     const FeatureTrack& track = *track_ptr;
     if (stats.used >= options_.max_features) break;
@@ -76,14 +79,14 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
       const Clone& c = state.clone(track.clone_times[i]);
       obs.push_back({c.T_G_I, track.xy[i]});
       fej.push_back(c.T_G_I_fej);
-      columns.push_back(column_of[track.clone_times[i]]);
+      columns.push_back(column_of(track.clone_times[i]));
     }
     const int n = static_cast<int>(obs.size());
     if (n < options_.min_observations) {
       ++stats.too_short;
       continue;
     }
-    const TriangulationResult tri = triangulateFeature(obs, T_I_C_, options_.triangulation);
+    const TriangulationResult tri = triangulateFeature(obs, T_I_C_, options_.triangulation, 0, &work_.triangulation);
     if (!tri.ok()) {
       ++stats.triangulation_failed;
       continue;
@@ -101,15 +104,16 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     // Gate on the projected measurement, computed from the unprojected one:
     // C = H_x P_f H_x^T + sigma^2 I is cheap while H_x is block diagonal, and
     // r_o^T (N^T C N)^-1 r_o is a 4-column least squares in the C^-1 metric.
-    const MatX C = featureResidualCovariance(fj, P_clones, columns, var);
+    auto C = work_.C.view(2 * n, 2 * n);
+    featureResidualCovarianceInto(fj, P_clones, columns, var, C);
     double d2 = 0.0;
     const int rows_o = 2 * n - 3;
-    if (!projectedMahalanobisSquared(C, fj.H_f, fj.r, &d2) ||
+    if (!projectedMahalanobisSquaredInPlace(C, fj.H_f, fj.r, &d2, &work_.elimination) ||
         d2 > options_.chi2_multiplier * chi2_.threshold(rows_o)) {
       ++stats.gated_out;
       continue;
     }
-    addEliminatedFeature(fj, columns, &Lambda, &g);
+    addEliminatedFeature(fj, columns, &Lambda, &g, &work_.elimination);
     total_rows += rows_o;
     ++stats.used;
   }
@@ -128,7 +132,8 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
 
 int MsckfUpdater::relinearizeClones(State& state) const {
   if (!options_.use_fej || options_.fej_reset_correction_m < 0.0) return 0;
-  std::vector<TimeNs> reset;
+  std::vector<TimeNs>& reset = work_.relinearized;
+  reset.clear();
   for (const auto& [t, clone] : state.clones()) {
     if (options_.fej_reset_correction_m == 0.0 ||
         cloneCorrectionSize(clone.T_G_I_fej, clone.T_G_I) > options_.fej_reset_correction_m) {

@@ -7,8 +7,10 @@
 /// (State::updateInformation).
 #include <vector>
 
+#include "core/matrix_buffer.h"
 #include "filter/chi_square.h"
 #include "filter/feature_database.h"
+#include "filter/feature_elimination.h"
 #include "filter/state.h"
 #include "filter/triangulation.h"
 
@@ -88,6 +90,16 @@ class MsckfUpdater {
     MatX Lambda;    ///< normal equations of the stacked projected measurement
     VecX g;
     InformationUpdateScratch update;
+    std::vector<StateBlock> blocks;     ///< the clones' blocks, in time order
+    std::vector<TimeNs> column_times;   ///< their times: column 6 k is clone column_times[k]
+    std::vector<TimeNs> relinearized;   ///< relinearizeClones
+    // Of one track:
+    std::vector<CloneObservation> obs;
+    std::vector<Pose> fej;
+    std::vector<int> columns;
+    TriangulationScratch triangulation;
+    MatrixBuffer C;  ///< residual covariance of the gate
+    FeatureEliminationScratch elimination;
   };
   mutable Workspace work_;
 };

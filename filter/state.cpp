@@ -406,10 +406,11 @@ void State::addProcessNoise(const StateBlock& block, const VecX& variance) {
 
 void State::transformBlock6(int offset, const Mat6& A) {
   static_assert(StateLayout::kManifoldDim == 6 && StateLayout::kCloneDim == 6, "6-wide blocks");
-  const MatX rows = A * P_.middleRows<6>(offset);  // A P(b, :)
-  P_.middleRows<6>(offset) = rows;
-  const MatX cols = P_.middleCols<6>(offset) * A.transpose();  // (A P)(:, b) A^T
-  P_.middleCols<6>(offset) = cols;
+  // Into kept storage: every clone is re-linearized at every update, at the same dim().
+  transform_rows_.noalias() = A * P_.middleRows<6>(offset);  // A P(b, :)
+  P_.middleRows<6>(offset) = transform_rows_;
+  transform_cols_.noalias() = P_.middleCols<6>(offset) * A.transpose();  // (A P)(:, b) A^T
+  P_.middleCols<6>(offset) = transform_cols_;
   const Mat6 P_bb = P_.block<6, 6>(offset, offset);
   P_.block<6, 6>(offset, offset) = 0.5 * (P_bb + P_bb.transpose());
 }

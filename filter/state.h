@@ -294,6 +294,7 @@ class State {
   double t_d_ = 0.0;
   std::map<TimeNs, Clone> clones_;
   MatX P_;
+  MatX transform_rows_, transform_cols_;  ///< work of transformBlock6 (no meaning between calls)
 };
 
 /// The whole state moved by dx (a copy), for tests and numerical Jacobians.

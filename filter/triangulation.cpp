@@ -39,13 +39,17 @@ TriangulationStatus depthStatus(double depth, const TriangulationOptions& option
   return TriangulationStatus::kOk;
 }
 
+/// cameraPoses into a vector whose capacity is kept.
+void cameraPosesInto(const std::vector<CloneObservation>& observations, const Pose& T_I_C, std::vector<Pose>* T_G_C) {
+  T_G_C->clear();
+  for (const CloneObservation& obs : observations) T_G_C->push_back(obs.T_G_I * T_I_C);
+}
+
 /// Relative poses T_Ci_A of every view with respect to the anchor camera.
-std::vector<Pose> posesFromAnchor(const std::vector<Pose>& T_G_C, int anchor_index) {
+void posesFromAnchor(const std::vector<Pose>& T_G_C, int anchor_index, std::vector<Pose>* T_C_A) {
   const Pose& T_G_A = T_G_C[static_cast<std::size_t>(anchor_index)];
-  std::vector<Pose> T_C_A;
-  T_C_A.reserve(T_G_C.size());
-  for (const Pose& T : T_G_C) T_C_A.push_back(T.inverse() * T_G_A);
-  return T_C_A;
+  T_C_A->clear();
+  for (const Pose& T : T_G_C) T_C_A->push_back(T.inverse() * T_G_A);
 }
 
 /// Sum of squared reprojection errors; false when the point is not in front of
@@ -84,8 +88,7 @@ const char* toString(TriangulationStatus status) {
 
 std::vector<Pose> cameraPoses(const std::vector<CloneObservation>& observations, const Pose& T_I_C) {
   std::vector<Pose> T_G_C;
-  T_G_C.reserve(observations.size());
-  for (const CloneObservation& obs : observations) T_G_C.push_back(obs.T_G_I * T_I_C);
+  cameraPosesInto(observations, T_I_C, &T_G_C);
   return T_G_C;
 }
 
@@ -155,7 +158,7 @@ Vec2 projectInverseDepth(const Pose& T_Ci_A, const Vec3& alpha_beta_rho, Mat23* 
 
 TriangulationResult refineInverseDepth(const std::vector<Pose>& T_G_C, const std::vector<Vec2>& xy,
                                        int anchor_index, const Vec3& p_A_f_init,
-                                       const TriangulationOptions& options) {
+                                       const TriangulationOptions& options, TriangulationScratch* scratch) {
   checkSizes(T_G_C, xy, anchor_index, "refineInverseDepth");
   TriangulationResult result;
   result.anchor_index = anchor_index;
@@ -175,7 +178,9 @@ TriangulationResult refineInverseDepth(const std::vector<Pose>& T_G_C, const std
     return result;
   }
 
-  const std::vector<Pose> T_C_A = posesFromAnchor(T_G_C, anchor_index);
+  std::vector<Pose> local;
+  std::vector<Pose>& T_C_A = scratch != nullptr ? scratch->T_C_A : local;
+  posesFromAnchor(T_G_C, anchor_index, &T_C_A);
   Vec3 x(p_A_f_init.x() / p_A_f_init.z(), p_A_f_init.y() / p_A_f_init.z(), 1.0 / p_A_f_init.z());
   double cost = 0.0;
   if (!inverseDepthCost(T_C_A, xy, x, &cost)) {
@@ -243,16 +248,20 @@ TriangulationResult refineInverseDepth(const std::vector<Pose>& T_G_C, const std
 }
 
 TriangulationResult triangulateFeature(const std::vector<CloneObservation>& observations, const Pose& T_I_C,
-                                       const TriangulationOptions& options, int anchor_index) {
-  const std::vector<Pose> T_G_C = cameraPoses(observations, T_I_C);
-  std::vector<Vec2> xy;
-  xy.reserve(observations.size());
+                                       const TriangulationOptions& options, int anchor_index,
+                                       TriangulationScratch* scratch) {
+  TriangulationScratch local;
+  TriangulationScratch& w = scratch != nullptr ? *scratch : local;
+  const std::vector<Pose>& T_G_C = w.T_G_C;
+  cameraPosesInto(observations, T_I_C, &w.T_G_C);
+  std::vector<Vec2>& xy = w.xy;
+  xy.clear();
   for (const CloneObservation& obs : observations) xy.push_back(obs.xy);
 
   const TriangulationResult linear = triangulateLinear(T_G_C, xy, anchor_index, options);
   if (!linear.ok()) return linear;
 
-  TriangulationResult result = refineInverseDepth(T_G_C, xy, anchor_index, linear.p_A_f, options);
+  TriangulationResult result = refineInverseDepth(T_G_C, xy, anchor_index, linear.p_A_f, options, &w);
   result.condition_number = linear.condition_number;
   if (!result.ok()) return result;
 

@@ -74,6 +74,14 @@ struct TriangulationResult {
   bool ok() const { return status == TriangulationStatus::kOk; }
 };
 
+/// Work vectors of triangulateFeature and refineInverseDepth, kept by a
+/// caller that triangulates every keyframe so that they do not allocate.
+struct TriangulationScratch {
+  std::vector<Pose> T_G_C;  ///< camera poses of the observations
+  std::vector<Pose> T_C_A;  ///< the same relative to the anchor camera
+  std::vector<Vec2> xy;
+};
+
 /// Camera poses T_G_C = T_G_I * T_I_C of the observing clones.
 std::vector<Pose> cameraPoses(const std::vector<CloneObservation>& observations, const Pose& T_I_C);
 
@@ -101,13 +109,15 @@ Vec2 projectInverseDepth(const Pose& T_Ci_A, const Vec3& alpha_beta_rho, Mat23* 
 /// unusable); no other check is done here.
 TriangulationResult refineInverseDepth(const std::vector<Pose>& T_G_C, const std::vector<Vec2>& xy,
                                        int anchor_index, const Vec3& p_A_f_init,
-                                       const TriangulationOptions& options);
+                                       const TriangulationOptions& options,
+                                       TriangulationScratch* scratch = nullptr);
 
 /// The full pipeline: cameraPoses, triangulateLinear, refineInverseDepth, then
 /// the checks in every view (depth range, baseline ratio, reprojection error).
 /// Returns p_G_f with kOk, or the first reason for rejection.
 TriangulationResult triangulateFeature(const std::vector<CloneObservation>& observations, const Pose& T_I_C,
                                        const TriangulationOptions& options = TriangulationOptions(),
-                                       int anchor_index = 0);
+                                       int anchor_index = 0,
+                                       TriangulationScratch* scratch = nullptr);
 
 }  // namespace skidvio
