@@ -8,6 +8,7 @@
 
 #include "core/sample_window.h"
 #include "filter/camera_time_offset.h"
+#include "filter/feature_elimination.h"
 
 namespace skidvio {
 namespace {
@@ -66,6 +67,9 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
     msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
   }
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
+  // A track spans at most the window and the new clone (feature_elimination.h).
+  if (options_.max_clones + 1 > kMaxFeatureObservations)
+    throw std::invalid_argument("estimator: max_clones must be at most " + std::to_string(kMaxFeatureObservations - 1));
   const XiOptions& k = options_.kinematics;
   validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
   updateSamplingLimits(0);

@@ -12,7 +12,10 @@ namespace {
 constexpr int kC = kPoseDim;  // columns of one clone in H_x: [dtheta; dp]
 using Mat63 = Eigen::Matrix<double, kC, 3>;
 using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-using MatX4 = Eigen::Matrix<double, Eigen::Dynamic, 4>;
+// [H_f r] of one track, its rows bounded at compile time by the longest
+// track (kMaxFeatureObservations): Eigen's Householder steps then keep their
+// temporaries on the stack, not the heap.
+using BoundedX4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::ColMajor, 2 * kMaxFeatureObservations, 4>;
 
 // Throws unless fj has n >= 2 observations with consistent sizes and every
 // clone column fits a dim x dim matrix.
@@ -27,6 +30,9 @@ int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eig
                                 std::to_string(n) + " clone columns");
   }
   if (rows < 4) throw std::invalid_argument(std::string(who) + ": needs at least 2 observations (4 rows)");
+  if (n > kMaxFeatureObservations)
+    throw std::invalid_argument(std::string(who) + ": more than " + std::to_string(kMaxFeatureObservations) +
+                                " observations");
   for (const int c : columns) {
     if (c < 0 || c + kC > dim) {
       throw std::invalid_argument(std::string(who) + ": clone column " + std::to_string(c) +
@@ -50,9 +56,9 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
   FeatureEliminationScratch& w = scratch != nullptr ? *scratch : local;
   // One Householder QR of [H_f r]: Q^T [H_f r] = [R_f  Q1^T r; 0  *], so the
   // same factorization gives Q1 (the first 3 columns of Q) and Q1^T r.
-  auto Hf_r = w.Hf_r.view<MatX4>(rows);
+  BoundedX4 Hf_r(rows, 4);
   Hf_r << fj.H_f, fj.r;
-  const Eigen::HouseholderQR<Eigen::Ref<MatX4>> qr(Hf_r);  // in place
+  const Eigen::HouseholderQR<Eigen::Ref<BoundedX4>> qr(Hf_r);  // in place
   {
     // Q1 = Q [I_3; 0], applied as to a MatX (dynamic columns) with a fixed
     // workspace: a Dynamic x 3 destination takes other product kernels, whose
@@ -137,15 +143,17 @@ bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const MatX& H_f, con
                                 std::to_string(H_f.cols()) + ", r " + std::to_string(rows));
   }
   if (rows < 4) throw std::invalid_argument("projectedMahalanobisSquared: needs at least 4 rows");
+  if (rows > 2 * kMaxFeatureObservations)
+    throw std::invalid_argument("projectedMahalanobisSquared: more than 2 kMaxFeatureObservations rows");
   const Eigen::LLT<Eigen::Ref<MatX>> llt(C);  // in place
   if (llt.info() != Eigen::Success) return false;
   // Whitened [H_f r]; the least-squares residual of r on H_f in the C^-1 metric
   // is |R(3, 3)| of its QR factor (Q^T [A b] = [R_A  Q1^T b; 0  |b - A y*|; 0  0]
   // up to the sign of that entry), with no cancellation.
-  auto w = scratch->Hf_r.view<MatX4>(rows);
+  BoundedX4 w(rows, 4);
   w << H_f, r;
   llt.matrixL().solveInPlace(w);
-  const Eigen::HouseholderQR<Eigen::Ref<MatX4>> qr(w);  // in place
+  const Eigen::HouseholderQR<Eigen::Ref<BoundedX4>> qr(w);  // in place
   const double rho = qr.matrixQR()(3, 3);
   if (!std::isfinite(rho)) return false;
   *d2 = rho * rho;

@@ -21,10 +21,13 @@
 
 namespace skidvio {
 
+/// Most observations of one track the functions below take: the longest
+/// window (filter.max_clones <= 100) plus the new clone.
+constexpr int kMaxFeatureObservations = 101;
+
 /// Work storage of the functions below, kept by a caller that eliminates a
 /// feature every keyframe (the MSCKF updater) so that they do not allocate.
 struct FeatureEliminationScratch {
-  MatrixBuffer Hf_r;  ///< [H_f r] (2n x 4), factorized in place
   MatrixBuffer Q1;    ///< 2n x 3
   std::vector<Eigen::Matrix<double, kPoseDim, 3>, Eigen::aligned_allocator<Eigen::Matrix<double, kPoseDim, 3>>> U;
 };
@@ -37,7 +40,8 @@ struct FeatureEliminationScratch {
 /// written (diagonal blocks in full): read Lambda as selfadjointView<Lower>().
 /// fj.H_x must be block diagonal as computeFeatureJacobian makes it (its other
 /// blocks are not read). Throws std::invalid_argument on inconsistent sizes, a
-/// column outside Lambda, or fewer than 4 rows (2 observations).
+/// column outside Lambda, fewer than 4 rows (2 observations) or more than
+/// kMaxFeatureObservations observations.
 void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
                           FeatureEliminationScratch* scratch = nullptr);
 
