@@ -8,6 +8,7 @@
 
 #include "core/sample_window.h"
 #include "filter/camera_time_offset.h"
+#include "filter/feature_elimination.h"
 
 namespace skidvio {
 namespace {
@@ -53,6 +54,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       propagator_xi_held_(withoutXiWalk(options.propagation)),
       odometry_(odometryForMode(options.odometry, options.kinematics.mode, options.propagation.use_fej), calibration.T_I_O),
       manifold_(options.manifold),
+      features_(static_cast<std::size_t>(options.max_clones) + 1),  // a track's longest: the whole window
       xi_observability_(options.kinematics.degeneracy_window_s, options.kinematics.degeneracy_min_excitation,
                         XiObservabilityNoise{options.odometry.noise.speed_density, options.propagation.noise.sigma_gyro}),
       divergence_(options.divergence),
@@ -65,6 +67,9 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
     msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
   }
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
+  // A track spans at most the window and the new clone (feature_elimination.h).
+  if (options_.max_clones + 1 > kMaxFeatureObservations)
+    throw std::invalid_argument("estimator: max_clones must be at most " + std::to_string(kMaxFeatureObservations - 1));
   const XiOptions& k = options_.kinematics;
   validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
   updateSamplingLimits(0);
@@ -589,15 +594,14 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
       features_.add(f.feature_id, t, *xy);
     }
   }
-  std::vector<FeatureTrack> tracks = features_.takeLost(t);
+  std::vector<const FeatureTrack*>& tracks = msckf_tracks_;
+  tracks.clear();
+  features_.takeLost(t, &tracks);
   const bool window_full = static_cast<int>(state_->clones().size()) > options_.max_clones;
   const TimeNs oldest = state_->clones().begin()->first;
-  if (window_full) {
-    std::vector<FeatureTrack> spanning = features_.takeObservedAt(oldest);
-    tracks.insert(tracks.end(), std::make_move_iterator(spanning.begin()), std::make_move_iterator(spanning.end()));
-  }
+  if (window_full) features_.takeObservedAt(oldest, &tracks);
   if (msckf_ && !tracks.empty()) {
-    msckf = msckf_->update(*state_, std::move(tracks));
+    msckf = msckf_->update(*state_, tracks);
     counters_.msckf_features_used += msckf.used;
     counters_.msckf_gated_out += msckf.gated_out;
     counters_.msckf_triangulation_failed += msckf.triangulation_failed;
@@ -606,6 +610,8 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
       event(t, "MSCKF update failed");
     }
   }
+  tracks.clear();
+  features_.recycleTaken();
   if (window_full) {
     state_->marginalizeClone(oldest);
     features_.removeCloneTime(oldest);
@@ -678,7 +684,7 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
     s.P_m = prior.P_m;
   }
   state_ = std::make_unique<State>(s);
-  features_ = FeatureDatabase();
+  features_.clear();
   last_keyframe_ns_ = s.t_ns;
 }
 

@@ -7,8 +7,10 @@
 /// (State::updateInformation).
 #include <vector>
 
+#include "core/matrix_buffer.h"
 #include "filter/chi_square.h"
 #include "filter/feature_database.h"
+#include "filter/feature_elimination.h"
 #include "filter/state.h"
 #include "filter/triangulation.h"
 
@@ -62,6 +64,10 @@ class MsckfUpdater {
 
   /// Updates `state` with `tracks` (consumed: each track is used once).
   MsckfStats update(State& state, std::vector<FeatureTrack> tracks) const;
+  /// The same with tracks owned by the caller (the estimator's
+  /// FeatureDatabase); reorders `tracks`, longest first. Once the workspace
+  /// has grown to the window, it does not allocate.
+  MsckfStats update(State& state, std::vector<const FeatureTrack*>& tracks) const;
 
   /// Re-linearizes the clones of `state` whose correction since their first
   /// estimate exceeds MsckfOptions::fej_reset_correction_m (all of them at 0,
@@ -84,6 +90,16 @@ class MsckfUpdater {
     MatX Lambda;    ///< normal equations of the stacked projected measurement
     VecX g;
     InformationUpdateScratch update;
+    std::vector<StateBlock> blocks;     ///< the clones' blocks, in time order
+    std::vector<TimeNs> column_times;   ///< their times: column 6 k is clone column_times[k]
+    std::vector<TimeNs> relinearized;   ///< relinearizeClones
+    // Of one track:
+    std::vector<CloneObservation> obs;
+    std::vector<Pose> fej;
+    std::vector<int> columns;
+    TriangulationScratch triangulation;
+    MatrixBuffer C;  ///< residual covariance of the gate
+    FeatureEliminationScratch elimination;
   };
   mutable Workspace work_;
 };
