@@ -123,6 +123,12 @@ double ChiSquareTable::threshold(int dof) const {
   return chiSquareQuantile(dof, probability_);
 }
 
+namespace {
+constexpr int kStackDim = 12;
+using StackMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDim, kStackDim>;
+using StackVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kStackDim, 1>;
+}  // namespace
+
 ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& table, double multiplier) {
   if (r.size() == 0) throw std::invalid_argument("chiSquareTest: empty residual");
   if (S.rows() != r.size() || S.cols() != r.size()) {
@@ -131,11 +137,20 @@ ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& 
   }
   ChiSquareTest test;
   test.threshold = multiplier * table.threshold(static_cast<int>(r.size()));
-  const Eigen::LLT<MatX> llt(S);
-  if (llt.info() != Eigen::Success) return test;
-  // r^T S^-1 r = |L^-1 r|^2 with S = L L^T.
-  const VecX w = llt.matrixL().solve(r);
-  test.mahalanobis_squared = w.squaredNorm();
+  // r^T S^-1 r = |L^-1 r|^2 with S = L L^T. The odometry's 6 and the
+  // manifold's 3 rows, gated at every keyframe, on the stack (issue 21: no
+  // heap in the hot path); the MSCKF's longer residuals on the heap.
+  bool factored = false;
+  if (r.size() <= kStackDim) {
+    const Eigen::LLT<StackMat> llt(S);
+    factored = llt.info() == Eigen::Success;
+    if (factored) test.mahalanobis_squared = StackVec(llt.matrixL().solve(r)).squaredNorm();
+  } else {
+    const Eigen::LLT<MatX> llt(S);
+    factored = llt.info() == Eigen::Success;
+    if (factored) test.mahalanobis_squared = VecX(llt.matrixL().solve(r)).squaredNorm();
+  }
+  if (!factored) return test;
   test.covariance_ok = std::isfinite(test.mahalanobis_squared);
   test.passed = test.covariance_ok && test.mahalanobis_squared <= test.threshold;
   return test;

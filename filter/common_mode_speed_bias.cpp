@@ -32,7 +32,8 @@ CommonModeSpeedNoise commonModeSpeedNoise(const OdometryIncrement& increment, co
   return out;
 }
 
-VecX commonModeBiasCorrection(const MatX& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise) {
+VecX commonModeBiasCorrection(const Eigen::Ref<const MatX>& P_x_xi, const Mat6& S, const CommonModeSpeedNoise& noise) {
+  // Fixed-size S and a view of P's columns: no heap but the result (issue 21).
   const Vec6 S_inv_g = S.ldlt().solve(noise.d_r_d_c);
   return P_x_xi * (noise.d_H_xi_d_c.transpose() * S_inv_g) * noise.variance;
 }

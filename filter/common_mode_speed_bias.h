@@ -38,6 +38,6 @@ CommonModeSpeedNoise commonModeSpeedNoise(const OdometryIncrement& increment, co
 /// The correction that removes E[dx]: + P_x_xi G^T S^-1 g sigma_c^2, where
 /// P_x_xi holds the columns of P for xi (every state row) and S is the
 /// update's innovation covariance (6x6).
-VecX commonModeBiasCorrection(const MatX& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise);
+VecX commonModeBiasCorrection(const Eigen::Ref<const MatX>& P_x_xi, const Mat6& S, const CommonModeSpeedNoise& noise);
 
 }  // namespace skidvio

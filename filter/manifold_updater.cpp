@@ -115,7 +115,9 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
     H << manifoldCloneJacobianWithoutGlobalXyYaw(res.H_clone, clone.T_G_I.R), res.H_m;
   else
     H << res.H_clone, res.H_m;
-  std::vector<StateBlock> blocks = {clone.block(), state.manifoldBlock()};
+  std::vector<StateBlock> blocks;
+  blocks.reserve(3);  // room for t_d's block too: one allocation (issue 21)
+  blocks = {clone.block(), state.manifoldBlock()};
   addKeyTimeColumn(state, H, blocks);  // the surface holds the pose at the key
   const double var_p = options_.sigma_position_m * options_.sigma_position_m;
   const double var_n = options_.sigma_normal_rad * options_.sigma_normal_rad;

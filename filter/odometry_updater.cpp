@@ -54,7 +54,9 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
 
   MatX H(6, 6 + 6 + 5);
   H << res.H_clone0, res.H_clone1, res.H_xi;
-  std::vector<StateBlock> blocks = {c0.block(), c1.block(), State::xiBlock()};
+  std::vector<StateBlock> blocks;
+  blocks.reserve(4);  // room for t_d's block too: one allocation (issue 21)
+  blocks = {c0.block(), c1.block(), State::xiBlock()};
   addKeyTimeColumn(state, H, blocks);  // the wheels drive between the keys, not the capture times
   const MatX R = inc.covariance;
   MatX S = state.projectCovariance(H, blocks) + R;
@@ -124,7 +126,7 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   // Taken from P and S before the update (S again: a xi release above changed P), applied after it.
   const VecX bias_correction =
       common_mode ? commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim),
-                                             released ? MatX(state.projectCovariance(H, blocks) + R) : S, *common_mode)
+                                             released ? Mat6(state.projectCovariance(H, blocks) + R) : Mat6(S), *common_mode)
                   : VecX();
   const bool updated = state.update(H, blocks, r, R).ok();
   if (updated && common_mode) state.boxplusInPlace(bias_correction);
