@@ -303,3 +303,41 @@ TEST_CASE("bearing reprojection and host factors: zero at the truth, Jacobians m
     checkFactorJacobians(host, {vectorValue(off)}, 1e-6, 1e-6, "host bearing");
   }
 }
+
+TEST_CASE("linear cost term: the given gradient at any point, Jacobian matches numerical differentiation", "[ba][odometry]") {
+  const Vec5 gradient = (Vec5() << 0.3, -1.2, 0.0, 2.5, 0.7).finished();
+  const Vec5 x_ref = (Vec5() << 0.0, 0.28, -0.28, 1.0, 1.0).finished();
+  const LinearCostTerm term(gradient, x_ref);
+  for (const Vec5& dx : {Vec5(Vec5::Zero()), Vec5((Vec5() << 0.01, -0.02, 0.03, -0.05, 0.04).finished())}) {
+    const Vec5 x = x_ref + dx;
+    checkFactorJacobians(term, {vectorValue(x)}, 1e-6, 1e-6, "linear cost");
+    // The cost's gradient e * de/dx: the given one, up to the 1e-6 curvature.
+    const VecX e = evaluateResidual(term, {vectorValue(x)});
+    const std::vector<MatX> J = skidvio::test::analyticTangentJacobians(term, {vectorValue(x)});
+    const Vec5 cost_gradient = J[0].transpose() * e;
+    CHECK((cost_gradient - gradient).norm() < 1e-5 * gradient.norm());
+  }
+}
+
+TEST_CASE("common-mode compensation gradient cancels the filter's expected bias term", "[ba][odometry]") {
+  // The filter's correction with P_x_xi = I and S = W^-1 is G^T W g sigma_c^2,
+  // the spurious expected xi gradient of the factor; the BA's term is its negative.
+  std::vector<WheelSample> wheels;
+  for (int i = 0; i <= 20; ++i) wheels.push_back({fromSeconds(i / 100.0), 0.9, 1.1});
+  Xi xi_lin;
+  xi_lin << 0.02, 0.30, -0.29, 0.95, 0.97;
+  OdometryNoise noise;
+  OdometryIncrement inc = preintegrateWheels(wheels, 0, fromSeconds(0.2), xi_lin, noise);
+  inc.t_begin_ns = 0;
+  inc.t_end_ns = fromSeconds(0.2);
+  const Vec2 o = denoisedSpeeds(wheels, inc, Log(inc.T_Ob_Oe.R).z());
+  const CommonModeSpeedNoise cm = commonModeSpeedNoise(inc, o, noise.speed_density);
+  const OdometryFactor factor(inc, Pose(), 1e-3);
+  const Mat6 W = factor.sqrtInformation().transpose() * factor.sqrtInformation();
+  const VecX filter_correction = commonModeBiasCorrection(MatX::Identity(5, 5), W.inverse(), cm);
+  const Vec5 gradient = commonModeCompensationGradient(cm, factor.sqrtInformation());
+  REQUIRE(gradient.norm() > 0.0);
+  CHECK((gradient + filter_correction).norm() < 1e-9 * gradient.norm());
+  // Both alphas' gradients point the same way (the bias shrinks them together).
+  CHECK(gradient(XiIndex::alpha_l) * gradient(XiIndex::alpha_r) > 0.0);
+}

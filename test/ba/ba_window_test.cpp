@@ -71,6 +71,8 @@ CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_o
   w.propagator = std::make_unique<ImuPropagator>(options.propagation);
   w.window = std::make_unique<SlidingWindow>(windowOptions(options, ba, circleCalibration(drive), 0.1), *w.propagator,
                                              drive.T_I_O, drive.T_I_C);
+  // Noiseless wheels: what BaEstimator's wheel-noise meter measures, so no common-mode compensation.
+  w.window->setMeasuredSpeedDensity(0.0);
   const std::vector<ImuSample> imu = drive.imu(duration_s + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration_s + 0.5);
   startAtTruth(*w.window, drive, options);
@@ -120,6 +122,7 @@ TEST_CASE("BA window on noiseless data: every solve returns to the truth from a 
   const Calibration calib = circleCalibration(drive);
   const ImuPropagator propagator(options.propagation);
   SlidingWindow window(windowOptions(options, ba, calib, 0.1), propagator, drive.T_I_O, drive.T_I_C);
+  window.setMeasuredSpeedDensity(0.0);  // noiseless wheels, as BaEstimator's wheel-noise meter measures them
   const double duration = 6.0, dt_kf = 0.3;
   const std::vector<ImuSample> imu = drive.imu(duration + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration + 0.5);
@@ -304,4 +307,28 @@ TEST_CASE("ba estimator keys: window_keyframes is the window, covariance the sig
   CHECK(small.back().P_O.isZero());
   // (sparse_schur chooses Ceres's linear solver, the same solution either way;
   // prior_fej: test/ba/marginalization_test.cpp, "FEJ point kept".)
+}
+
+TEST_CASE("ba window: the odometry factor's common-mode compensation term follows the key and the measured noise",
+          "[ba][window][odometry]") {
+  const test::CircleDrive drive;
+  auto compensation = [&](bool enabled, std::optional<double> measured_density) {
+    EstimatorOptions options = circleOptions(drive);
+    options.odometry.common_mode_bias_compensation = enabled;
+    const ImuPropagator propagator(options.propagation);
+    SlidingWindow window(windowOptions(options, BaOptions(), circleCalibration(drive), 0.1), propagator, drive.T_I_O,
+                         drive.T_I_C);
+    if (measured_density) window.setMeasuredSpeedDensity(*measured_density);
+    startAtTruth(window, drive, options);
+    window.addKeyframe(fromSeconds(0.3), drive.imu(1.0), drive.wheels(1.0));
+    const LinearCostTerm* term = window.newest().odometry_compensation.get();
+    return term ? term->gradient().norm() : 0.0;
+  };
+  const double configured = compensation(true, std::nullopt);
+  CHECK(configured > 0.0);
+  CHECK(compensation(false, std::nullopt) == 0.0);
+  CHECK(compensation(true, 0.0) == 0.0);
+  // The variance goes with the density squared: half the density, a quarter of the term.
+  const double half = compensation(true, 0.5 * OdometryNoise().speed_density);
+  CHECK(half == Approx(0.25 * configured).epsilon(1e-6));
 }

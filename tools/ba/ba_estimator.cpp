@@ -31,6 +31,7 @@ WindowOptions windowOptions(const EstimatorOptions& o, const BaOptions& ba, cons
   w.sigma_xi_rw = o.propagation.sigma_xi_rw;
   w.odometry_noise = o.odometry.noise;
   w.denoised_xi_jacobian = o.odometry.denoised_xi_jacobian;
+  w.common_mode_bias_compensation = o.odometry.common_mode_bias_compensation;
   w.max_wheel_gap_s = max_wheel_gap_s;
   w.manifold = o.manifold;
   w.zero_velocity = o.zupt;
@@ -81,6 +82,7 @@ void BaEstimator::addWheel(const WheelSample& s) {
     ++counters_.wheel_dropped;
     return;
   }
+  wheel_noise_.add(s);
   // Without a camera the wheels' clock drives the keyframes (wheel-inertial).
   if (initialized() && !options_.use_camera && !pending_) request(s.t_ns, std::nullopt);
 }
@@ -220,6 +222,7 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   if (!window_) {
     startWindow(p.t_ns);
   } else {
+    if (const std::optional<double> density = wheel_noise_.density()) window_->setMeasuredSpeedDensity(*density);
     window_->addKeyframe(p.t_ns, imu_, options_.use_wheels ? wheels_ : kNoWheels);
     if (window_->newest().odometry) {
       ++counters_.odometry_applied;

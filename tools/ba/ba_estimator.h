@@ -27,6 +27,7 @@
 
 #include "filter/estimator.h"
 #include "filter/imu_rate_predictor.h"
+#include "filter/wheel_noise_meter.h"
 #include "tools/ba/ba_options.h"
 
 namespace skidvio::ba {
@@ -103,6 +104,7 @@ class BaEstimator {
   TimeNs last_frame_ns_ = -1;
   ImuRatePredictor imu_rate_;
   ChiSquareTable chi2_;
+  WheelNoiseMeter wheel_noise_;
   int consecutive_odometry_outliers_ = 0;
   std::vector<KeyframeEstimate> estimates_;
   EstimatorCounters counters_;

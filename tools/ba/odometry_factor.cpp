@@ -1,6 +1,8 @@
 #include "tools/ba/odometry_factor.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
+#include <stdexcept>
 
 #include "tools/ba/ba_parameters.h"
 #include "tools/ba/factor_jacobians.h"
@@ -23,6 +25,26 @@ bool OdometryFactor::Evaluate(double const* const* parameters, double* residuals
   setPoseJacobian<6>(jacobians[0], sqrt_information_ * res.H_clone0);
   setJacobian<6, 5>(jacobians[1], sqrt_information_ * res.H_xi);
   setPoseJacobian<6>(jacobians[2], sqrt_information_ * res.H_clone1);
+  return true;
+}
+
+Vec5 commonModeCompensationGradient(const CommonModeSpeedNoise& noise, const Mat6& sqrt_information) {
+  const Mat65 SG = sqrt_information * noise.d_H_xi_d_c;
+  const Vec6 Sg = sqrt_information * noise.d_r_d_c;
+  return -(SG.transpose() * Sg) * noise.variance;
+}
+
+LinearCostTerm::LinearCostTerm(const VecX& gradient, const VecX& x_ref)
+    : gradient_(gradient), x_ref_(x_ref), K_(std::max(1e3 * gradient.norm(), 1e-150)) {
+  if (gradient.size() != x_ref.size()) throw std::invalid_argument("LinearCostTerm: sizes differ");
+  mutable_parameter_block_sizes()->push_back(static_cast<int>(gradient.size()));
+  set_num_residuals(1);
+}
+
+bool LinearCostTerm::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const Eigen::Map<const VecX> x(parameters[0], x_ref_.size());
+  residuals[0] = K_ + gradient_.dot(x - x_ref_) / K_;
+  if (jacobians && jacobians[0]) Eigen::Map<VecX>(jacobians[0], x_ref_.size()) = gradient_ / K_;
   return true;
 }
 

@@ -9,6 +9,7 @@
 /// Parameters: pose_i, xi_i, pose_j.
 #include <ceres/sized_cost_function.h>
 
+#include "filter/common_mode_speed_bias.h"
 #include "filter/odometry_residual.h"
 
 namespace skidvio::ba {
@@ -23,11 +24,40 @@ class OdometryFactor : public ceres::SizedCostFunction<6, 7, 5, 7> {
   OdometryFactor(const OdometryIncrement& increment, const Pose& T_I_O, double floor_sigma = 0.0);
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
   const OdometryIncrement& increment() const { return increment_; }
+  /// The whitening of the residual (6x6, with the floor).
+  const Mat6& sqrtInformation() const { return sqrt_information_; }
 
  private:
   OdometryIncrement increment_;
   Pose T_I_O_;
   Mat6 sqrt_information_;
+};
+
+/// The BA's form of the filter's common-mode speed bias compensation
+/// (filter/common_mode_speed_bias.h, docs/odometry_constraint.md): the noise c
+/// of the interval's mean wheel speed is in both the factor's xi Jacobian
+/// (H_xi = H_xi(0) + G c) and its residual (r = r(0) + g c), so the factor's
+/// gradient on xi, H_xi^T W r, has the expected spurious part G^T W g
+/// sigma_c^2 (W = the factor's information), which shrinks alpha_l and alpha_r
+/// together. Returns the gradient that cancels it, -G^T W g sigma_c^2 (for
+/// LinearCostTerm on the interval's xi).
+Vec5 commonModeCompensationGradient(const CommonModeSpeedNoise& noise, const Mat6& sqrt_information);
+
+/// A cost linear in one block of size N, gradient^T (x - x_ref) + constant,
+/// as the one residual e = K + (gradient / K)^T (x - x_ref): e^2 / 2 has the
+/// gradient `gradient` at x_ref and the curvature gradient gradient^T / K^2,
+/// 1e-6 along the gradient's direction with K = 1e3 |gradient| (nothing
+/// against the information of any block it is put on). The constant K^2 / 2
+/// moves no estimate. Parameters: x.
+class LinearCostTerm : public ceres::CostFunction {
+ public:
+  LinearCostTerm(const VecX& gradient, const VecX& x_ref);
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
+  const VecX& gradient() const { return gradient_; }
+
+ private:
+  VecX gradient_, x_ref_;
+  double K_ = 1.0;
 };
 
 }  // namespace skidvio::ba

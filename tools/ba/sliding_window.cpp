@@ -121,22 +121,32 @@ std::unique_ptr<ImuFactor> SlidingWindow::makeImuFactor(const WindowKeyframe& fr
                                      propagator_.gravity());
 }
 
-std::unique_ptr<OdometryFactor> SlidingWindow::makeOdometryFactor(const WindowKeyframe& from,
-                                                                  const WindowKeyframe& to) const {
+void SlidingWindow::makeOdometryFactor(const WindowKeyframe& from, WindowKeyframe& to) const {
+  to.odometry.reset();
+  to.odometry_compensation.reset();
   const std::vector<WheelSample>& w = to.wheel_samples;
-  if (w.size() < 2) return nullptr;
+  if (w.size() < 2) return;
   OdometryIncrement inc = preintegrateWheels(w, from.t_ns, to.t_ns, xiOf(from), options_.odometry_noise);
   inc.t_begin_ns = from.t_ns;
   inc.t_end_ns = to.t_ns;
-  if (inc.max_gap_s > options_.max_wheel_gap_s) return nullptr;
+  if (inc.max_gap_s > options_.max_wheel_gap_s) return;
+  std::optional<CommonModeSpeedNoise> common_mode;
   if (options_.denoised_xi_jacobian) {
     // The yaw of the keyframes' estimates, not the wheels' (errors in variables,
-    // docs/odometry_constraint.md "Denoised xi Jacobian").
+    // docs/odometry_constraint.md "Denoised xi Jacobian"), as the filter's update.
     const Mat3 R_G_O0 = poseFromParams(from.pose).R * T_I_O_.R;
     const Mat3 R_G_O1 = poseFromParams(to.pose).R * T_I_O_.R;
-    inc.d_pose_d_xi = denoisedXiJacobian(w, inc, Log(R_G_O0.transpose() * R_G_O1).z());
+    const Vec2 o = denoisedSpeeds(w, inc, Log(R_G_O0.transpose() * R_G_O1).z());
+    inc.d_pose_d_xi = constantSpeedIncrement(inc, o).d_pose_d_xi;
+    if (options_.common_mode_bias_compensation)
+      common_mode = commonModeSpeedNoise(inc, o, std::min(options_.odometry_noise.speed_density, measured_speed_density_));
   }
-  return std::make_unique<OdometryFactor>(inc, T_I_O_, options_.ba.odometry_floor_sigma);
+  to.odometry = std::make_unique<OdometryFactor>(inc, T_I_O_, options_.ba.odometry_floor_sigma);
+  if (common_mode) {
+    const Vec5 gradient = commonModeCompensationGradient(*common_mode, to.odometry->sqrtInformation());
+    if (gradient.allFinite() && gradient.norm() > 0.0)
+      to.odometry_compensation = std::make_unique<LinearCostTerm>(gradient, inc.xi_lin);
+  }
 }
 
 void SlidingWindow::addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels) {
@@ -150,7 +160,7 @@ void SlidingWindow::addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, 
   std::copy(prev.xi, prev.xi + kXiSize, kf->xi);
   const double dt = toSeconds(t_ns - prev.t_ns);
   kf->imu = makeImuFactor(prev, *kf);
-  kf->odometry = makeOdometryFactor(prev, *kf);
+  makeOdometryFactor(prev, *kf);
   if (options_.mode == KinematicsMode::kXi) kf->xi_walk = std::make_unique<XiRandomWalkFactor>(options_.sigma_xi_rw, dt);
   if (options_.manifold.enabled && prev.manifold) {
     // The new anchor on the surface under the predicted odometer origin (c = 0
@@ -249,6 +259,7 @@ void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>
     WindowKeyframe& prev = *keyframes_[k - 1];
     if (kf.imu) add(kf.imu.get(), nullptr, {poseBlock(prev), speedBiasBlock(prev), poseBlock(kf), speedBiasBlock(kf)});
     if (kf.odometry) add(kf.odometry.get(), odometry_loss_.get(), {poseBlock(prev), xiBlock(prev), poseBlock(kf)});
+    if (kf.odometry_compensation) add(kf.odometry_compensation.get(), nullptr, {xiBlock(prev)});
     if (kf.xi_walk) add(kf.xi_walk.get(), xi_walk_loss_.get(), {xiBlock(prev), xiBlock(kf)});
     if (kf.m_walk) add(kf.m_walk.get(), nullptr, {manifoldBlock(prev), manifoldBlock(kf)});
   }
@@ -287,7 +298,7 @@ int SlidingWindow::relinearize() {
     }
     if (kf.odometry &&
         (xiOf(prev) - kf.odometry->increment().xi_lin).cwiseAbs().maxCoeff() > options_.ba.relinearize_xi) {
-      kf.odometry = makeOdometryFactor(prev, kf);
+      makeOdometryFactor(prev, kf);
       ++count;
     }
   }
@@ -450,6 +461,7 @@ void SlidingWindow::marginalizeOldest() {
   }
   next.imu.reset();
   next.odometry.reset();
+  next.odometry_compensation.reset();
   next.xi_walk.reset();
   next.m_walk.reset();
   prior_ = std::move(prior);

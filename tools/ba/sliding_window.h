@@ -17,6 +17,7 @@
 #include <ceres/loss_function.h>
 
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <unordered_map>
@@ -46,6 +47,8 @@ struct WindowOptions {
   Vec5 sigma_xi_rw = Vec5::Constant(1e-3);  ///< per sqrt(s) (PropagatorParams::sigma_xi_rw)
   OdometryNoise odometry_noise;
   bool denoised_xi_jacobian = true;         ///< OdometryUpdateOptions::denoised_xi_jacobian
+  /// OdometryUpdateOptions::common_mode_bias_compensation (with the denoised Jacobian)
+  bool common_mode_bias_compensation = true;
   double max_wheel_gap_s = 0.1;             ///< a wheel-sample gap above this skips the odometry factor
   ManifoldOptions manifold;                 ///< enabled, sigmas, random walk
   ZeroVelocityOptions zero_velocity;
@@ -65,6 +68,9 @@ struct WindowKeyframe {
   std::unique_ptr<ImuFactor> imu;            ///< from the previous keyframe
   std::vector<ImuSample> imu_samples;        ///< that interval's, for re-preintegration
   std::unique_ptr<OdometryFactor> odometry;  ///< null without wheel data or across a wheel gap
+  /// On the previous keyframe's xi: cancels the odometry factor's common-mode
+  /// speed bias (commonModeCompensationGradient); null without it.
+  std::unique_ptr<LinearCostTerm> odometry_compensation;
   std::vector<WheelSample> wheel_samples;
   std::unique_ptr<XiRandomWalkFactor> xi_walk;
   std::unique_ptr<ManifoldRandomWalkFactor> m_walk;
@@ -125,6 +131,9 @@ class SlidingWindow {
   /// in quadrature, so the intervals since can take a new xi. False if there
   /// is no such walk factor.
   bool releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma);
+  /// The wheel-speed white-noise density measured in the stream (filter/wheel_noise_meter.h):
+  /// the common-mode compensation of the next odometry factors uses the smaller of it and the configured one.
+  void setMeasuredSpeedDensity(double density) { measured_speed_density_ = density; }
   /// Marginalizes the oldest keyframe and the landmarks it hosts into the prior.
   void marginalizeOldest();
 
@@ -155,7 +164,8 @@ class SlidingWindow {
   void appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const;
   /// `term`, with first-estimate Jacobians when it touches a block of the prior (ba.prior_fej).
   ResidualTerm withFirstEstimates(ResidualTerm term) const;
-  std::unique_ptr<OdometryFactor> makeOdometryFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
+  /// to.odometry (and to.odometry_compensation) from the wheels of the interval, at from's xi.
+  void makeOdometryFactor(const WindowKeyframe& from, WindowKeyframe& to) const;
   std::unique_ptr<ImuFactor> makeImuFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
   int relinearize();
   void triangulateTracks();
@@ -168,6 +178,7 @@ class SlidingWindow {
   XiDirectionManifold xi_direction_manifold_;
   std::unique_ptr<ceres::LossFunction> reprojection_loss_, odometry_loss_, xi_walk_loss_;
   double shared_xi_[kXiSize] = {};  ///< the ordinary modes' xi
+  double measured_speed_density_ = std::numeric_limits<double>::infinity();
   std::deque<std::unique_ptr<WindowKeyframe>> keyframes_;
   std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>> landmarks_;
   /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
