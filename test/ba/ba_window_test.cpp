@@ -332,3 +332,48 @@ TEST_CASE("ba window: the odometry factor's common-mode compensation term follow
   const double half = compensation(true, 0.5 * OdometryNoise().speed_density);
   CHECK(half == Approx(0.25 * configured).epsilon(1e-6));
 }
+
+TEST_CASE("ba window: the factors on the prior's keyframe take its pose and speed-bias at their first estimates",
+          "[ba][window][fej]") {
+  // The global yaw moves the velocities with the poses (e_z x v): an IMU factor
+  // with the prior's pose at its first estimate and its velocity at the
+  // current value gained yaw information.
+  const test::CircleDrive drive;
+  const EstimatorOptions options = circleOptions(drive);
+  BaOptions ba;
+  ba.window_keyframes = 3;
+  const ImuPropagator propagator(options.propagation);
+  SlidingWindow window(windowOptions(options, ba, circleCalibration(drive), 0.1), propagator, drive.T_I_O,
+                       drive.T_I_C);
+  window.setMeasuredSpeedDensity(0.0);
+  startAtTruth(window, drive, options);
+  const std::vector<ImuSample> imu = drive.imu(3.0);
+  const std::vector<WheelSample> wheels = drive.wheels(3.0);
+  for (int k = 1; k <= 5; ++k) {
+    window.addKeyframe(fromSeconds(0.3 * k), imu, wheels);
+    window.solve();
+    if (static_cast<int>(window.size()) > ba.window_keyframes) window.marginalizeOldest();
+  }
+  REQUIRE(window.prior() != nullptr);
+  WindowKeyframe& oldest = const_cast<WindowKeyframe&>(window.keyframe(0));
+  REQUIRE(window.prior()->linearizationPointOf(oldest.speed_bias) != nullptr);
+  // The IMU factor from the oldest keyframe: its residual and its Jacobian on
+  // the oldest pose (skew(R_i^T u), u with the oldest's velocity).
+  auto evaluate = [&](Eigen::Matrix<double, 15, 7, Eigen::RowMajor>* J_pose, Vec15* r) {
+    for (const ResidualTerm& t : window.terms()) {
+      if (t.blocks.size() != 4 || t.blocks[0].x != oldest.pose || t.blocks[2].x != window.keyframe(1).pose) continue;
+      std::vector<const double*> params;
+      for (const ParameterBlock& b : t.blocks) params.push_back(b.x);
+      double* jacobians[4] = {J_pose->data(), nullptr, nullptr, nullptr};
+      return t.cost->Evaluate(params.data(), r->data(), jacobians);
+    }
+    return false;
+  };
+  Eigen::Matrix<double, 15, 7, Eigen::RowMajor> J_before, J_after;
+  Vec15 r_before, r_after;
+  REQUIRE(evaluate(&J_before, &r_before));
+  oldest.speed_bias[SpeedBias::kVel] += 0.2;  // the oldest's velocity moves from its first estimate
+  REQUIRE(evaluate(&J_after, &r_after));
+  CHECK((r_after - r_before).norm() > 1e-3);     // the residual at the current values
+  CHECK((J_after - J_before).norm() < 1e-12);  // the Jacobians at the first estimates
+}

@@ -237,10 +237,14 @@ ResidualTerm SlidingWindow::withFirstEstimates(ResidualTerm term) const {
   std::vector<const double*> points;
   bool any = false;
   for (const ParameterBlock& b : term.blocks) {
-    // Poses only: the unobservable directions (global position and yaw) are
-    // theirs; xi, biases and m linearized at a bad first estimate (xi starts
-    // 0.2 off) bias the window instead.
-    const std::vector<double>* x_lin = b.manifold == &pose_manifold_ ? prior_->linearizationPointOf(b.x) : nullptr;
+    // Poses and speed-biases: the unobservable directions (global position
+    // and yaw) move the poses and, by the yaw, the velocities (e_z x v); with
+    // the velocities at their current values beside the poses' first
+    // estimates the window gained yaw information (docs/ba.md). xi and m
+    // linearized at a bad first estimate (xi starts 0.2 off) bias the window instead.
+    const bool first_estimate =
+        b.manifold == &pose_manifold_ || (!b.manifold && !b.landmark && b.ambient_size == SpeedBias::kSize);
+    const std::vector<double>* x_lin = first_estimate ? prior_->linearizationPointOf(b.x) : nullptr;
     points.push_back(x_lin ? x_lin->data() : nullptr);
     any |= x_lin != nullptr;
   }
