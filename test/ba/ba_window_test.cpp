@@ -64,7 +64,8 @@ struct CircleWindow {
   SolveReport last;
 };
 
-CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_offset_px = 0.0) {
+// A window of the circle drive with its first keyframe at the truth.
+CircleWindow startedWindow(const BaOptions& ba) {
   const test::CircleDrive drive;
   const EstimatorOptions options = circleOptions(drive);
   CircleWindow w;
@@ -73,9 +74,15 @@ CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_o
                                              drive.T_I_O, drive.T_I_C);
   // Noiseless wheels: what BaEstimator's wheel-noise meter measures, so no common-mode compensation.
   w.window->setMeasuredSpeedDensity(0.0);
+  startAtTruth(*w.window, drive, options);
+  return w;
+}
+
+CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_offset_px = 0.0) {
+  const test::CircleDrive drive;
+  CircleWindow w = startedWindow(ba);
   const std::vector<ImuSample> imu = drive.imu(duration_s + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration_s + 0.5);
-  startAtTruth(*w.window, drive, options);
   w.window->addObservations(undistorted(drive.frame(0.0), *drive.camera));
   for (int k = 1; k * 0.3 <= duration_s + 1e-9; ++k) {
     const double t = k * 0.3;
@@ -190,7 +197,7 @@ TEST_CASE("BA estimator on noiseless data: the estimates stay within the initial
   CHECK(estimator.counters().frames_skipped > 0);
 }
 
-TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the stop's", "[ba][estimator][parked]") {
+TEST_CASE("BA estimator on a parked robot: no drift, a keyframe per still_keyframe_interval_s", "[ba][estimator][parked]") {
   test::CircleDrive drive;
   drive.speed_m_s = 0.0;
   drive.yaw_rate_rad_s = 0.0;
@@ -207,21 +214,30 @@ TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the sto
     s.a_m += Vec3(n(rng), n(rng), n(rng)) * noise.sigma_accel * std::sqrt(imu_rate);
   }
   const std::vector<WheelSample> wheels = drive.wheels(duration);
-  BaEstimator estimator(options, BaOptions(), circleCalibration(drive));
-  feed(estimator, drive, imu, wheels, duration);
-  const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
-  REQUIRE(!estimates.empty());
+  auto run = [&](double still_keyframe_interval_s, std::size_t min_keyframes, std::size_t max_keyframes,
+                 double max_bias_error) {
+    BaOptions ba;
+    ba.still_keyframe_interval_s = still_keyframe_interval_s;
+    BaEstimator estimator(options, ba, circleCalibration(drive));
+    feed(estimator, drive, imu, wheels, duration);
+    const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
+    REQUIRE(!estimates.empty());
+    const KeyframeEstimate& last = estimates.back();
+    INFO("interval " << still_keyframe_interval_s << " s: keyframes " << estimates.size() << ", last at "
+                     << toSeconds(last.t_ns) << " s: position " << last.T_G_O.p.transpose() << ", velocity "
+                     << last.v_G_I.transpose() << ", gyro bias error " << (last.b_g - b_g).norm());
+    CHECK(estimates.size() >= min_keyframes);
+    CHECK(estimates.size() <= max_keyframes);
+    CHECK(estimator.counters().zero_velocity_updates >= static_cast<long>(estimates.size()) - 2);
+    CHECK(toSeconds(last.t_ns) > 60.0);
+    CHECK(last.T_G_O.p.norm() < 0.005);
+    CHECK(last.v_G_I.norm() < 0.005);
+    CHECK((last.b_g - b_g).norm() < max_bias_error);
+  };
   // The first keyframe, the one at the stop, one per 30 s parked.
-  CHECK(estimates.size() <= 4);
-  CHECK(estimator.counters().zero_velocity_updates >= 1);
-  const KeyframeEstimate& last = estimates.back();
-  INFO("keyframes " << estimates.size() << ", last at " << toSeconds(last.t_ns) << " s: position "
-                    << last.T_G_O.p.transpose() << ", velocity " << last.v_G_I.transpose() << ", gyro bias "
-                    << last.b_g.transpose());
-  CHECK(toSeconds(last.t_ns) > 60.0);
-  CHECK(last.T_G_O.p.norm() < 0.005);
-  CHECK(last.v_G_I.norm() < 0.005);
-  CHECK((last.b_g - b_g).norm() < 1e-3);
+  run(30.0, 2, 4, 1e-3);
+  // The default: one per 0.5 s, each with its zero-velocity factor.
+  run(0.5, 120, 135, 1e-4);  // 30 s: 1.4e-4 rad/s off, 0.5 s: 5.7e-5
 }
 
 TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config][keys]") {
@@ -339,14 +355,10 @@ TEST_CASE("ba window: the factors on the prior's keyframe take its pose and spee
   // with the prior's pose at its first estimate and its velocity at the
   // current value gained yaw information.
   const test::CircleDrive drive;
-  const EstimatorOptions options = circleOptions(drive);
   BaOptions ba;
   ba.window_keyframes = 3;
-  const ImuPropagator propagator(options.propagation);
-  SlidingWindow window(windowOptions(options, ba, circleCalibration(drive), 0.1), propagator, drive.T_I_O,
-                       drive.T_I_C);
-  window.setMeasuredSpeedDensity(0.0);
-  startAtTruth(window, drive, options);
+  const CircleWindow w = startedWindow(ba);
+  SlidingWindow& window = *w.window;
   const std::vector<ImuSample> imu = drive.imu(3.0);
   const std::vector<WheelSample> wheels = drive.wheels(3.0);
   for (int k = 1; k <= 5; ++k) {

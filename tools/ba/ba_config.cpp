@@ -24,6 +24,7 @@ void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames());
   in.readPositive("xi_walk_loss_sigma", o.xi_walk_loss_sigma);
   in.readNonNegative("odometry_floor_sigma", o.odometry_floor_sigma);
+  in.readPositive("still_keyframe_interval_s", o.still_keyframe_interval_s);
   in.read("landmark_bearing", o.landmark_bearing);
   in.readInRange("min_observations", o.min_observations, 2, 1000);
   in.readPositive("max_reprojection_error_px", o.max_reprojection_error_px);
@@ -45,6 +46,8 @@ void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.writeEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames(), "none | huber | cauchy");
   out.write("xi_walk_loss_sigma", o.xi_walk_loss_sigma, "sigmas of the whitened xi walk");
   out.write("odometry_floor_sigma", o.odometry_floor_sigma, "m and rad, added to every component of the odometry covariance");
+  out.write("still_keyframe_interval_s", o.still_keyframe_interval_s,
+            "s between the keyframes of a parked robot (at most filter.keyframe.max_still_interval_s)");
   out.write("landmark_bearing", o.landmark_bearing, "estimate the host bearing too ([alpha, beta, rho]), not rho alone");
   out.write("min_observations", o.min_observations, "keyframe observations before a track is a landmark");
   out.write("max_reprojection_error_px", o.max_reprojection_error_px, "px; larger errors are removed after a solve");

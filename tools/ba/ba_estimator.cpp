@@ -179,11 +179,13 @@ KeyframeReason BaEstimator::decide(TimeNs t_ns, bool* still_out) const {
   }
   const KeyframeReason reason = keyframeDecision(motion, options_.keyframes);
   if (reason != KeyframeReason::kNone || !motion.still) return reason;
-  // Parked: one keyframe at the stop (where the filter makes its zero-velocity
-  // updates), then one per max_still_interval_s.
+  // Parked: one keyframe at the stop, then one per ba.still_keyframe_interval_s
+  // (at most filter.keyframe.max_still_interval_s), each with its zero-velocity
+  // factor (the filter makes a zero-velocity update every 0.1 s instead).
   if (!last_keyframe_still_ && motion.elapsed_s >= options_.keyframes.min_interval_s)
     return KeyframeReason::kMaxInterval;
-  if (motion.elapsed_s >= options_.max_still_interval_s) return KeyframeReason::kMaxInterval;
+  if (motion.elapsed_s >= std::min(options_.max_still_interval_s, ba_.still_keyframe_interval_s))
+    return KeyframeReason::kMaxInterval;
   return KeyframeReason::kNone;
 }
 

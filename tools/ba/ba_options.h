@@ -44,6 +44,16 @@ struct BaOptions {
   /// observation a factor with its pixel noise) instead of holding it at the
   /// host's observation (rho alone, as VINS-Mono).
   bool landmark_bearing = false;
+  /// A parked robot gets a keyframe this often (s; at most
+  /// filter.keyframe.max_still_interval_s), each with a zero-velocity factor
+  /// on the mean gyro of its still window (filter.zupt.still_window_s, 0.5 s:
+  /// the windows do not overlap). With one keyframe per 30 s the gyro bias had
+  /// one such factor per stop (sigma 5 mrad/s) where the filter makes ten
+  /// zero-velocity updates a second, and the window took the yaw a
+  /// too-wide track gives the first turns from the bias instead (wheel-inertial
+  /// hills seed 51: b_gz 1.81 -> 1.31 mrad/s when the robot set off after 4 s
+  /// at rest, the filter's 1.83; docs/ba.md "Tuning").
+  double still_keyframe_interval_s = 0.5;
   /// A track becomes a landmark once it has this many keyframe observations
   /// and triangulates (the filter's triangulation and its checks).
   int min_observations = 3;
