@@ -64,16 +64,25 @@ struct CircleWindow {
   SolveReport last;
 };
 
-CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_offset_px = 0.0) {
+// A window of the circle drive with its first keyframe at the truth.
+CircleWindow startedWindow(const BaOptions& ba) {
   const test::CircleDrive drive;
   const EstimatorOptions options = circleOptions(drive);
   CircleWindow w;
   w.propagator = std::make_unique<ImuPropagator>(options.propagation);
   w.window = std::make_unique<SlidingWindow>(windowOptions(options, ba, circleCalibration(drive), 0.1), *w.propagator,
                                              drive.T_I_O, drive.T_I_C);
+  // Noiseless wheels: what BaEstimator's wheel-noise meter measures, so no common-mode compensation.
+  w.window->setMeasuredSpeedDensity(0.0);
+  startAtTruth(*w.window, drive, options);
+  return w;
+}
+
+CircleWindow circleWindow(const BaOptions& ba, double duration_s, double pixel_offset_px = 0.0) {
+  const test::CircleDrive drive;
+  CircleWindow w = startedWindow(ba);
   const std::vector<ImuSample> imu = drive.imu(duration_s + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration_s + 0.5);
-  startAtTruth(*w.window, drive, options);
   w.window->addObservations(undistorted(drive.frame(0.0), *drive.camera));
   for (int k = 1; k * 0.3 <= duration_s + 1e-9; ++k) {
     const double t = k * 0.3;
@@ -120,6 +129,7 @@ TEST_CASE("BA window on noiseless data: every solve returns to the truth from a 
   const Calibration calib = circleCalibration(drive);
   const ImuPropagator propagator(options.propagation);
   SlidingWindow window(windowOptions(options, ba, calib, 0.1), propagator, drive.T_I_O, drive.T_I_C);
+  window.setMeasuredSpeedDensity(0.0);  // noiseless wheels, as BaEstimator's wheel-noise meter measures them
   const double duration = 6.0, dt_kf = 0.3;
   const std::vector<ImuSample> imu = drive.imu(duration + 0.5);
   const std::vector<WheelSample> wheels = drive.wheels(duration + 0.5);
@@ -187,7 +197,7 @@ TEST_CASE("BA estimator on noiseless data: the estimates stay within the initial
   CHECK(estimator.counters().frames_skipped > 0);
 }
 
-TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the stop's", "[ba][estimator][parked]") {
+TEST_CASE("BA estimator on a parked robot: no drift, a keyframe per still_keyframe_interval_s", "[ba][estimator][parked]") {
   test::CircleDrive drive;
   drive.speed_m_s = 0.0;
   drive.yaw_rate_rad_s = 0.0;
@@ -204,21 +214,30 @@ TEST_CASE("BA estimator on a parked robot: no drift, no keyframes beyond the sto
     s.a_m += Vec3(n(rng), n(rng), n(rng)) * noise.sigma_accel * std::sqrt(imu_rate);
   }
   const std::vector<WheelSample> wheels = drive.wheels(duration);
-  BaEstimator estimator(options, BaOptions(), circleCalibration(drive));
-  feed(estimator, drive, imu, wheels, duration);
-  const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
-  REQUIRE(!estimates.empty());
+  auto run = [&](double still_keyframe_interval_s, std::size_t min_keyframes, std::size_t max_keyframes,
+                 double max_bias_error) {
+    BaOptions ba;
+    ba.still_keyframe_interval_s = still_keyframe_interval_s;
+    BaEstimator estimator(options, ba, circleCalibration(drive));
+    feed(estimator, drive, imu, wheels, duration);
+    const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
+    REQUIRE(!estimates.empty());
+    const KeyframeEstimate& last = estimates.back();
+    INFO("interval " << still_keyframe_interval_s << " s: keyframes " << estimates.size() << ", last at "
+                     << toSeconds(last.t_ns) << " s: position " << last.T_G_O.p.transpose() << ", velocity "
+                     << last.v_G_I.transpose() << ", gyro bias error " << (last.b_g - b_g).norm());
+    CHECK(estimates.size() >= min_keyframes);
+    CHECK(estimates.size() <= max_keyframes);
+    CHECK(estimator.counters().zero_velocity_updates >= static_cast<long>(estimates.size()) - 2);
+    CHECK(toSeconds(last.t_ns) > 60.0);
+    CHECK(last.T_G_O.p.norm() < 0.005);
+    CHECK(last.v_G_I.norm() < 0.005);
+    CHECK((last.b_g - b_g).norm() < max_bias_error);
+  };
   // The first keyframe, the one at the stop, one per 30 s parked.
-  CHECK(estimates.size() <= 4);
-  CHECK(estimator.counters().zero_velocity_updates >= 1);
-  const KeyframeEstimate& last = estimates.back();
-  INFO("keyframes " << estimates.size() << ", last at " << toSeconds(last.t_ns) << " s: position "
-                    << last.T_G_O.p.transpose() << ", velocity " << last.v_G_I.transpose() << ", gyro bias "
-                    << last.b_g.transpose());
-  CHECK(toSeconds(last.t_ns) > 60.0);
-  CHECK(last.T_G_O.p.norm() < 0.005);
-  CHECK(last.v_G_I.norm() < 0.005);
-  CHECK((last.b_g - b_g).norm() < 1e-3);
+  run(30.0, 2, 4, 1e-3);
+  // The default: one per 0.5 s, each with its zero-velocity factor.
+  run(0.5, 120, 135, 1e-4);  // 30 s: 1.4e-4 rad/s off, 0.5 s: 5.7e-5
 }
 
 TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config][keys]") {
@@ -304,4 +323,69 @@ TEST_CASE("ba estimator keys: window_keyframes is the window, covariance the sig
   CHECK(small.back().P_O.isZero());
   // (sparse_schur chooses Ceres's linear solver, the same solution either way;
   // prior_fej: test/ba/marginalization_test.cpp, "FEJ point kept".)
+}
+
+TEST_CASE("ba window: the odometry factor's common-mode compensation term follows the key and the measured noise",
+          "[ba][window][odometry]") {
+  const test::CircleDrive drive;
+  auto compensation = [&](bool enabled, std::optional<double> measured_density) {
+    EstimatorOptions options = circleOptions(drive);
+    options.odometry.common_mode_bias_compensation = enabled;
+    const ImuPropagator propagator(options.propagation);
+    SlidingWindow window(windowOptions(options, BaOptions(), circleCalibration(drive), 0.1), propagator, drive.T_I_O,
+                         drive.T_I_C);
+    if (measured_density) window.setMeasuredSpeedDensity(*measured_density);
+    startAtTruth(window, drive, options);
+    window.addKeyframe(fromSeconds(0.3), drive.imu(1.0), drive.wheels(1.0));
+    const LinearCostTerm* term = window.newest().odometry_compensation.get();
+    return term ? term->gradient().norm() : 0.0;
+  };
+  const double configured = compensation(true, std::nullopt);
+  CHECK(configured > 0.0);
+  CHECK(compensation(false, std::nullopt) == 0.0);
+  CHECK(compensation(true, 0.0) == 0.0);
+  // The variance goes with the density squared: half the density, a quarter of the term.
+  const double half = compensation(true, 0.5 * OdometryNoise().speed_density);
+  CHECK(half == Approx(0.25 * configured).epsilon(1e-6));
+}
+
+TEST_CASE("ba window: the factors on the prior's keyframe take its pose and speed-bias at their first estimates",
+          "[ba][window][fej]") {
+  // The global yaw moves the velocities with the poses (e_z x v): an IMU factor
+  // with the prior's pose at its first estimate and its velocity at the
+  // current value gained yaw information.
+  const test::CircleDrive drive;
+  BaOptions ba;
+  ba.window_keyframes = 3;
+  const CircleWindow w = startedWindow(ba);
+  SlidingWindow& window = *w.window;
+  const std::vector<ImuSample> imu = drive.imu(3.0);
+  const std::vector<WheelSample> wheels = drive.wheels(3.0);
+  for (int k = 1; k <= 5; ++k) {
+    window.addKeyframe(fromSeconds(0.3 * k), imu, wheels);
+    window.solve();
+    if (static_cast<int>(window.size()) > ba.window_keyframes) window.marginalizeOldest();
+  }
+  REQUIRE(window.prior() != nullptr);
+  WindowKeyframe& oldest = const_cast<WindowKeyframe&>(window.keyframe(0));
+  REQUIRE(window.prior()->linearizationPointOf(oldest.speed_bias) != nullptr);
+  // The IMU factor from the oldest keyframe: its residual and its Jacobian on
+  // the oldest pose (skew(R_i^T u), u with the oldest's velocity).
+  auto evaluate = [&](Eigen::Matrix<double, 15, 7, Eigen::RowMajor>* J_pose, Vec15* r) {
+    for (const ResidualTerm& t : window.terms()) {
+      if (t.blocks.size() != 4 || t.blocks[0].x != oldest.pose || t.blocks[2].x != window.keyframe(1).pose) continue;
+      std::vector<const double*> params;
+      for (const ParameterBlock& b : t.blocks) params.push_back(b.x);
+      double* jacobians[4] = {J_pose->data(), nullptr, nullptr, nullptr};
+      return t.cost->Evaluate(params.data(), r->data(), jacobians);
+    }
+    return false;
+  };
+  Eigen::Matrix<double, 15, 7, Eigen::RowMajor> J_before, J_after;
+  Vec15 r_before, r_after;
+  REQUIRE(evaluate(&J_before, &r_before));
+  oldest.speed_bias[SpeedBias::kVel] += 0.2;  // the oldest's velocity moves from its first estimate
+  REQUIRE(evaluate(&J_after, &r_after));
+  CHECK((r_after - r_before).norm() > 1e-3);     // the residual at the current values
+  CHECK((J_after - J_before).norm() < 1e-12);  // the Jacobians at the first estimates
 }
