@@ -5,10 +5,12 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <fstream>
 
 #include "support/key_effect_run.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
+#include "tools/run/variant_run.h"
 #include "tools/sim/dataset_export.h"
 
 using namespace skidvio;
@@ -60,4 +62,19 @@ TEST_CASE("without a camera stream both estimators run wheel-inertial, and `esti
   CHECK(ba.size() > 5);  // 0 before
   CHECK(flagged(ba) == 0);
 #endif
+}
+
+TEST_CASE("config_used.yaml of a run without a camera feed says use_camera false", "[tools][config]") {
+  const test::TempDir dir;
+  writeShortStart(dir.path() / "data");
+  const RunConfig config = loadRunConfig((dir.path() / "data" / "config.yaml").string());
+  auto useCameraLine = [&](CameraSource source, const std::string& out) {
+    runIntoFolder(dir.path() / "data", config, source, dir.path() / out, {}, 1.0, false, {});
+    std::ifstream in(dir.path() / out / "config_used.yaml");
+    for (std::string line; std::getline(in, line);)
+      if (line.find("use_camera:") != std::string::npos) return line.substr(line.find_first_not_of(' '));
+    return std::string();
+  };
+  CHECK(useCameraLine(CameraSource::kNone, "none").rfind("use_camera: false", 0) == 0);
+  CHECK(useCameraLine(CameraSource::kAuto, "auto").rfind("use_camera: true", 0) == 0);
 }

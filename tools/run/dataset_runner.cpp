@@ -31,14 +31,6 @@ struct Stream {
   ReadStats stats() const { return reader ? reader->stats() : ReadStats(); }
 };
 
-CameraSource resolveSource(const Dataset& dataset, CameraSource source, const RunConfig& config) {
-  if (source == CameraSource::kAuto)
-    source = dataset.has(DatasetFile::kTracks)   ? CameraSource::kTracks
-             : dataset.has(DatasetFile::kImages) ? CameraSource::kImages
-                                                 : CameraSource::kNone;
-  return config.filter.use_camera ? source : CameraSource::kNone;
-}
-
 CameraFeed feedOf(CameraSource source) {
   return source == CameraSource::kTracks ? CameraFeed::kTracks
          : source == CameraSource::kImages ? CameraFeed::kImages
@@ -92,7 +84,7 @@ template <class AnyEstimator>
 RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource source,
                    const RunCallbacks& callbacks) {
   RunSummary summary;
-  summary.camera_used = resolveSource(dataset, source, config);
+  summary.camera_used = resolveCameraSource(dataset, source, config);
   SensorPipelineOf<AnyEstimator> pipeline(config, feedOf(summary.camera_used),
                                           {callbacks.on_keyframe, callbacks.on_imu_pose, {}});
   TimeOrderedQueue queue(queueOptionsFor(config));
@@ -154,6 +146,14 @@ TimeOrderedQueueOptions queueOptionsFor(const RunConfig& config) {
   o.wheel_offset_ns = fromSeconds(config.base.robot.wheels.time_offset_s);
   o.camera_offset_ns = fromSeconds(config.base.robot.camera.time_offset_s);
   return o;
+}
+
+CameraSource resolveCameraSource(const Dataset& dataset, CameraSource source, const RunConfig& config) {
+  if (source == CameraSource::kAuto)
+    source = dataset.has(DatasetFile::kTracks)   ? CameraSource::kTracks
+             : dataset.has(DatasetFile::kImages) ? CameraSource::kImages
+                                                 : CameraSource::kNone;
+  return config.filter.use_camera ? source : CameraSource::kNone;
 }
 
 RunSummary runDataset(const std::string& dataset_dir, const RunConfig& config, CameraSource source,

@@ -65,6 +65,11 @@ struct RunCallbacks {
 /// (the window is unused offline: the streams are sorted files).
 TimeOrderedQueueOptions queueOptionsFor(const RunConfig& config);
 
+/// The camera input a run of `config` over `dataset` uses: `source`, or with
+/// kAuto the dataset's tracks, else its images, else none; none whenever
+/// `filter.use_camera` is off.
+CameraSource resolveCameraSource(const Dataset& dataset, CameraSource source, const RunConfig& config);
+
 /// Runs `config` over the dataset at `dataset_dir`. Throws InputError for an
 /// unusable dataset or config (naming file and line); faults inside the data
 /// are handled by the estimator and reported in the summary.

@@ -50,7 +50,7 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
                             const std::filesystem::path& out_dir,
                             const std::function<void(const RunProgress&)>& on_progress, double progress_interval_s,
                             bool imu_rate_trajectory, const std::function<bool()>& should_stop) {
-  Dataset(dataset, config.base.dataset.timestamp_policy);  // a missing folder or file throws before any output exists
+  const Dataset checked(dataset, config.base.dataset.timestamp_policy);  // a missing folder or file throws before any output exists
   // One folder, one run: the files of an earlier run into it go first, and
   // INCOMPLETE stays until every output of this one is written, so an
   // interrupted or failed run never looks like a finished one.
@@ -60,6 +60,9 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
                 "skidvio run: started, not finished (interrupted or failed); the files here are partial\n");
   RunOutputs outputs(out_dir, imu_rate_trajectory, imuRateHoldS(config.filter.camera_time_offset));
   RunConfig effective = config;  // runConfigToYaml binds the sections to a mutable config
+  // config_used.yaml says what ran: without a camera feed (`--camera none`,
+  // or none in the dataset) the estimator runs with use_camera off.
+  if (resolveCameraSource(checked, source, config) == CameraSource::kNone) effective.filter.use_camera = false;
   std::optional<WheelTimeOffset> offset_from_data;
   if (config.filter.use_wheels && config.base.robot.wheels.time_offset_from_data) {
     // Read for the measurement and let go: the run itself streams. Used only
