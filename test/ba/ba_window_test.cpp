@@ -272,9 +272,11 @@ TEST_CASE("ba window keys: landmarks, bearing, outliers, iterations, re-lineariz
   CHECK(circleWindow(baWith({}), 0.9).window->landmarkCount() > 3);
   CHECK(circleWindow(baWith({"ba.min_observations=5"}), 0.9).window->landmarkCount() == 0);
   // landmark_bearing: each landmark's host observation becomes a factor of its own.
-  CHECK(lossesOf<HostBearingFactor>(*base.window, 1.0).empty());
-  const CircleWindow bearing = circleWindow(baWith({"ba.landmark_bearing=true"}), 1.8);
-  CHECK(lossesOf<HostBearingFactor>(*bearing.window, 1.0).size() == bearing.window->landmarkCount());
+  // (on by default; off, the bearing is held at the host's observation and no such factor exists).
+  CHECK(lossesOf<HostBearingFactor>(*base.window, 1.0).size() == base.window->landmarkCount());
+  const CircleWindow held = circleWindow(baWith({"ba.landmark_bearing=false"}), 1.8);
+  REQUIRE(held.window->landmarkCount() > 20);
+  CHECK(lossesOf<HostBearingFactor>(*held.window, 1.0).empty());
   // max_reprojection_error_px: an observation 3 px off is kept at 4 px, removed at 1 px.
   CHECK(circleWindow(baWith({}), 1.8, 3.0).last.outliers_removed == 0);
   CHECK(circleWindow(baWith({"ba.max_reprojection_error_px=1"}), 1.8, 3.0).last.outliers_removed >= 1);

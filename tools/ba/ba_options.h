@@ -42,8 +42,11 @@ struct BaOptions {
   double odometry_floor_sigma = 1e-3;
   /// Estimate each landmark's host bearing too ([alpha, beta, rho], the host's
   /// observation a factor with its pixel noise) instead of holding it at the
-  /// host's observation (rho alone, as VINS-Mono).
-  bool landmark_bearing = false;
+  /// host's observation (rho alone, as VINS-Mono), which ignores one pixel
+  /// noise per landmark: held, the BA's position NEES was 20-27 with the camera
+  /// (3.6 without); estimated, 6-11 at better ATE on the tuning seeds 50-53 of
+  /// `short` and `hills` (docs/ba.md "Issue 19, third pass").
+  bool landmark_bearing = true;
   /// A parked robot gets a keyframe this often (s; at most
   /// filter.keyframe.max_still_interval_s), each with a zero-velocity factor
   /// on the mean gyro of its still window (filter.zupt.still_window_s, 0.5 s:
