@@ -244,14 +244,18 @@ TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config]
   const double s = 100.0;  // a residual of 10 sigmas
   auto huber = [](double a, double s) { return 2.0 * a * std::sqrt(s) - a * a; };
   auto cauchy = [](double a, double s) { return a * a * std::log1p(s / (a * a)); };
-  const CircleWindow base = circleWindow(baWith({}), 1.8);
+  // Reprojections of the held-bearing landmarks (the loss is the same with ba.landmark_bearing).
+  const CircleWindow base = circleWindow(baWith({"ba.landmark_bearing=false"}), 1.8);
   REQUIRE(lossesOf<ReprojectionFactor>(*base.window, s).size() > 20);
+  const CircleWindow bearing = circleWindow(baWith({}), 1.8);
+  REQUIRE(lossesOf<BearingReprojectionFactor>(*bearing.window, s).size() > 20);
+  for (double rho : lossesOf<BearingReprojectionFactor>(*bearing.window, s)) CHECK(rho == Approx(huber(1.0, s)));
   REQUIRE(!lossesOf<XiRandomWalkFactor>(*base.window, s).empty());
   for (double rho : lossesOf<ReprojectionFactor>(*base.window, s)) CHECK(rho == Approx(huber(1.0, s)));  // 1 px at 1 px noise
   for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
   for (double rho : lossesOf<XiRandomWalkFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
   REQUIRE(!lossesOf<OdometryFactor>(*base.window, s).empty());
-  const CircleWindow other = circleWindow(baWith({"ba.reprojection_loss=cauchy", "ba.reprojection_loss_px=2",
+  const CircleWindow other = circleWindow(baWith({"ba.landmark_bearing=false", "ba.reprojection_loss=cauchy", "ba.reprojection_loss_px=2",
                                                   "ba.odometry_loss=none", "ba.xi_walk_loss=cauchy",
                                                   "ba.xi_walk_loss_sigma=5"}),
                                           1.8);
@@ -278,8 +282,10 @@ TEST_CASE("ba window keys: landmarks, bearing, outliers, iterations, re-lineariz
   REQUIRE(held.window->landmarkCount() > 20);
   CHECK(lossesOf<HostBearingFactor>(*held.window, 1.0).empty());
   // max_reprojection_error_px: an observation 3 px off is kept at 4 px, removed at 1 px.
-  CHECK(circleWindow(baWith({}), 1.8, 3.0).last.outliers_removed == 0);
-  CHECK(circleWindow(baWith({"ba.max_reprojection_error_px=1"}), 1.8, 3.0).last.outliers_removed >= 1);
+  // (held bearing: with the bearing estimated, no error was above 1 px after this solve.)
+  CHECK(circleWindow(baWith({"ba.landmark_bearing=false"}), 1.8, 3.0).last.outliers_removed == 0);
+  CHECK(circleWindow(baWith({"ba.landmark_bearing=false", "ba.max_reprojection_error_px=1"}), 1.8, 3.0)
+            .last.outliers_removed >= 1);
   // max_iterations: the solve from the perturbed start stops there (Ceres counts the start as one more).
   REQUIRE(base.last.iterations > 2);
   CHECK(circleWindow(baWith({"ba.max_iterations=1"}), 1.8).last.iterations == 2);
