@@ -124,9 +124,23 @@ double ChiSquareTable::threshold(int dof) const {
 }
 
 namespace {
+
+// r^T S^-1 r = |L^-1 r|^2 with S = L L^T, in Mat and Vec storage; false when
+// S is not positive definite.
+template <class Mat, class Vec>
+bool mahalanobisSquared(const VecX& r, const MatX& S, double* out) {
+  const Eigen::LLT<Mat> llt(S);
+  if (llt.info() != Eigen::Success) return false;
+  *out = Vec(llt.matrixL().solve(r)).squaredNorm();
+  return true;
+}
+
+// The odometry's 6 and the manifold's 3 rows, gated at every keyframe, fit on
+// the stack (issue 21: no heap in the hot path); the MSCKF's longer ones not.
 constexpr int kStackDim = 12;
 using StackMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDim, kStackDim>;
 using StackVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kStackDim, 1>;
+
 }  // namespace
 
 ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& table, double multiplier) {
@@ -137,19 +151,9 @@ ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& 
   }
   ChiSquareTest test;
   test.threshold = multiplier * table.threshold(static_cast<int>(r.size()));
-  // r^T S^-1 r = |L^-1 r|^2 with S = L L^T. The odometry's 6 and the
-  // manifold's 3 rows, gated at every keyframe, on the stack (issue 21: no
-  // heap in the hot path); the MSCKF's longer residuals on the heap.
-  bool factored = false;
-  if (r.size() <= kStackDim) {
-    const Eigen::LLT<StackMat> llt(S);
-    factored = llt.info() == Eigen::Success;
-    if (factored) test.mahalanobis_squared = StackVec(llt.matrixL().solve(r)).squaredNorm();
-  } else {
-    const Eigen::LLT<MatX> llt(S);
-    factored = llt.info() == Eigen::Success;
-    if (factored) test.mahalanobis_squared = VecX(llt.matrixL().solve(r)).squaredNorm();
-  }
+  const bool factored = r.size() <= kStackDim
+                            ? mahalanobisSquared<StackMat, StackVec>(r, S, &test.mahalanobis_squared)
+                            : mahalanobisSquared<MatX, VecX>(r, S, &test.mahalanobis_squared);
   if (!factored) return test;
   test.covariance_ok = std::isfinite(test.mahalanobis_squared);
   test.passed = test.covariance_ok && test.mahalanobis_squared <= test.threshold;

@@ -37,9 +37,10 @@ FeatureDatabase::Map::iterator FeatureDatabase::extract(Map::iterator it, std::v
   return next;
 }
 
-void FeatureDatabase::takeLost(TimeNs t_latest, std::vector<const FeatureTrack*>* out) {
+template <class Predicate>
+void FeatureDatabase::takeIf(const Predicate& take, std::vector<const FeatureTrack*>* out) {
   for (auto it = tracks_.begin(); it != tracks_.end();) {
-    if (it->second.clone_times.back() != t_latest) {
+    if (take(it->second)) {
       it = extract(it, &taken_);
       out->push_back(&taken_.back().mapped());  // the node does not move with its handle
     } else {
@@ -48,16 +49,16 @@ void FeatureDatabase::takeLost(TimeNs t_latest, std::vector<const FeatureTrack*>
   }
 }
 
+void FeatureDatabase::takeLost(TimeNs t_latest, std::vector<const FeatureTrack*>* out) {
+  takeIf([&](const FeatureTrack& track) { return track.clone_times.back() != t_latest; }, out);
+}
+
 void FeatureDatabase::takeObservedAt(TimeNs t_oldest, std::vector<const FeatureTrack*>* out) {
-  for (auto it = tracks_.begin(); it != tracks_.end();) {
-    const auto& times = it->second.clone_times;
-    if (std::find(times.begin(), times.end(), t_oldest) != times.end()) {
-      it = extract(it, &taken_);
-      out->push_back(&taken_.back().mapped());
-    } else {
-      ++it;
-    }
-  }
+  takeIf(
+      [&](const FeatureTrack& track) {
+        return std::find(track.clone_times.begin(), track.clone_times.end(), t_oldest) != track.clone_times.end();
+      },
+      out);
 }
 
 void FeatureDatabase::recycleTaken() {

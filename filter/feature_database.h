@@ -60,6 +60,9 @@ class FeatureDatabase {
   using Map = std::unordered_map<std::int64_t, FeatureTrack>;
   /// Removes *it from the map into `into`; returns the next iterator.
   Map::iterator extract(Map::iterator it, std::vector<Map::node_type>* into);
+  /// Moves the tracks `take` holds for into taken_, their pointers into `out`.
+  template <class Predicate>
+  void takeIf(const Predicate& take, std::vector<const FeatureTrack*>* out);
 
   std::size_t max_track_length_;
   Map tracks_;
