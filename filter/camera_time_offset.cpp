@@ -8,24 +8,37 @@ Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I) {
   return J;
 }
 
-void addKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks) {
-  if (!state.hasCameraTimeOffset()) return;
-  VecX column = VecX::Zero(H.rows());
-  bool any = false;
+bool needsKeyTimeColumn(const State& state, const std::vector<StateBlock>& blocks) {
+  if (!state.hasCameraTimeOffset()) return false;
+  for (const StateBlock& b : blocks) {
+    for (const auto& kv : state.clones()) {
+      const Clone& c = kv.second;
+      if (c.offset == b.offset && b.size == StateLayout::kCloneDim && !c.d_capture_d_time_offset.isZero(0.0))
+        return true;
+    }
+  }
+  return false;
+}
+
+void fillKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks) {
+  auto column = H.col(H.cols() - 1);
+  column.setZero();
   int col = 0;
   for (const StateBlock& b : blocks) {
     for (const auto& kv : state.clones()) {
       const Clone& c = kv.second;
       if (c.offset != b.offset || b.size != StateLayout::kCloneDim || c.d_capture_d_time_offset.isZero(0.0)) continue;
       column.noalias() -= H.middleCols<StateLayout::kCloneDim>(col) * c.d_capture_d_time_offset;
-      any = true;
     }
     col += b.size;
   }
-  if (!any) return;
-  H.conservativeResize(Eigen::NoChange, H.cols() + 1);
-  H.col(H.cols() - 1) = column;
   blocks.push_back(state.cameraTimeOffsetBlock());
+}
+
+void addKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks) {
+  if (!needsKeyTimeColumn(state, blocks)) return;
+  H.conservativeResize(Eigen::NoChange, H.cols() + 1);
+  fillKeyTimeColumn(state, H, blocks);
 }
 
 }  // namespace skidvio

@@ -25,5 +25,10 @@ Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I);
 /// clones among the blocks (the pose at a key is the clone minus J dt_d).
 /// Nothing happens without the t_d block, or when no block is such a clone.
 void addKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks);
+/// addKeyTimeColumn in two steps, for a caller that sizes H once (no
+/// reallocation): whether the column is needed, then, with H one column
+/// wider than `blocks` cover, that last column written and t_d's block added.
+bool needsKeyTimeColumn(const State& state, const std::vector<StateBlock>& blocks);
+void fillKeyTimeColumn(const State& state, MatX& H, std::vector<StateBlock>& blocks);
 
 }  // namespace skidvio

@@ -123,7 +123,8 @@ double ChiSquareTable::threshold(int dof) const {
   return chiSquareQuantile(dof, probability_);
 }
 
-ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& table, double multiplier) {
+ChiSquareTest chiSquareTest(const Eigen::Ref<const VecX>& r, const MatX& S, const ChiSquareTable& table,
+                            double multiplier, ChiSquareWork* work) {
   if (r.size() == 0) throw std::invalid_argument("chiSquareTest: empty residual");
   if (S.rows() != r.size() || S.cols() != r.size()) {
     throw std::invalid_argument("chiSquareTest: S is " + std::to_string(S.rows()) + "x" + std::to_string(S.cols()) +
@@ -131,10 +132,14 @@ ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& 
   }
   ChiSquareTest test;
   test.threshold = multiplier * table.threshold(static_cast<int>(r.size()));
-  const Eigen::LLT<MatX> llt(S);
+  ChiSquareWork local;
+  ChiSquareWork& work_used = work != nullptr ? *work : local;
+  Eigen::LLT<MatX>& llt = work_used.llt;
+  llt.compute(S);
   if (llt.info() != Eigen::Success) return test;
   // r^T S^-1 r = |L^-1 r|^2 with S = L L^T.
-  const VecX w = llt.matrixL().solve(r);
+  VecX& w = work_used.w;
+  w = llt.matrixL().solve(r);
   test.mahalanobis_squared = w.squaredNorm();
   test.covariance_ok = std::isfinite(test.mahalanobis_squared);
   test.passed = test.covariance_ok && test.mahalanobis_squared <= test.threshold;

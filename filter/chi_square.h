@@ -1,4 +1,5 @@
 #pragma once
+#include <Eigen/Cholesky>
 /// Chi-square quantiles and the Mahalanobis gate of the MSCKF update
 /// (DESIGN.md section 8; docs/msckf_update.md).
 ///
@@ -49,7 +50,15 @@ struct ChiSquareTest {
 /// residual covariance, solved through a Cholesky factorization (never an
 /// inverse). A non-positive-definite S fails the gate and is reported.
 /// Throws std::invalid_argument when S is not r.size() square or r is empty.
-ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& table, double multiplier = 1.0);
+/// Work of chiSquareTest, kept by a caller that gates every keyframe with
+/// the same size, so that the test does not allocate (no meaning between calls).
+struct ChiSquareWork {
+  Eigen::LLT<MatX> llt;
+  VecX w;
+};
+
+ChiSquareTest chiSquareTest(const Eigen::Ref<const VecX>& r, const MatX& S, const ChiSquareTable& table,
+                            double multiplier = 1.0, ChiSquareWork* work = nullptr);
 
 /// The 95% gate with multiplier 1. Builds its table on first use (a function-local
 /// constant, thread-safe); the updater should own a ChiSquareTable and use chiSquareTest.

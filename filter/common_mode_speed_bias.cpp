@@ -33,8 +33,23 @@ CommonModeSpeedNoise commonModeSpeedNoise(const OdometryIncrement& increment, co
 }
 
 VecX commonModeBiasCorrection(const MatX& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise) {
-  const Vec6 S_inv_g = S.ldlt().solve(noise.d_r_d_c);
-  return P_x_xi * (noise.d_H_xi_d_c.transpose() * S_inv_g) * noise.variance;
+  VecX out;
+  commonModeBiasCorrection(P_x_xi, S, noise, out);
+  return out;
+}
+
+void commonModeBiasCorrection(const Eigen::Ref<const MatX>& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise,
+                              VecX& out, Eigen::LDLT<MatX>* ldlt) {
+  Eigen::LDLT<MatX> local;
+  Eigen::LDLT<MatX>& S_ldlt = ldlt != nullptr ? *ldlt : local;
+  S_ldlt.compute(S);
+  const Vec6 S_inv_g = S_ldlt.solve(noise.d_r_d_c);
+  const Vec5 G_t_S_inv_g = noise.d_H_xi_d_c.transpose() * S_inv_g;
+  // The product, then the scale: the order in which Eigen evaluated the
+  // one-expression form, so the result is the same to the bit.
+  out.resize(P_x_xi.rows());
+  out.noalias() = P_x_xi * G_t_S_inv_g;
+  out *= noise.variance;
 }
 
 }  // namespace skidvio

@@ -1,4 +1,5 @@
 #pragma once
+#include <Eigen/Cholesky>
 /// The bias the odometry update gets from the wheel noise its xi Jacobian
 /// shares with its residual, to first order, and its compensation
 /// (docs/odometry_constraint.md "Common-mode speed noise").
@@ -39,5 +40,10 @@ CommonModeSpeedNoise commonModeSpeedNoise(const OdometryIncrement& increment, co
 /// P_x_xi holds the columns of P for xi (every state row) and S is the
 /// update's innovation covariance (6x6).
 VecX commonModeBiasCorrection(const MatX& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise);
+/// The same into `out` (resized to P_x_xi.rows()), with the factorization of
+/// S in `ldlt` when given: kept by the odometry updater, so that a keyframe
+/// does not allocate.
+void commonModeBiasCorrection(const Eigen::Ref<const MatX>& P_x_xi, const MatX& S, const CommonModeSpeedNoise& noise,
+                              VecX& out, Eigen::LDLT<MatX>* ldlt = nullptr);
 
 }  // namespace skidvio

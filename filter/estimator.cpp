@@ -220,23 +220,18 @@ void Estimator::addFrame(const FeatureFrame& frame) {
     deferForImuGap(frame);
     return;
   }
-  if (pending_) {
-    // The IMU is a little behind the previous request: do it with what there is.
-    const PendingKeyframe p = *pending_;
-    pending_.reset();
-    p.zupt ? processStill(p.t_ns) : processKeyframe(p);
-  }
+  if (pending_) processPendingNow();  // the IMU is a little behind the previous request: do it with what there is
   const bool still = isStill(frame.t_ns);  // once: both decisions below need it
   const TimeNs key = captureKey(frame.t_ns);
   const KeyframeReason reason = decide(key, still);
   if (reason != KeyframeReason::kNone) {
-    pending_ = PendingKeyframe{key, frame, reason, false};
+    pending_ = makePending(key, &frame, reason, false);
     if (!still && frozenLike(frame)) pending_->frame->features.clear();  // a keyframe from the motion sensors only
     last_keyframe_features_.assign(frame.features.begin(), frame.features.end());
   } else {
     ++counters_.frames_skipped;
     if (options_.use_zupt && toSeconds(frame.t_ns - last_still_update_ns_) >= options_.zupt_interval_s && still)
-      pending_ = PendingKeyframe{frame.t_ns, std::nullopt, KeyframeReason::kNone, true};
+      pending_ = makePending(frame.t_ns, nullptr, KeyframeReason::kNone, true);
   }
   processPending();
 }
@@ -356,6 +351,11 @@ std::vector<KeyframeEstimate> Estimator::takeEstimates() {
   return out;
 }
 
+void Estimator::takeEstimates(std::vector<KeyframeEstimate>& out) {
+  out.clear();
+  out.swap(estimates_);
+}
+
 // --- initialization -----------------------------------------------------------
 
 void Estimator::tryInitialize() {
@@ -417,6 +417,9 @@ StateInit Estimator::makeStateInit(const InitialState& init) {
   }
   s.use_camera_time_offset = options_.use_camera && options_.camera_time_offset.estimate;
   s.P_camera_time_offset = options_.camera_time_offset.sigma_s * options_.camera_time_offset.sigma_s;
+  // The window holds max_clones + 1 clones between augmentation and
+  // marginalization: its covariance storage once, not per keyframe.
+  s.reserve_clones = options_.max_clones + 1;
   s.use_manifold = options_.manifold.enabled;
   if (s.use_manifold) {
     // m is expressed about an anchor at the robot's odometer origin (docs/ground_manifold.md).
@@ -448,7 +451,14 @@ MotionSinceKeyframe Estimator::motionSinceKeyframe(TimeNs t_ns, bool still) cons
 bool Estimator::isStill(TimeNs t_ns) const {
   const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
   if (imu_.empty() || wheels_.empty() || imu_.front().t_ns > t0 || wheels_.front().t_ns > t0) return false;
-  return detectStill(samplesBetween(imu_, t0, t_ns), samplesBetween(wheels_, t0, t_ns), still_).still;
+  stillWindow(t_ns);
+  return detectStill(still_imu_, still_wheels_, still_).still;
+}
+
+void Estimator::stillWindow(TimeNs t_ns) const {
+  const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
+  samplesBetween(imu_, t0, t_ns, still_imu_);
+  samplesBetween(wheels_, t0, t_ns, still_wheels_);
 }
 
 KeyframeReason Estimator::decide(TimeNs t_ns, bool still) const {
@@ -473,9 +483,26 @@ void Estimator::processPending() {
   const auto first_at_or_after = std::lower_bound(
       imu_.begin(), imu_.end(), pending_->t_ns, [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
   if (first_at_or_after == imu_.end() || std::next(first_at_or_after) == imu_.end()) return;
-  const PendingKeyframe p = *pending_;
+  processPendingNow();
+}
+
+Estimator::PendingKeyframe Estimator::makePending(TimeNs t_ns, const FeatureFrame* frame, KeyframeReason reason,
+                                                  bool zupt) {
+  PendingKeyframe p{t_ns, std::nullopt, reason, zupt};
+  if (frame != nullptr) {
+    spare_features_.assign(frame->features.begin(), frame->features.end());
+    p.frame = FeatureFrame{frame->t_ns, std::move(spare_features_)};
+    spare_features_.clear();
+  }
+  return p;
+}
+
+void Estimator::processPendingNow() {
+  PendingKeyframe p = std::move(*pending_);
   pending_.reset();
   p.zupt ? processStill(p.t_ns) : processKeyframe(p);
+  if (p.frame && p.frame->features.capacity() > spare_features_.capacity())
+    spare_features_.swap(p.frame->features);  // the next pending keyframe's storage
 }
 
 void Estimator::propagateTo(TimeNs t_ns) {
@@ -504,7 +531,8 @@ void Estimator::processStill(TimeNs t_ns) {
   if (t_ns <= state_->timeNs()) return;
   propagateTo(t_ns);
   const TimeNs t0 = t_ns - fromSeconds(still_window_s_);
-  const StillStats still = detectStill(samplesBetween(imu_, t0, t_ns), samplesBetween(wheels_, t0, t_ns), still_);
+  stillWindow(t_ns);
+  const StillStats still = detectStill(still_imu_, still_wheels_, still_);
   if (!zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt).ok()) {
     ++counters_.update_failures;
     event(t_ns, "zero-velocity update failed");
@@ -643,12 +671,18 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
   const ImuState& x = state_->imu();
   e.t_ns = state_->timeNs();
   e.T_G_O = odometerPose(x);
-  e.P_O = odometerPoseCovariance(x, state_->covarianceOf({State::imuPoseBlock()}));
+  // Blocks read in place (covarianceOf would build a matrix and a block list).
+  const auto P = state_->covariance();
+  e.P_O = odometerPoseCovariance(
+      x, P.block<ImuErr::kPoseDim, ImuErr::kPoseDim>(State::imuPoseBlock().offset, State::imuPoseBlock().offset));
   e.v_G_I = x.v_G_I;
   e.b_g = x.b_g;
   e.b_a = x.b_a;
   e.xi = state_->xi();
-  e.xi_sigma = state_->covarianceOf({State::xiBlock()}).diagonal().cwiseMax(0.0).cwiseSqrt();
+  e.xi_sigma = P.block<StateLayout::kXiDim, StateLayout::kXiDim>(State::xiBlock().offset, State::xiBlock().offset)
+                   .diagonal()
+                   .cwiseMax(0.0)
+                   .cwiseSqrt();
   e.xi_degenerate = xi_degenerate_;
   e.xi_observability = xi_observability_value_;
   e.reason = p.reason;
@@ -657,7 +691,7 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
   if (state_->hasCameraTimeOffset()) {
     e.camera_time_offset_s = state_->cameraTimeOffset();
     e.camera_time_offset_sigma_s =
-        std::sqrt(std::max(0.0, state_->covarianceOf({state_->cameraTimeOffsetBlock()})(0, 0)));
+        std::sqrt(std::max(0.0, P(state_->cameraTimeOffsetBlock().offset, state_->cameraTimeOffsetBlock().offset)));
   }
   return e;
 }

@@ -137,6 +137,9 @@ class Estimator {
   bool initialized() const { return state_ != nullptr; }
   /// Estimates of the keyframes processed since the last call.
   std::vector<KeyframeEstimate> takeEstimates();
+  /// The same into `out` (cleared first): its storage becomes the next
+  /// estimates' storage, so a caller that keeps `out` allocates nothing.
+  void takeEstimates(std::vector<KeyframeEstimate>& out);
   const EstimatorCounters& counters() const { return counters_; }
   /// The first kMaxEvents events (later ones are only counted).
   const std::vector<HealthEvent>& events() const { return events_; }
@@ -182,6 +185,12 @@ class Estimator {
   /// still: isStill(t_ns), computed once by the caller.
   MotionSinceKeyframe motionSinceKeyframe(TimeNs t_ns, bool still) const;
   bool isStill(TimeNs t_ns) const;
+  /// The samples of the still test's window ending at t_ns, into still_imu_ and still_wheels_.
+  void stillWindow(TimeNs t_ns) const;
+  /// A pending keyframe (or ZUPT) with a copy of `frame` in recycled storage.
+  PendingKeyframe makePending(TimeNs t_ns, const FeatureFrame* frame, KeyframeReason reason, bool zupt);
+  /// Processes and clears pending_, then keeps its features' storage.
+  void processPendingNow();
   /// The latest IMU sample is older than t_ns by more than the IMU gap limit.
   bool imuSilentAt(TimeNs t_ns) const;
   /// A frame while the IMU is silent and a keyframe is pending: it replaces
@@ -262,6 +271,12 @@ class Estimator {
   double xi_observability_value_ = 0.0;
 
   std::vector<KeyframeEstimate> estimates_;
+  /// The features of the last processed keyframe's frame, whose storage the
+  /// next pending keyframe reuses (no allocation per keyframe).
+  std::vector<FeatureObservation> spare_features_;
+  /// Windows of isStill and processStill, kept (no allocation per call).
+  mutable std::vector<ImuSample> still_imu_;
+  mutable std::vector<WheelSample> still_wheels_;
   EstimatorCounters counters_;
   std::vector<HealthEvent> events_;
 };

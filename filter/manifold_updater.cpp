@@ -110,24 +110,33 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
   last_p_G_O_ = p_G_O;
   stats.residual = res.r;
 
-  MatX H(ManifoldRow::kDim, StateLayout::kCloneDim + StateLayout::kManifoldDim);
+  // Kept storage (work_): same sizes every keyframe, so no allocation once warm.
+  std::vector<StateBlock>& blocks = work_.blocks;
+  blocks.assign({clone.block(), state.manifoldBlock()});
+  const bool key_time_column = needsKeyTimeColumn(state, blocks);  // the surface holds the pose at the key
+  constexpr int kCols = StateLayout::kCloneDim + StateLayout::kManifoldDim;
+  MatX& H = work_.H;
+  H.resize(ManifoldRow::kDim, kCols + (key_time_column ? 1 : 0));
   if (options_.remove_global_xy_yaw)
-    H << manifoldCloneJacobianWithoutGlobalXyYaw(res.H_clone, clone.T_G_I.R), res.H_m;
+    H.leftCols(kCols) << manifoldCloneJacobianWithoutGlobalXyYaw(res.H_clone, clone.T_G_I.R), res.H_m;
   else
-    H << res.H_clone, res.H_m;
-  std::vector<StateBlock> blocks = {clone.block(), state.manifoldBlock()};
-  addKeyTimeColumn(state, H, blocks);  // the surface holds the pose at the key
+    H.leftCols(kCols) << res.H_clone, res.H_m;
+  if (key_time_column) fillKeyTimeColumn(state, H, blocks);
   const double var_p = options_.sigma_position_m * options_.sigma_position_m;
   const double var_n = options_.sigma_normal_rad * options_.sigma_normal_rad;
-  const MatX R = Vec3(var_p, var_n, var_n).asDiagonal();
-  const VecX r = -res.r;  // z - h(x_hat), z = 0
-  const MatX HPH = state.projectCovariance(H, blocks);
-  const MatX S = HPH + R;
+  MatX& R = work_.R;
+  R = Vec3(var_p, var_n, var_n).asDiagonal();
+  VecX& r = work_.r;
+  r = -res.r;  // z - h(x_hat), z = 0
+  MatX& HPH = work_.HPH;
+  state.projectCovariance(H, blocks, HPH);
+  MatX& S = work_.S;
+  S = HPH + R;
   if (options_.adaptive_walk.enabled) {
     adaptive_walk_.addClone(res.r, HPH, distance_m);
     stats.walk_statistic = adaptive_walk_.statistic();
   }
-  ChiSquareTest gate = chiSquareTest(r, S, chi2_, options_.chi2_multiplier);
+  ChiSquareTest gate = chiSquareTest(r, S, chi2_, options_.chi2_multiplier, &work_.chi2);
   stats.mahalanobis_sq = gate.mahalanobis_squared;
   if (!gate.passed && options_.release_on_terrain_change) {
     // Retry with m released by its prior variances; keep the release only if it explains the clone.

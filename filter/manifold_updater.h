@@ -172,6 +172,15 @@ class ManifoldUpdater {
  private:
   ManifoldOptions options_;
   ChiSquareTable chi2_;
+  /// Work of update() (no meaning between calls), kept so that a keyframe
+  /// allocates nothing once warm: the sizes are the same every time.
+  struct Work {
+    MatX H, R, HPH, S;
+    VecX r;
+    std::vector<StateBlock> blocks;
+    ChiSquareWork chi2;
+  };
+  Work work_;
   ManifoldAnchor anchor_;
   ManifoldAdaptiveWalk adaptive_walk_;
   bool any_used_ = false;

@@ -52,12 +52,20 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
     res.r = r;
   }
 
-  MatX H(6, 6 + 6 + 5);
-  H << res.H_clone0, res.H_clone1, res.H_xi;
-  std::vector<StateBlock> blocks = {c0.block(), c1.block(), State::xiBlock()};
-  addKeyTimeColumn(state, H, blocks);  // the wheels drive between the keys, not the capture times
-  const MatX R = inc.covariance;
-  MatX S = state.projectCovariance(H, blocks) + R;
+  // Kept storage (work_): same sizes every keyframe, so no allocation once warm.
+  MatX& H = work_.H;
+  std::vector<StateBlock>& blocks = work_.blocks;
+  blocks.assign({c0.block(), c1.block(), State::xiBlock()});
+  // The wheels drive between the keys, not the capture times: a t_d column.
+  const bool key_time_column = needsKeyTimeColumn(state, blocks);
+  H.resize(6, 6 + 6 + 5 + (key_time_column ? 1 : 0));
+  H.leftCols(6 + 6 + 5) << res.H_clone0, res.H_clone1, res.H_xi;
+  if (key_time_column) fillKeyTimeColumn(state, H, blocks);
+  MatX& R = work_.R;
+  R = inc.covariance;
+  MatX& S = work_.S;
+  state.projectCovariance(H, blocks, work_.HPHt);
+  S = work_.HPHt + R;
   if (xi_step_.enabled()) {
     // The residual's covariance without xi's part: xi's error is common to
     // every interval of the window, so the detector treats it apart.
@@ -88,12 +96,13 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
       for (int i = 0; i < 5; ++i)
         if (std::abs(step.shift_z(i)) < options_.xi_step.min_shift_z) var_step(i) = 0.0;
       state.addProcessNoise(State::xiBlock(), var_step);
-      S = state.projectCovariance(H, blocks) + R;
+      state.projectCovariance(H, blocks, work_.HPHt);
+      S = work_.HPHt + R;
       xi_step_.reset();
       stats.xi_step = true;
     }
   }
-  ChiSquareTest gate = chiSquareTest(res.r, S, chi2_, options_.chi2_multiplier);
+  ChiSquareTest gate = chiSquareTest(res.r, S, chi2_, options_.chi2_multiplier, &work_.chi2);
   stats.mahalanobis_sq = gate.mahalanobis_squared;
   bool released = false;
   if (!gate.passed && options_.release_xi_after_rejections > 0 &&
@@ -120,14 +129,19 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   // State::update takes r = z - h(x) ~ H dx. Our residual is h - z (DESIGN.md
   // section 6: predicted from the clones minus measured by the wheels) and H
   // is its derivative, so the update gets -r.
-  const VecX r = -res.r;
+  VecX& r = work_.r;
+  r = -res.r;
   // Taken from P and S before the update (S again: a xi release above changed P), applied after it.
-  const VecX bias_correction =
-      common_mode ? commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim),
-                                             released ? MatX(state.projectCovariance(H, blocks) + R) : S, *common_mode)
-                  : VecX();
+  if (common_mode) {
+    if (released) {
+      state.projectCovariance(H, blocks, work_.HPHt);
+      S = work_.HPHt + R;
+    }
+    commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim), S,
+                             *common_mode, work_.bias_correction, &work_.ldlt);
+  }
   const bool updated = state.update(H, blocks, r, R).ok();
-  if (updated && common_mode) state.boxplusInPlace(bias_correction);
+  if (updated && common_mode) state.boxplusInPlace(work_.bias_correction);
   stats.outcome = !updated                            ? OdometryUpdateOutcome::kUpdateFailed
                   : released                          ? OdometryUpdateOutcome::kAppliedAfterXiRelease
                                                       : OdometryUpdateOutcome::kApplied;

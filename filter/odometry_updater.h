@@ -101,6 +101,16 @@ class OdometryUpdater {
   XiStepDetector xi_step_;
   Pose T_I_O_;
   ChiSquareTable chi2_;
+  /// Work of update() (no meaning between calls), kept so that a keyframe
+  /// allocates nothing once warm: the sizes are the same every time.
+  struct Work {
+    MatX H, R, HPHt, S;
+    VecX r, bias_correction;
+    std::vector<StateBlock> blocks;
+    ChiSquareWork chi2;
+    Eigen::LDLT<MatX> ldlt;
+  };
+  Work work_;
 };
 
 }  // namespace skidvio

@@ -2,7 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,7 +13,7 @@ namespace skidvio {
 namespace {
 
 // Copies the lower triangle onto the upper one: P is symmetric by construction.
-void mirrorLowerToUpper(MatX& P) {
+void mirrorLowerToUpper(Eigen::Ref<MatX> P) {
   const Eigen::Index n = P.rows();
   for (Eigen::Index j = 1; j < n; ++j) {
     P.col(j).head(j) = P.row(j).head(j).transpose();
@@ -39,7 +42,7 @@ const char* problemName(CovarianceProblem p) {
   return "unknown";
 }
 
-CovarianceHealth checkDiagonal(const MatX& P) {
+CovarianceHealth checkDiagonal(const Eigen::Ref<const MatX>& P) {
   for (int i = 0; i < P.rows(); ++i) {
     const double d = P(i, i);
     if (!std::isfinite(d)) return {CovarianceProblem::kNonFinite, i, i, d};
@@ -76,16 +79,21 @@ State::State(const StateInit& init)
   if (!std::isfinite(t_d_)) throw std::invalid_argument("State: the camera time offset must be finite");
   const int n = StateLayout::kImuDim + StateLayout::kXiDim + (use_manifold_ ? StateLayout::kManifoldDim : 0) +
                 (use_camera_time_offset_ ? StateLayout::kCameraTimeOffsetDim : 0);
-  P_ = MatX::Zero(n, n);
-  P_.block<StateLayout::kImuDim, StateLayout::kImuDim>(StateLayout::kImuOffset, StateLayout::kImuOffset) =
+  if (init.reserve_clones < 0) throw std::invalid_argument("State: reserve_clones must be >= 0");
+  const int n_max = n + init.reserve_clones * StateLayout::kCloneDim;
+  P_storage_.resize(static_cast<Eigen::Index>(n_max) * n_max);
+  dim_ = n;
+  auto P = this->P();
+  P.setZero();
+  P.block<StateLayout::kImuDim, StateLayout::kImuDim>(StateLayout::kImuOffset, StateLayout::kImuOffset) =
       init.P_imu;
-  P_.block<StateLayout::kXiDim, StateLayout::kXiDim>(StateLayout::kXiOffset, StateLayout::kXiOffset) = init.P_xi;
+  P.block<StateLayout::kXiDim, StateLayout::kXiDim>(StateLayout::kXiOffset, StateLayout::kXiOffset) = init.P_xi;
   if (use_manifold_) {
-    P_.block<StateLayout::kManifoldDim, StateLayout::kManifoldDim>(StateLayout::kManifoldOffset,
+    P.block<StateLayout::kManifoldDim, StateLayout::kManifoldDim>(StateLayout::kManifoldOffset,
                                                                    StateLayout::kManifoldOffset) = init.P_m;
   }
-  if (use_camera_time_offset_) P_(n - 1, n - 1) = init.P_camera_time_offset;
-  mirrorLowerToUpper(P_);
+  if (use_camera_time_offset_) P(n - 1, n - 1) = init.P_camera_time_offset;
+  mirrorLowerToUpper(P);
 }
 
 StateBlock State::manifoldBlock() const {
@@ -124,7 +132,7 @@ MatX State::covarianceOf(const std::vector<StateBlock>& blocks) const {
   for (const StateBlock& bi : blocks) {
     int col = 0;
     for (const StateBlock& bj : blocks) {
-      C.block(row, col, bi.size, bj.size) = P_.block(bi.offset, bj.offset, bi.size, bj.size);
+      C.block(row, col, bi.size, bj.size) = P().block(bi.offset, bj.offset, bi.size, bj.size);
       col += bj.size;
     }
     row += bi.size;
@@ -148,41 +156,52 @@ void State::checkBlocks(const std::vector<StateBlock>& blocks, int h_cols) const
 }
 
 MatX State::projectCovariance(const MatX& H, const std::vector<StateBlock>& blocks) const {
+  MatX HPHt;
+  projectCovariance(H, blocks, HPHt);
+  return HPHt;
+}
+
+void State::projectCovariance(const MatX& H, const std::vector<StateBlock>& blocks, MatX& out) const {
   checkBlocks(blocks, static_cast<int>(H.cols()));
-  MatX HPHt = MatX::Zero(H.rows(), H.rows());
+  const auto P = this->P();
+  auto HPHt = work_.HPHt.view(H.rows(), H.rows());
+  HPHt.setZero();
   int ci = 0;
   for (const StateBlock& bi : blocks) {
     int cj = 0;
     for (const StateBlock& bj : blocks) {
-      HPHt.noalias() += H.middleCols(ci, bi.size) * P_.block(bi.offset, bj.offset, bi.size, bj.size) *
-                        H.middleCols(cj, bj.size).transpose();
+      // (H_i P_ij) H_j^T, the product Eigen would form for the chain, in kept storage.
+      auto HP = work_.HP.view(H.rows(), bj.size);
+      HP.noalias() = H.middleCols(ci, bi.size) * P.block(bi.offset, bj.offset, bi.size, bj.size);
+      HPHt.noalias() += HP * H.middleCols(cj, bj.size).transpose();
       cj += bj.size;
     }
     ci += bi.size;
   }
-  return 0.5 * (HPHt + HPHt.transpose());
+  out.resize(H.rows(), H.rows());
+  out = 0.5 * (HPHt + HPHt.transpose());
 }
 
 CovarianceHealth State::checkHealth(HealthCheckLevel level) const {
-  CovarianceHealth h = checkDiagonal(P_);
+  CovarianceHealth h = checkDiagonal(P());
   if (!h.ok() || level == HealthCheckLevel::kDiagonal) return h;
   const int n = dim();
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
-      const double v = P_(i, j);
+      const double v = P()(i, j);
       if (!std::isfinite(v)) return {CovarianceProblem::kNonFinite, i, j, v};
     }
   }
   for (int j = 0; j < n; ++j) {
     for (int i = j + 1; i < n; ++i) {
-      const double scale = std::sqrt(P_(i, i) * P_(j, j));
-      if (std::abs(P_(i, j) - P_(j, i)) > 1e-9 * scale) return {CovarianceProblem::kAsymmetric, i, j, P_(i, j)};
-      if (std::abs(P_(i, j)) > (1.0 + 1e-9) * scale) {
-        return {CovarianceProblem::kCorrelationAboveOne, i, j, P_(i, j) / scale};
+      const double scale = std::sqrt(P()(i, i) * P()(j, j));
+      if (std::abs(P()(i, j) - P()(j, i)) > 1e-9 * scale) return {CovarianceProblem::kAsymmetric, i, j, P()(i, j)};
+      if (std::abs(P()(i, j)) > (1.0 + 1e-9) * scale) {
+        return {CovarianceProblem::kCorrelationAboveOne, i, j, P()(i, j) / scale};
       }
     }
   }
-  if (Eigen::LLT<MatX>(P_).info() != Eigen::Success) return {CovarianceProblem::kNotPositiveDefinite, -1, -1, 0.0};
+  if (Eigen::LLT<MatX>(P()).info() != Eigen::Success) return {CovarianceProblem::kNotPositiveDefinite, -1, -1, 0.0};
   return {};
 }
 
@@ -191,18 +210,46 @@ void State::applyImuPropagation(TimeNs t_ns, const ImuState& imu_propagated, con
   if (t_ns < t_ns_) throw std::invalid_argument("State: propagation backwards in time");
   constexpr int kI = StateLayout::kImuDim;
   const int n_rest = dim() - kI;
-  const Mat15 P_II = P_.topLeftCorner<kI, kI>();
+  auto P = this->P();
+  const Mat15 P_II = P.topLeftCorner<kI, kI>();
   Mat15 P_II_new = Phi * P_II * Phi.transpose() + Qd_imu;
-  P_.topLeftCorner<kI, kI>() = 0.5 * (P_II_new + P_II_new.transpose());
+  P.topLeftCorner<kI, kI>() = 0.5 * (P_II_new + P_II_new.transpose());
   if (n_rest > 0) {
-    const MatX P_I_rest = Phi * P_.topRightCorner(kI, n_rest);
-    P_.topRightCorner(kI, n_rest) = P_I_rest;
-    P_.bottomLeftCorner(n_rest, kI) = P_I_rest.transpose();
+    auto P_I_rest = work_.imu_rest.view(kI, n_rest);
+    P_I_rest.noalias() = Phi * P.topRightCorner(kI, n_rest);
+    P.topRightCorner(kI, n_rest) = P_I_rest;
+    P.bottomLeftCorner(n_rest, kI) = P_I_rest.transpose();
   }
-  P_.diagonal().segment<StateLayout::kXiDim>(StateLayout::kXiOffset) += Qd_xi_diag;
+  P.diagonal().segment<StateLayout::kXiDim>(StateLayout::kXiOffset) += Qd_xi_diag;
   imu_ = imu_propagated;
   imu_fej_ = imu_propagated;
   t_ns_ = t_ns;
+}
+
+void State::resizeCovariance(int n) {
+  const int n_old = dim_;
+  const Eigen::Index needed = static_cast<Eigen::Index>(n) * n;
+  if (P_storage_.size() < needed) {
+    // Past the reserved size (StateInit::reserve_clones): grow once to this size.
+    VecX bigger(needed);
+    Eigen::Map<MatX, Eigen::AlignedMax>(bigger.data(), n_old, n_old) = P();
+    P_storage_.swap(bigger);
+  }
+  double* data = P_storage_.data();
+  const int keep = std::min(n_old, n);
+  // Column j moves from j * n_old to j * n. Growing, the columns move up:
+  // the last first; shrinking, down: the first first. memmove: a column's
+  // old and new places may overlap.
+  if (n > n_old) {
+    for (int j = keep - 1; j > 0; --j)
+      std::memmove(data + static_cast<std::ptrdiff_t>(j) * n, data + static_cast<std::ptrdiff_t>(j) * n_old,
+                   sizeof(double) * keep);
+  } else {
+    for (int j = 1; j < keep; ++j)
+      std::memmove(data + static_cast<std::ptrdiff_t>(j) * n, data + static_cast<std::ptrdiff_t>(j) * n_old,
+                   sizeof(double) * keep);
+  }
+  dim_ = n;
 }
 
 TimeNs State::augmentClone(const Vec6& d_capture_d_time_offset) {
@@ -215,24 +262,34 @@ TimeNs State::augmentClone(const Vec6& d_capture_d_time_offset) {
   }
   constexpr int kC = StateLayout::kCloneDim;
   const int n = dim();
-  MatX P_new(n + kC, n + kC);
-  P_new.topLeftCorner(n, n) = P_;
   // The clone's error equals the IMU pose error: d_clone_d_x = [I_6 0 ...];
   // a camera clone with t_d adds J dt_d: d_clone_d_x = [I_6 0 .. J ..].
-  MatX rows = P_.middleRows<kC>(imuPoseBlock().offset);
-  if (with_t_d) rows.noalias() += d_capture_d_time_offset * P_.row(cameraTimeOffsetBlock().offset);
-  P_new.block(n, 0, kC, n) = rows;
-  P_new.block(0, n, n, kC) = rows.transpose();
+  // Its rows are taken before P is re-laid out at the larger size.
+  auto rows = work_.clone_rows.view(kC, n);
+  rows = P().middleRows<kC>(imuPoseBlock().offset);
+  if (with_t_d) rows.noalias() += d_capture_d_time_offset * P().row(cameraTimeOffsetBlock().offset);
   Mat6 P_cc = rows.middleCols<kC>(imuPoseBlock().offset);
   if (with_t_d) P_cc += rows.col(cameraTimeOffsetBlock().offset) * d_capture_d_time_offset.transpose();
-  P_new.block<kC, kC>(n, n) = 0.5 * (P_cc + P_cc.transpose());
-  P_.swap(P_new);
+  resizeCovariance(n + kC);
+  auto P = this->P();
+  P.block(n, 0, kC, n) = rows;
+  P.block(0, n, n, kC) = rows.transpose();
+  P.block<kC, kC>(n, n) = 0.5 * (P_cc + P_cc.transpose());
   Clone c;
   c.T_G_I = imu_.pose();
   c.T_G_I_fej = imu_.pose();
   c.offset = n;
   c.d_capture_d_time_offset = d_capture_d_time_offset;
-  clones_.emplace(t_ns_, c);
+  std::map<TimeNs, Clone>::node_type& node = spare_clone_node_.node;
+  if (node.empty()) {
+    clones_.emplace(t_ns_, c);
+  } else {
+    // The node of the last marginalized clone: no allocation in a full window.
+    node.key() = t_ns_;
+    node.mapped() = c;
+    clones_.insert(std::move(node));
+    node = {};
+  }
   return t_ns_;
 }
 
@@ -240,14 +297,14 @@ void State::marginalizeClone(TimeNs t_ns) {
   const int o = clone(t_ns).offset;
   constexpr int kC = StateLayout::kCloneDim;
   const int n = dim();
-  const int tail = n - o - kC;
-  MatX P_new(n - kC, n - kC);
-  P_new.topLeftCorner(o, o) = P_.topLeftCorner(o, o);
-  P_new.topRightCorner(o, tail) = P_.topRightCorner(o, tail);
-  P_new.bottomLeftCorner(tail, o) = P_.bottomLeftCorner(tail, o);
-  P_new.bottomRightCorner(tail, tail) = P_.bottomRightCorner(tail, tail);
-  P_.swap(P_new);
-  clones_.erase(t_ns);
+  // Move the rows and columns after the clone's over it, then drop the last kC.
+  auto P = this->P();
+  for (int j = 0; j < n; ++j) {
+    for (int i = o; i + kC < n; ++i) P(i, j) = P(i + kC, j);
+  }
+  for (int j = o; j + kC < n; ++j) P.col(j).head(n - kC) = P.col(j + kC).head(n - kC);
+  resizeCovariance(n - kC);
+  spare_clone_node_.node = clones_.extract(t_ns);  // kept for the next augmentClone
   for (auto& kv : clones_) {
     if (kv.second.offset > o) kv.second.offset -= kC;
   }
@@ -268,44 +325,54 @@ UpdateResult State::update(const MatX& H, const std::vector<StateBlock>& blocks,
     result.status = UpdateStatus::kNonFiniteInput;
     return result;
   }
+  auto P = this->P();
+  const int n = dim();
 
   // P H^T (n x m), touching only the columns of P that H involves.
-  MatX PHt = MatX::Zero(dim(), m);
+  auto PHt = work_.PHt.view(n, m);
+  PHt.setZero();
   int col = 0;
   for (const StateBlock& b : blocks) {
-    PHt.noalias() += P_.middleCols(b.offset, b.size) * H.middleCols(col, b.size).transpose();
+    PHt.noalias() += P.middleCols(b.offset, b.size) * H.middleCols(col, b.size).transpose();
     col += b.size;
   }
   // S = H P H^T + R, symmetrized.
-  MatX S = R;
+  auto S_sum = work_.HPHt.view(m, m);
+  S_sum = R;
   col = 0;
   for (const StateBlock& b : blocks) {
-    S.noalias() += H.middleCols(col, b.size) * PHt.middleRows(b.offset, b.size);
+    S_sum.noalias() += H.middleCols(col, b.size) * PHt.middleRows(b.offset, b.size);
     col += b.size;
   }
-  S = 0.5 * (S + S.transpose()).eval();
-  const Eigen::LLT<MatX> llt(S);
+  auto S = work_.S.view(m, m);
+  S = 0.5 * (S_sum + S_sum.transpose());
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(S);  // factorizes S in place
   if (llt.info() != Eigen::Success) {
     result.status = UpdateStatus::kInnovationNotPositiveDefinite;
     return result;
   }
   // W^T = L^-1 (P H^T)^T, so K = W L^-1 and K S K^T = W W^T.
-  const MatX Wt = llt.matrixL().solve(PHt.transpose());
-  const VecX Linv_r = llt.matrixL().solve(r);
+  auto Wt = work_.Wt.view(m, n);
+  Wt = PHt.transpose();
+  llt.matrixL().solveInPlace(Wt);
+  auto Linv_r = work_.Linv_r.view<VecX>(m);
+  Linv_r = r;
+  llt.matrixL().solveInPlace(Linv_r);
   result.mahalanobis_sq = Linv_r.squaredNorm();
-  const VecX dx = Wt.transpose() * Linv_r;
+  auto dx = work_.dx.view<VecX>(n);
+  dx.noalias() = Wt.transpose() * Linv_r;
 
-  P_.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), -1.0);
-  result.health = checkDiagonal(P_);
+  P.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), -1.0);
+  result.health = checkDiagonal(P);
   if (!result.health.ok()) {
     // Undo: a reset of the whole filter would cost more than losing this
     // measurement (docs/filter_state.md "Health").
-    P_.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), 1.0);
-    mirrorLowerToUpper(P_);
+    P.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), 1.0);
+    mirrorLowerToUpper(P);
     result.status = UpdateStatus::kCovarianceUnhealthy;
     return result;
   }
-  mirrorLowerToUpper(P_);
+  mirrorLowerToUpper(P);
   boxplusInPlace(dx);
   return result;
 }
@@ -328,45 +395,69 @@ UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const s
     result.status = UpdateStatus::kNonFiniteInput;
     return result;
   }
-  InformationUpdateScratch local;
-  InformationUpdateScratch& w = scratch != nullptr ? *scratch : local;
+  std::unique_ptr<InformationUpdateScratch> local;
+  if (scratch == nullptr) {
+    local = std::make_unique<InformationUpdateScratch>();
+    scratch = local.get();
+  }
+  InformationUpdateScratch& w = *scratch;
+  auto P = this->P();
+  const int n = dim();
   // P_xc = P(:, blocks): only the involved columns (a copy: P is overwritten below).
-  w.P_xc.resize(dim(), d);
+  auto P_xc = w.P_xc.view(n, d);
   int col = 0;
   for (const StateBlock& b : blocks) {
-    w.P_xc.middleCols(col, b.size) = P_.middleCols(b.offset, b.size);
+    P_xc.middleCols(col, b.size) = P.middleCols(b.offset, b.size);
     col += b.size;
   }
   // K H = P_xc A^-1 Lambda and K r = P_xc A^-1 g with A = I + Lambda P_cc,
   // P_cc = P(blocks, blocks) read from the rows of P_xc. A is similar to
   // I + P_cc^1/2 Lambda P_cc^1/2, so its eigenvalues are >= 1: it is invertible
   // whatever the rank of Lambda or P_cc (no Cholesky of P_cc needed).
-  w.A.setIdentity(d, d);
+  auto A = w.A.view(d, d);
+  A.setIdentity();
   col = 0;
   for (const StateBlock& b : blocks) {
-    w.A.noalias() += Lambda.middleCols(col, b.size) * w.P_xc.middleRows(b.offset, b.size);
+    A.noalias() += Lambda.middleCols(col, b.size) * P_xc.middleRows(b.offset, b.size);
     col += b.size;
   }
-  const Eigen::PartialPivLU<Eigen::Ref<MatX>> lu(w.A);  // factorizes A in place
-  w.G = lu.solve(Lambda);
-  const VecX v = lu.solve(g);
-  if (!w.G.allFinite() || !v.allFinite()) {
+  // PartialPivLU's own steps (Eigen's partial_lu_inplace and _solve_impl) on
+  // kept storage: a PartialPivLU object allocates its permutation every time.
+  if (d > InformationUpdateScratch::kMaxSize)
+    throw std::invalid_argument("State::updateInformation: more than kMaxSize columns");
+  w.transpositions.resize(d);
+  int nb_transpositions = 0;
+  Eigen::internal::partial_lu_inplace(A, w.transpositions, nb_transpositions);
+  // A^-1 B = U^-1 L^-1 (P B).
+  const auto solve = [&](auto& x) {
+    x = w.transpositions * x;
+    A.triangularView<Eigen::UnitLower>().solveInPlace(x);
+    A.triangularView<Eigen::Upper>().solveInPlace(x);
+  };
+  auto G = w.G.view(d, d);
+  G = Lambda;
+  solve(G);
+  auto v = w.v.view<VecX>(d);
+  v = g;
+  solve(v);
+  if (!G.allFinite() || !v.allFinite()) {
     result.status = UpdateStatus::kInnovationNotPositiveDefinite;
     return result;
   }
-  const VecX dx = w.P_xc * v;
-  w.X.resize(dim(), d);
-  w.X.noalias() = w.P_xc * w.G;
+  auto dx = w.dx.view<VecX>(n);
+  dx.noalias() = P_xc * v;
+  auto X = w.X.view(n, d);
+  X.noalias() = P_xc * G;
   // P_xc A^-1 Lambda P_xc^T is symmetric in exact arithmetic: one triangle, mirrored.
-  P_.triangularView<Eigen::Lower>() -= w.X * w.P_xc.transpose();
-  result.health = checkDiagonal(P_);
+  P.triangularView<Eigen::Lower>() -= X * P_xc.transpose();
+  result.health = checkDiagonal(P);
   if (!result.health.ok()) {
-    P_.triangularView<Eigen::Lower>() += w.X * w.P_xc.transpose();  // undo, as in update
-    mirrorLowerToUpper(P_);
+    P.triangularView<Eigen::Lower>() += X * P_xc.transpose();  // undo, as in update
+    mirrorLowerToUpper(P);
     result.status = UpdateStatus::kCovarianceUnhealthy;
     return result;
   }
-  mirrorLowerToUpper(P_);
+  mirrorLowerToUpper(P);
   boxplusInPlace(dx);
   return result;
 }
@@ -377,12 +468,12 @@ void State::resetVelocity(const Vec3& v_G_I, double variance) {
   imu_.v_G_I = v_G_I;
   imu_fej_.v_G_I = v_G_I;
   const int v = StateLayout::kImuOffset + ImuErr::kVel;
-  P_.middleRows<3>(v).setZero();
-  P_.middleCols<3>(v).setZero();
-  P_.block<3, 3>(v, v) = Mat3::Identity() * variance;
+  P().middleRows<3>(v).setZero();
+  P().middleCols<3>(v).setZero();
+  P().block<3, 3>(v, v) = Mat3::Identity() * variance;
 }
 
-void State::boxplusInPlace(const VecX& dx) {
+void State::boxplusInPlace(const Eigen::Ref<const VecX>& dx) {
   if (dx.size() != dim()) {
     throw std::invalid_argument("State::boxplus: dx has size " + std::to_string(dx.size()) + ", state " +
                                 std::to_string(dim()));
@@ -397,22 +488,22 @@ void State::boxplusInPlace(const VecX& dx) {
   }
 }
 
-void State::addProcessNoise(const StateBlock& block, const VecX& variance) {
-  checkBlocks({block}, block.size);
+void State::addProcessNoise(const StateBlock& block, const Eigen::Ref<const VecX>& variance) {
+  if (block.size <= 0 || block.offset < 0 || block.offset + block.size > dim()) checkBlocks({block}, block.size);
   if (variance.size() != block.size || !variance.allFinite() || (variance.array() < 0.0).any())
     throw std::invalid_argument("State::addProcessNoise: variance must have the block's size, finite and >= 0");
-  P_.diagonal().segment(block.offset, block.size) += variance;
+  P().diagonal().segment(block.offset, block.size) += variance;
 }
 
 void State::transformBlock6(int offset, const Mat6& A) {
   static_assert(StateLayout::kManifoldDim == 6 && StateLayout::kCloneDim == 6, "6-wide blocks");
   // Into kept storage: every clone is re-linearized at every update, at the same dim().
-  transform_rows_.noalias() = A * P_.middleRows<6>(offset);  // A P(b, :)
-  P_.middleRows<6>(offset) = transform_rows_;
-  transform_cols_.noalias() = P_.middleCols<6>(offset) * A.transpose();  // (A P)(:, b) A^T
-  P_.middleCols<6>(offset) = transform_cols_;
-  const Mat6 P_bb = P_.block<6, 6>(offset, offset);
-  P_.block<6, 6>(offset, offset) = 0.5 * (P_bb + P_bb.transpose());
+  transform_rows_.noalias() = A * P().middleRows<6>(offset);  // A P(b, :)
+  P().middleRows<6>(offset) = transform_rows_;
+  transform_cols_.noalias() = P().middleCols<6>(offset) * A.transpose();  // (A P)(:, b) A^T
+  P().middleCols<6>(offset) = transform_cols_;
+  const Mat6 P_bb = P().block<6, 6>(offset, offset);
+  P().block<6, 6>(offset, offset) = 0.5 * (P_bb + P_bb.transpose());
 }
 
 void State::reparameterizeManifold(const Mat6& d_new_d_old, const Vec6& m_new) {

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "core/matrix_buffer.h"
 #include "core/pose.h"
 #include "core/types.h"
 #include "filter/imu_state.h"
@@ -79,6 +80,10 @@ struct StateInit {
   bool use_camera_time_offset = false;
   double camera_time_offset_s = 0.0;      ///< t_d, s: beyond camera.time_offset_s
   double P_camera_time_offset = 1e-4;     ///< s^2
+  /// Covariance storage for this many clones is allocated at construction,
+  /// so that adding and removing clones in a full window never allocates
+  /// (issue 21). 0: the storage grows to the largest size reached.
+  int reserve_clones = 0;
 };
 
 /// What checkHealth looks at.
@@ -117,10 +122,14 @@ enum class UpdateStatus {
 /// Work matrices of State::updateInformation (their values mean nothing to the
 /// caller); reused when the sizes repeat, as they do once the window is full.
 struct InformationUpdateScratch {
-  MatX P_xc;  ///< P(:, blocks)
-  MatX A;     ///< I + Lambda P_cc, then its LU factors
-  MatX G;     ///< A^-1 Lambda
-  MatX X;     ///< P_xc A^-1 Lambda
+  MatrixBuffer P_xc;  ///< P(:, blocks)
+  MatrixBuffer A;     ///< I + Lambda P_cc, then its LU factors
+  MatrixBuffer G;     ///< A^-1 Lambda
+  MatrixBuffer X;     ///< P_xc A^-1 Lambda
+  MatrixBuffer v, dx; ///< A^-1 g, P_xc v
+  /// The LU's row transpositions; d <= kMaxSize columns need no heap.
+  static constexpr int kMaxSize = 1024;
+  Eigen::Transpositions<Eigen::Dynamic, kMaxSize, int> transpositions;
 };
 
 /// What State::update did.
@@ -143,7 +152,7 @@ class State {
   /// Time of the IMU state, ns.
   TimeNs timeNs() const { return t_ns_; }
   /// Size of the error state (rows of the covariance).
-  int dim() const { return static_cast<int>(P_.rows()); }
+  int dim() const { return dim_; }
 
   static constexpr StateBlock imuBlock() { return {StateLayout::kImuOffset, StateLayout::kImuDim}; }
   /// The IMU pose [dtheta; dp], the part a clone copies.
@@ -179,12 +188,17 @@ class State {
 
   // --- covariance ---------------------------------------------------------
 
-  const MatX& covariance() const { return P_; }
+  /// The covariance, dim() x dim(), a view of the state's kept storage laid
+  /// out as a MatX of that size (valid until the next clone is added or removed).
+  Eigen::Map<const MatX, Eigen::AlignedMax> covariance() const { return P(); }
   /// The joint covariance of the stacked blocks (in the order given).
   MatX covarianceOf(const std::vector<StateBlock>& blocks) const;
   /// H P H^T for a compact H over `blocks` (as in update); e.g. for a
   /// chi-square gate before deciding to update.
   MatX projectCovariance(const MatX& H, const std::vector<StateBlock>& blocks) const;
+  /// The same into HPHt (resized to H.rows() square; kept by a caller that
+  /// gates every keyframe, so that it does not allocate).
+  void projectCovariance(const MatX& H, const std::vector<StateBlock>& blocks, MatX& HPHt) const;
 
   /// Checks the covariance; never throws, prints or exits.
   CovarianceHealth checkHealth(HealthCheckLevel level = HealthCheckLevel::kDiagonal) const;
@@ -249,12 +263,12 @@ class State {
 
   /// x <- x [+] dx for the whole state (dx of size dim()): IMU and clones
   /// through their boxplus, xi, m and t_d additively. First estimates unchanged.
-  void boxplusInPlace(const VecX& dx);
+  void boxplusInPlace(const Eigen::Ref<const VecX>& dx);
 
   /// Adds `variance` (>= 0, block.size entries) to the diagonal of a block of
   /// P: process noise injected outside a propagation, e.g. when the terrain
   /// under the robot changed and xi must be let free again.
-  void addProcessNoise(const StateBlock& block, const VecX& variance);
+  void addProcessNoise(const StateBlock& block, const Eigen::Ref<const VecX>& variance);
 
   /// Recovery from a diverged velocity (filter/divergence_monitor.h): the
   /// velocity and its first estimate become v_G_I, its rows and columns of P
@@ -293,7 +307,34 @@ class State {
   bool use_camera_time_offset_ = false;
   double t_d_ = 0.0;
   std::map<TimeNs, Clone> clones_;
-  MatX P_;
+  /// The map node of the last marginalized clone, reused by the next
+  /// augmentClone. A cache: a copied state starts without one.
+  struct SpareNode {
+    std::map<TimeNs, Clone>::node_type node;
+    SpareNode() = default;
+    SpareNode(const SpareNode&) {}
+    SpareNode& operator=(const SpareNode&) { return *this; }
+  };
+  SpareNode spare_clone_node_;
+
+  /// P, dim_ x dim_, packed column-major at the front of P_storage_ exactly
+  /// as a MatX of that size (outer stride dim_), so the arithmetic on it is
+  /// the arithmetic on a MatX. The storage is kept when clones come and go
+  /// (StateInit::reserve_clones) instead of a new matrix for each size.
+  Eigen::Map<MatX, Eigen::AlignedMax> P() { return {P_storage_.data(), dim_, dim_}; }
+  Eigen::Map<const MatX, Eigen::AlignedMax> P() const { return {P_storage_.data(), dim_, dim_}; }
+  /// Re-lays P from dim_ to n (the top-left min(dim_, n) square kept; new
+  /// entries undefined), in place: grows the storage only past its size.
+  void resizeCovariance(int n);
+  int dim_ = 0;
+  VecX P_storage_;
+
+  /// Work of the updates and of clone augmentation; no meaning between calls.
+  /// Mutable: projectCovariance is const. The state is used from one thread.
+  struct Work {
+    MatrixBuffer HP, HPHt, PHt, S, Wt, Linv_r, dx, clone_rows, imu_rest;
+  };
+  mutable Work work_;
   MatX transform_rows_, transform_cols_;  ///< work of transformBlock6 (no meaning between calls)
 };
 

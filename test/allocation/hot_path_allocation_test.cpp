@@ -41,11 +41,13 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
   const TimeNs t0 = data.imu.front().t_ns, t1 = data.imu.back().t_ns;
   const TimeNs warm = t0 + fromSeconds(60.0);  // the window filled, xi settled
   Thirds thirds;
+  std::vector<KeyframeEstimate> estimates;  // kept: takeEstimates swaps storage with it
   // One sample into the estimator at time t, counted once warm.
   const auto counted = [&](TimeNs t, const auto& add) {
     const test::AllocationCounter counter;
     add();
-    const long made = static_cast<long>(estimator.takeEstimates().size());
+    estimator.takeEstimates(estimates);
+    const long made = static_cast<long>(estimates.size());
     if (t < warm) return;
     const int k = std::min(2, static_cast<int>(3 * (t - warm) / (t1 - warm + 1)));
     thirds.allocations[k] += counter.count();
