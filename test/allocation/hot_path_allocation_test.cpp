@@ -4,7 +4,7 @@
 // guarantee is bounded memory: the live heap and the allocations per
 // keyframe do not grow with the length of the run. The paths are not
 // allocation-free (issue 21's goal): the estimator's count is held at what
-// the reused workspaces reached (90-92 per keyframe, from 442); what is left
+// the reused workspaces reached (15-16 per keyframe, from 442); what is left
 // and the tracker's count are in docs/library.md "Memory".
 #include <catch2/catch.hpp>
 
@@ -65,9 +65,11 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
   REQUIRE(thirds.units[2] > 100);
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
   CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
-  // Issue 21: measured 90.6 / 90.0 / 92.3 per keyframe in the thirds (442
-  // before the feature database and the MSCKF reused their storage).
-  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 100.0);
+  // Issue 21: measured 15.6 / 14.9 / 16.3 per keyframe in the thirds (442
+  // before the feature database and the MSCKF reused their storage, 91 before
+  // the state's covariance and the odometry and manifold updates did). What is
+  // left is computeFeatureJacobian's three matrices per track (docs/library.md "Memory").
+  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 17.0);
 }
 
 TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat over 300 frames", "[allocation]") {
