@@ -123,27 +123,8 @@ double ChiSquareTable::threshold(int dof) const {
   return chiSquareQuantile(dof, probability_);
 }
 
-namespace {
-
-// r^T S^-1 r = |L^-1 r|^2 with S = L L^T, in Mat and Vec storage; false when
-// S is not positive definite.
-template <class Mat, class Vec>
-bool mahalanobisSquared(const VecX& r, const MatX& S, double* out) {
-  const Eigen::LLT<Mat> llt(S);
-  if (llt.info() != Eigen::Success) return false;
-  *out = Vec(llt.matrixL().solve(r)).squaredNorm();
-  return true;
-}
-
-// The odometry's 6 and the manifold's 3 rows, gated at every keyframe, fit on
-// the stack (issue 21: no heap in the hot path); the MSCKF's longer ones not.
-constexpr int kStackDim = 12;
-using StackMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kStackDim, kStackDim>;
-using StackVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kStackDim, 1>;
-
-}  // namespace
-
-ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& table, double multiplier) {
+ChiSquareTest chiSquareTest(const Eigen::Ref<const VecX>& r, const MatX& S, const ChiSquareTable& table,
+                            double multiplier, ChiSquareWork* work) {
   if (r.size() == 0) throw std::invalid_argument("chiSquareTest: empty residual");
   if (S.rows() != r.size() || S.cols() != r.size()) {
     throw std::invalid_argument("chiSquareTest: S is " + std::to_string(S.rows()) + "x" + std::to_string(S.cols()) +
@@ -151,10 +132,15 @@ ChiSquareTest chiSquareTest(const VecX& r, const MatX& S, const ChiSquareTable& 
   }
   ChiSquareTest test;
   test.threshold = multiplier * table.threshold(static_cast<int>(r.size()));
-  const bool factored = r.size() <= kStackDim
-                            ? mahalanobisSquared<StackMat, StackVec>(r, S, &test.mahalanobis_squared)
-                            : mahalanobisSquared<MatX, VecX>(r, S, &test.mahalanobis_squared);
-  if (!factored) return test;
+  ChiSquareWork local;
+  ChiSquareWork& work_used = work != nullptr ? *work : local;
+  Eigen::LLT<MatX>& llt = work_used.llt;
+  llt.compute(S);
+  if (llt.info() != Eigen::Success) return test;
+  // r^T S^-1 r = |L^-1 r|^2 with S = L L^T.
+  VecX& w = work_used.w;
+  w = llt.matrixL().solve(r);
+  test.mahalanobis_squared = w.squaredNorm();
   test.covariance_ok = std::isfinite(test.mahalanobis_squared);
   test.passed = test.covariance_ok && test.mahalanobis_squared <= test.threshold;
   return test;
