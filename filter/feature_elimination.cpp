@@ -97,6 +97,36 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
   }
 }
 
+void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Ref<MatX> H_rows,
+                       Eigen::Ref<VecX> r_rows, FeatureEliminationScratch* scratch) {
+  const int n = checkFeature(fj, columns, H_rows.cols(), "projectedRowsInto");
+  const Eigen::Index rows = 2 * n;
+  if (H_rows.rows() != rows - 3 || r_rows.size() != rows - 3)
+    throw std::invalid_argument("projectedRowsInto: H_rows has " + std::to_string(H_rows.rows()) + " rows, r_rows " +
+                                std::to_string(r_rows.size()) + ", for " + std::to_string(rows - 3) +
+                                " projected rows");
+  FeatureEliminationScratch local;
+  FeatureEliminationScratch& w = scratch != nullptr ? *scratch : local;
+  // Q^T of the Householder QR of [H_f r], as in addEliminatedFeature: its
+  // rows 3.. are N^T (the 4th reflector acts within them only, so they still
+  // span the left nullspace of H_f), and Q^T r below row 3 is (x, 0, ..., 0).
+  BoundedX4 Hf_r(rows, 4);
+  Hf_r << fj.H_f, fj.r;
+  const Eigen::HouseholderQR<Eigen::Ref<BoundedX4>> qr(Hf_r);
+  auto H = w.H_x.view<MatX>(rows, H_rows.cols());
+  H.setZero();
+  for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns[static_cast<std::size_t>(k)]) += fj.H_x.block<2, kC>(2 * k, kC * k);
+  // At most kMaxFeatureObservations clones wide: the reflectors' work row on the stack.
+  if (H.cols() > kC * kMaxFeatureObservations)
+    throw std::invalid_argument("projectedRowsInto: more than " + std::to_string(kC * kMaxFeatureObservations) +
+                                " columns");
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kC * kMaxFeatureObservations> reflector_work(H.cols());
+  qr.householderQ().adjoint().applyThisOnTheLeft(H, reflector_work);
+  H_rows = H.bottomRows(rows - 3);
+  r_rows = qr.matrixQR().col(3).tail(rows - 3);
+  r_rows.tail(rows - 4).setZero();  // below the diagonal: the reflectors' storage, not Q^T r
+}
+
 MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
                                double variance) {
   MatX C(fj.r.size(), fj.r.size());

@@ -29,6 +29,7 @@ constexpr int kMaxFeatureObservations = 101;
 /// feature every keyframe (the MSCKF updater) so that they do not allocate.
 struct FeatureEliminationScratch {
   MatrixBuffer Q1;    ///< 2n x 3
+  MatrixBuffer H_x;   ///< 2n x width: H_x laid out in the update's columns (projectedRowsInto)
   std::vector<Eigen::Matrix<double, kPoseDim, 3>, Eigen::aligned_allocator<Eigen::Matrix<double, kPoseDim, 3>>> U;
 };
 
@@ -44,6 +45,17 @@ struct FeatureEliminationScratch {
 /// kMaxFeatureObservations observations.
 void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
                           FeatureEliminationScratch* scratch = nullptr);
+
+/// The projected rows themselves: H_o = N^T H_x (2n - 3 rows, laid out in the
+/// columns `columns` of a matrix as wide as H_rows) into H_rows, and r_o = N^T r
+/// into r_rows, for an N (an orthonormal basis of the left nullspace of H_f)
+/// that gives the same H_o^T H_o and H_o^T r_o as addEliminatedFeature.
+/// H_rows must be (2n - 3) x width with every column in range; it is
+/// overwritten. For the Kalman form of the MSCKF update when the stacked rows
+/// are fewer than the clone columns (docs/msckf_update.md "Two forms").
+/// Throws std::invalid_argument as addEliminatedFeature, or on a wrong shape.
+void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Ref<MatX> H_rows,
+                       Eigen::Ref<VecX> r_rows, FeatureEliminationScratch* scratch = nullptr);
 
 /// The covariance of the feature's residual before elimination,
 /// C = H_x P_f H_x^T + sigma^2 I (2n x 2n), with P_f the covariance of its

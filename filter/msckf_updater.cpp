@@ -41,6 +41,17 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     column_times.push_back(t);
   }
   const int cols = kC * static_cast<int>(blocks.size());
+  // The same columns as runs of adjacent clones (in the state the clones sit
+  // one after another): the updates then multiply whole panels, not 6-wide strips.
+  std::vector<StateBlock>& runs = work_.runs;
+  runs.clear();
+  for (const StateBlock& b : blocks) {
+    if (!runs.empty() && runs.back().offset + runs.back().size == b.offset) {
+      runs.back().size += b.size;
+    } else {
+      runs.push_back(b);
+    }
+  }
   const auto column_of = [&](TimeNs t) {
     return kC * static_cast<int>(std::lower_bound(column_times.begin(), column_times.end(), t) - column_times.begin());
   };
@@ -55,14 +66,18 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     }
   }
 
-  // Normal equations of the stacked nullspace-projected measurement,
-  // Lambda = sum H_o^T H_o (lower block triangle) and g = sum H_o^T r_o over
-  // the gated features, accumulated feature by feature without forming H_o or
-  // the (sum of 2n - 3) x cols stack; docs/msckf_update.md "The updater".
+  // Two forms of one update (docs/msckf_update.md "Two forms"). While the
+  // gated features have fewer projected rows than the clones have columns,
+  // their rows H_o, r_o are stacked and the update is the Kalman one (cost
+  // linear in the rows). Past that, the normal equations Lambda = sum H_o^T
+  // H_o (lower block triangle) and g = sum H_o^T r_o, accumulated feature by
+  // feature without forming H_o (cost fixed by cols, "The updater").
+  const int max_stacked_rows = static_cast<int>(options_.stacked_rows_fraction * cols);
+  auto H_stack = work_.H_o.view(max_stacked_rows, cols);
+  auto r_stack = work_.r_o.view<VecX>(max_stacked_rows);
+  bool stacked = true;
   MatX& Lambda = work_.Lambda;
   VecX& g = work_.g;
-  Lambda.setZero(cols, cols);
-  g.setZero(cols);
   int total_rows = 0;
   std::vector<CloneObservation>& obs = work_.obs;
   std::vector<Pose>& fej = work_.fej;
@@ -113,20 +128,42 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
       ++stats.gated_out;
       continue;
     }
-    addEliminatedFeature(fj, columns, &Lambda, &g, &work_.elimination);
+    if (stacked && total_rows + rows_o > max_stacked_rows) {
+      // Too many rows for the Kalman form: what is stacked becomes normal equations.
+      stacked = false;
+      Lambda.setZero(cols, cols);
+      g.setZero(cols);
+      if (total_rows > 0) {  // (Eigen's blocking divides by the depth)
+        Lambda.selfadjointView<Eigen::Lower>().rankUpdate(H_stack.topRows(total_rows).transpose());
+        g.noalias() = H_stack.topRows(total_rows).transpose() * r_stack.head(total_rows);
+      }
+    }
+    if (stacked) {
+      projectedRowsInto(fj, columns, H_stack.middleRows(total_rows, rows_o), r_stack.segment(total_rows, rows_o),
+                        &work_.elimination);
+    } else {
+      addEliminatedFeature(fj, columns, &Lambda, &g, &work_.elimination);
+    }
     total_rows += rows_o;
     ++stats.used;
   }
   stats.rows = total_rows;
   if (total_rows == 0) return stats;
 
+  if (stacked) {
+    auto R = work_.R.view(total_rows, total_rows);
+    R.setZero();
+    R.diagonal().setConstant(var);
+    stats.update_ok = state.update(H_stack.topRows(total_rows), runs, r_stack.head(total_rows), R).ok();
+    return stats;
+  }
   // The noise is sigma^2 I for every projected row, so the information is
   // Lambda / sigma^2 and g / sigma^2; one update of the clones from it equals
   // the update with the stacked (or QR-compressed) H_o and r_o.
   Lambda.triangularView<Eigen::StrictlyUpper>() = Lambda.transpose();
   Lambda /= var;
   g /= var;
-  stats.update_ok = state.updateInformation(Lambda, g, blocks, &work_.update).ok();
+  stats.update_ok = state.updateInformation(Lambda, g, runs, &work_.update).ok();
   return stats;
 }
 

@@ -3,8 +3,9 @@
 /// docs/msckf_update.md): for each selected feature track, triangulate,
 /// build its residual and Jacobians, eliminate the feature (left-nullspace
 /// projection, in normal-equation form: feature_elimination.h), chi-square
-/// gate; sum the survivors' normal equations and apply one EKF update
-/// (State::updateInformation).
+/// gate; apply one EKF update of the survivors: from their stacked rows
+/// (State::update) while these are fewer than the clone columns, else from
+/// their summed normal equations (State::updateInformation).
 #include <vector>
 
 #include "core/matrix_buffer.h"
@@ -42,6 +43,12 @@ struct MsckfOptions {
   /// 9.2 -> 3.5, docs/msckf_update.md); < 0: never (plain FEJ). Config key
   /// `filter.msckf.fej_reset_correction_m`.
   double fej_reset_correction_m = 0.0;
+  /// The update's form (docs/msckf_update.md "Two forms"): from the stacked
+  /// projected rows (Kalman form) while they number at most this fraction of
+  /// the clone columns, else from the normal equations; 0 = always the latter.
+  /// Both give the same update; the fraction only sets the cost, and is the
+  /// crossover measured with bench_estimator. Not a config key.
+  double stacked_rows_fraction = 1.0;
   TriangulationOptions triangulation;
 };
 
@@ -89,8 +96,11 @@ class MsckfUpdater {
     MatX P_clones;  ///< covariance of all clones
     MatX Lambda;    ///< normal equations of the stacked projected measurement
     VecX g;
+    MatrixBuffer H_o, r_o;  ///< the stacked projected rows while fewer than the clone columns
+    MatrixBuffer R;         ///< their noise, sigma^2 I
     InformationUpdateScratch update;
     std::vector<StateBlock> blocks;     ///< the clones' blocks, in time order
+    std::vector<StateBlock> runs;       ///< the same columns as runs of adjacent blocks
     std::vector<TimeNs> column_times;   ///< their times: column 6 k is clone column_times[k]
     std::vector<TimeNs> relinearized;   ///< relinearizeClones
     // Of one track:

@@ -310,7 +310,8 @@ void State::marginalizeClone(TimeNs t_ns) {
   }
 }
 
-UpdateResult State::update(const MatX& H, const std::vector<StateBlock>& blocks, const VecX& r, const MatX& R) {
+UpdateResult State::update(const Eigen::Ref<const MatX>& H, const std::vector<StateBlock>& blocks,
+                          const Eigen::Ref<const VecX>& r, const Eigen::Ref<const MatX>& R) {
   checkBlocks(blocks, static_cast<int>(H.cols()));
   const Eigen::Index m = r.size();
   if (H.rows() != m || R.rows() != m || R.cols() != m) {

@@ -238,7 +238,8 @@ class State {
   /// "Health"), W W^T is added back, x is left alone and the result is
   /// kCovarianceUnhealthy. First estimates are not touched. Throws std::invalid_argument on
   /// inconsistent sizes or blocks outside the state.
-  UpdateResult update(const MatX& H, const std::vector<StateBlock>& blocks, const VecX& r, const MatX& R);
+  UpdateResult update(const Eigen::Ref<const MatX>& H, const std::vector<StateBlock>& blocks,
+                      const Eigen::Ref<const VecX>& r, const Eigen::Ref<const MatX>& R);
   /// Dense form: H has dim() columns.
   UpdateResult update(const MatX& H_full, const VecX& r, const MatX& R);
 

@@ -72,6 +72,8 @@ void BM_MsckfUpdate(benchmark::State& st) {
   const MsckfScene scene = makeScene(static_cast<int>(st.range(0)), static_cast<int>(st.range(1)));
   MsckfOptions options;
   options.max_features = static_cast<int>(st.range(1));
+  // Third argument: percent of the clone columns up to which the rows are stacked (Kalman form).
+  if (st.range(2) >= 0) options.stacked_rows_fraction = 0.01 * static_cast<double>(st.range(2));
   const MsckfUpdater updater(options, scene.T_I_C, 400.0);
   int used = 0;
   std::vector<double> wall_ms, cpu_ms;
@@ -92,7 +94,14 @@ void BM_MsckfUpdate(benchmark::State& st) {
   quantileCounters(st, "wall", std::move(wall_ms));
   quantileCounters(st, "cpu", std::move(cpu_ms));
 }
-BENCHMARK(BM_MsckfUpdate)->Args({11, 40})->Args({11, 20})->Args({15, 40})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MsckfUpdate)
+    ->Args({11, 40, -1})
+    ->Args({11, 20, -1})
+    ->Args({15, 40, -1})
+    // The form's crossover in the default window (docs/msckf_update.md "Two forms"):
+    // 0 = normal equations, 1000 = stacked rows whenever they fit.
+    ->ArgsProduct({{20}, {1, 2, 3, 4, 6, 8}, {0, 1000}})
+    ->Unit(benchmark::kMillisecond);
 
 // The whole estimator on the simulated `short` run (60 s of data), fed from
 // memory: the per-keyframe counter is the mean cost of a keyframe including

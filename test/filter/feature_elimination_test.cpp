@@ -33,6 +33,15 @@ MatX scatter(const MatX& H_x, const std::vector<int>& columns, int dim) {
   return H;
 }
 
+/// The 6-column slots of a state of `clones` clones in random order: the
+/// first n as a feature's clone columns are scattered, non-contiguous and out of order.
+std::vector<int> shuffledSlots(std::mt19937& rng, int clones) {
+  std::vector<int> slots(static_cast<std::size_t>(clones));
+  for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = 6 * static_cast<int>(i);
+  std::shuffle(slots.begin(), slots.end(), rng);
+  return slots;
+}
+
 MatX randomSpd(std::mt19937& rng, int n, double scale) {
   std::normal_distribution<double> g(0.0, 1.0);
   MatX A(n, n);
@@ -49,11 +58,8 @@ TEST_CASE("feature elimination in normal-equation form equals the nullspace proj
   for (const auto& [min_depth, max_depth] : {std::pair{1.0, 8.0}, std::pair{30.0, 50.0}}) {
     for (const int n : {2, 3, 6, 11}) {
       const FeatureJacobian J = randomFeature(rng, n, min_depth, max_depth);
-      // The clones at scattered, non-contiguous, out-of-order columns of a larger state.
       const int dim = 6 * (n + 3);
-      std::vector<int> slots(static_cast<std::size_t>(n + 3));
-      for (std::size_t i = 0; i < slots.size(); ++i) slots[i] = 6 * static_cast<int>(i);
-      std::shuffle(slots.begin(), slots.end(), rng);
+      const std::vector<int> slots = shuffledSlots(rng, n + 3);
       const std::vector<int> columns(slots.begin(), slots.begin() + n);
 
       // Reference: project with Givens rotations, then form the normal equations densely.
@@ -159,4 +165,45 @@ TEST_CASE("feature elimination rejects bad input", "[msckf]") {
   VecX g_short = VecX::Zero(17);
   CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6, 12}, &Lambda, &g_short), std::invalid_argument);
   CHECK_THROWS_AS(featureResidualCovariance(J, MatX::Identity(12, 12), {0, 6, 12}, 1.0), std::invalid_argument);
+}
+
+TEST_CASE("projected rows are an orthonormal nullspace projection with the normal equations' Lambda and g", "[msckf]") {
+  std::mt19937 rng(73);
+  for (const auto& [min_depth, max_depth] : {std::pair{1.0, 8.0}, std::pair{30.0, 50.0}}) {
+    for (const int n : {2, 3, 6, 11}) {
+      const FeatureJacobian J = randomFeature(rng, n, min_depth, max_depth);
+      const int dim = 6 * (n + 3);
+      const std::vector<int> slots = shuffledSlots(rng, n + 3);
+      const std::vector<int> columns(slots.begin(), slots.begin() + n);
+      INFO("n = " << n << ", depth " << min_depth << ".." << max_depth);
+
+      // Into a block of a larger matrix, as the updater stacks them; the rest stays.
+      MatX stack = MatX::Constant(2 * n + 2, dim, 7.0);
+      VecX r_stack = VecX::Constant(2 * n + 2, 7.0);
+      projectedRowsInto(J, columns, stack.middleRows(1, 2 * n - 3), r_stack.segment(1, 2 * n - 3));
+      const MatX H_o = stack.middleRows(1, 2 * n - 3);
+      const VecX r_o = r_stack.segment(1, 2 * n - 3);
+      CHECK((stack.row(0).array() == 7.0).all());
+      CHECK((stack.bottomRows(4).array() == 7.0).all());
+      CHECK(r_stack(0) == 7.0);
+
+      // The same normal equations as the elimination (and so as the Givens projection).
+      MatX Lambda = MatX::Zero(dim, dim);
+      VecX g = VecX::Zero(dim);
+      addEliminatedFeature(J, columns, &Lambda, &g);
+      const MatX Lambda_full = Lambda.selfadjointView<Eigen::Lower>();
+      const double scale = Lambda_full.cwiseAbs().maxCoeff();
+      CHECK((H_o.transpose() * H_o - Lambda_full).cwiseAbs().maxCoeff() < 1e-12 * scale);
+      CHECK((H_o.transpose() * r_o - g).cwiseAbs().maxCoeff() < 1e-12 * g.cwiseAbs().maxCoeff() + 1e-15);
+      // |r_o| is the residual left after the best feature correction: |N^T r|.
+      MatX H_f = J.H_f, H_x = scatter(J.H_x, columns, dim);
+      VecX r_ref = J.r;
+      nullspaceProjectInPlace(H_f, H_x, r_ref);
+      CHECK(std::abs(r_o.norm() - r_ref.norm()) < 1e-12 * r_ref.norm() + 1e-15);
+    }
+  }
+  const FeatureJacobian J = randomFeature(rng, 4, 1.0, 8.0);
+  MatX wrong(4, 24);
+  VecX r(5);
+  CHECK_THROWS_AS(projectedRowsInto(J, {0, 6, 12, 18}, wrong, r), std::invalid_argument);
 }

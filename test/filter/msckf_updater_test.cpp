@@ -128,11 +128,15 @@ double maxAbs(const MatX& A) { return A.cwiseAbs().maxCoeff(); }
 
 }  // namespace
 
-TEST_CASE("MSCKF update with the compressed stack equals the uncompressed update", "[msckf]") {
+TEST_CASE("MSCKF update in either form equals the uncompressed update", "[msckf]") {
+  // The rows stacked up to 0 (normal equations throughout), 0.5 (stacked, then
+  // turned into normal equations) and 10 times the 66 clone columns (stacked throughout).
+  const double stacked_rows_fraction = GENERATE(0.0, 0.5, 10.0);
   for (const std::uint32_t seed : {61u, 62u, 63u}) {
     std::mt19937 rng(seed);
     const Scene scene = makeScene(rng, 11, 30, 0.0);
     MsckfOptions options;
+    options.stacked_rows_fraction = stacked_rows_fraction;
     options.max_features = 40;
     options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
     const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
@@ -140,7 +144,7 @@ TEST_CASE("MSCKF update with the compressed stack equals the uncompressed update
     const MsckfStats stats = updater.update(fast, scene.tracks);
     REQUIRE(stats.update_ok);
     REQUIRE(stats.gated_out == 0);
-    REQUIRE(stats.rows > 66);  // the compression ran
+    REQUIRE(stats.rows > 66);  // more rows than columns: the compression of either form ran
     State reference = *scene.state;
     REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true) == stats.used);
     REQUIRE(stats.used >= 25);
