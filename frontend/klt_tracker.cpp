@@ -1,7 +1,5 @@
 #include "frontend/klt_tracker.h"
 
-#include <opencv2/video/tracking.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -14,6 +12,13 @@ KltTracker::KltTracker(const FrontendOptions& options)
       criteria_(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.klt_max_iterations, options.klt_epsilon) {
   const std::string problem = frontendOptionsProblem(options);
   if (!problem.empty()) throw std::invalid_argument(problem);
+  flow_ = cv::SparsePyrLKOpticalFlow::create(window_, options_.klt_pyramid_levels, criteria_);
+  const std::size_t n = static_cast<std::size_t>(options_.num_features);  // the usual point count
+  ok_.reserve(n);
+  err_.reserve(n);
+  alive_.reserve(n);
+  forward_.reserve(n);
+  back_.reserve(n);
 }
 
 void KltTracker::buildPyramid(const cv::Mat& grey, ImagePyramid& pyramid) const {
@@ -34,9 +39,23 @@ bool KltTracker::inUsableRegion(const cv::Point2f& p, const cv::Size& size, cons
   return usable.at<unsigned char>(v, u) != 0;
 }
 
+void KltTracker::flow(const ImagePyramid& from, const ImagePyramid& to, const std::vector<cv::Point2f>& from_uv,
+                      std::vector<cv::Point2f>& to_uv, int max_level, int flags) {
+  // calc() leaves its criteria squared (epsilon) and may lower its level, so
+  // both are set again on every call: the same as a fresh
+  // cv::calcOpticalFlowPyrLK, without creating the object each time.
+  cv::TermCriteria criteria = criteria_;
+  flow_->setTermCriteria(criteria);
+  flow_->setMaxLevel(max_level);
+  flow_->setFlags(flags);
+  // err_ is unused but asked for, as before: with it OpenCV also fails a
+  // point whose final window leaves the image.
+  flow_->calc(from, to, from_uv, to_uv, ok_, err_);
+}
+
 void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
                        std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
-                       const cv::Mat& usable, const std::vector<cv::Point2f>* predicted_uv) const {
+                       const cv::Mat& usable, const std::vector<cv::Point2f>* predicted_uv) {
   const std::size_t n = prev_uv.size();
   next_uv.assign(n, cv::Point2f(0.0f, 0.0f));
   status.assign(n, KltStatus::kLostFlow);
@@ -52,46 +71,35 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
   if (predicted_uv && predicted_uv->size() != n)
     throw std::invalid_argument("KltTracker::track: predicted_uv must have one point per prev_uv");
 
-  std::vector<unsigned char> ok;
-  std::vector<float> err;
-  if (predicted_uv) {
-    next_uv = *predicted_uv;
-    cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_,
-                             cv::OPTFLOW_USE_INITIAL_FLOW);
-  } else {
-    cv::calcOpticalFlowPyrLK(prev, next, prev_uv, next_uv, ok, err, window_, options_.klt_pyramid_levels, criteria_);
-  }
+  if (predicted_uv) next_uv = *predicted_uv;
+  flow(prev, next, prev_uv, next_uv, options_.klt_pyramid_levels, predicted_uv ? cv::OPTFLOW_USE_INITIAL_FLOW : 0);
 
   // Backward flow only for the points that survived the forward checks.
-  std::vector<std::size_t> alive;
-  std::vector<cv::Point2f> forward;
-  alive.reserve(n);
-  forward.reserve(n);
+  alive_.clear();
+  forward_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (!ok[i]) continue;  // stays kLostFlow
+    if (!ok_[i]) continue;  // stays kLostFlow
     if (!inUsableRegion(next_uv[i], image_size, usable)) {
       status[i] = KltStatus::kLostBorder;
       continue;
     }
-    alive.push_back(i);
-    forward.push_back(next_uv[i]);
+    alive_.push_back(i);
+    forward_.push_back(next_uv[i]);
   }
-  if (alive.empty()) return;
+  if (alive_.empty()) return;
 
   // The backward flow starts at the original position (as VINS-Mono does):
   // a true track converges there at once, so one pyramid level above the
   // image is enough; a wrong one drifts away or fails. This halves the cost
   // of the check.
-  std::vector<cv::Point2f> back;
-  back.reserve(alive.size());
-  for (std::size_t i : alive) back.push_back(prev_uv[i]);
-  cv::calcOpticalFlowPyrLK(next, prev, forward, back, ok, err, window_, std::min(options_.klt_pyramid_levels, 1),
-                           criteria_, cv::OPTFLOW_USE_INITIAL_FLOW);
+  back_.clear();
+  for (std::size_t i : alive_) back_.push_back(prev_uv[i]);
+  flow(next, prev, forward_, back_, std::min(options_.klt_pyramid_levels, 1), cv::OPTFLOW_USE_INITIAL_FLOW);
   const double fb2 = options_.fb_threshold_px * options_.fb_threshold_px;
-  for (std::size_t k = 0; k < alive.size(); ++k) {
-    const std::size_t i = alive[k];
-    const double dx = back[k].x - prev_uv[i].x, dy = back[k].y - prev_uv[i].y;
-    status[i] = (ok[k] && dx * dx + dy * dy <= fb2) ? KltStatus::kTracked : KltStatus::kLostForwardBackward;
+  for (std::size_t k = 0; k < alive_.size(); ++k) {
+    const std::size_t i = alive_[k];
+    const double dx = back_[k].x - prev_uv[i].x, dy = back_[k].y - prev_uv[i].y;
+    status[i] = (ok_[k] && dx * dx + dy * dy <= fb2) ? KltStatus::kTracked : KltStatus::kLostForwardBackward;
   }
 }
 

@@ -3,6 +3,7 @@
 /// with a forward-backward check and a border/mask check (docs/frontend.md
 /// "Tracking").
 #include <opencv2/core.hpp>
+#include <opencv2/video/tracking.hpp>
 
 #include <cstdint>
 #include <vector>
@@ -42,16 +43,26 @@ class KltTracker {
   /// `predicted_uv`, when given (same size as prev_uv), is where the search
   /// for each point starts (cv::OPTFLOW_USE_INITIAL_FLOW); otherwise it
   /// starts at prev_uv. The backward check always aims at prev_uv.
+  /// Keeps its work vectors between calls (not thread-safe).
   void track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
              std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
-             const cv::Mat& usable = cv::Mat(), const std::vector<cv::Point2f>* predicted_uv = nullptr) const;
+             const cv::Mat& usable = cv::Mat(), const std::vector<cv::Point2f>* predicted_uv = nullptr);
 
  private:
   bool inUsableRegion(const cv::Point2f& p, const cv::Size& size, const cv::Mat& usable) const;
+  /// calcOpticalFlowPyrLK through the kept flow object.
+  void flow(const ImagePyramid& from, const ImagePyramid& to, const std::vector<cv::Point2f>& from_uv,
+            std::vector<cv::Point2f>& to_uv, int max_level, int flags);
 
   FrontendOptions options_;
   cv::Size window_;
   cv::TermCriteria criteria_;
+  // Kept between calls so that a keyframe allocates none of them.
+  cv::Ptr<cv::SparsePyrLKOpticalFlow> flow_;
+  std::vector<unsigned char> ok_;
+  std::vector<float> err_;
+  std::vector<std::size_t> alive_;
+  std::vector<cv::Point2f> forward_, back_;
 };
 
 }  // namespace skidvio
