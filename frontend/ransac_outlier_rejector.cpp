@@ -46,21 +46,35 @@ Mat3 normalizingTransform(const std::vector<cv::Point2d>& points, const std::vec
   return T;
 }
 
-/// Least-squares (normalized 8-point) epipolar matrix of the pairs marked in
-/// `use`, with the essential constraint (two equal singular values, one
-/// zero) or the fundamental one (rank 2).
-Mat3 fitEpipolar(const std::vector<cv::Point2d>& xy1, const std::vector<cv::Point2d>& xy2,
-                 const std::vector<unsigned char>& use, bool essential) {
+}  // namespace
+
+RansacOutlierRejector::RansacOutlierRejector(const FrontendOptions& options, std::shared_ptr<const CameraModel> camera)
+    : options_(options), camera_(std::move(camera)) {
+  const std::string problem = frontendOptionsProblem(options);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+  if (!camera_) throw std::invalid_argument("RansacOutlierRejector: camera model is null");
+  const CameraIntrinsics& k = camera_->intrinsics();
+  threshold_normalized_ = options.ransac_threshold_px / (0.5 * (k.fx + k.fy));
+  const std::size_t n = static_cast<std::size_t>(options.num_features);  // the usual pair count
+  for (auto* v : {&xy_prev_, &xy_next_}) v->reserve(n);
+  index_.reserve(n);
+  for (auto* v : {&ransac_mask_, &inlier_, &refined_}) v->reserve(n);
+}
+
+Mat3 RansacOutlierRejector::fitEpipolar(const std::vector<unsigned char>& use, bool essential) {
+  const std::vector<cv::Point2d>& xy1 = xy_prev_;
+  const std::vector<cv::Point2d>& xy2 = xy_next_;
   const Mat3 T1 = normalizingTransform(xy1, use), T2 = normalizingTransform(xy2, use);
-  Eigen::Matrix<double, Eigen::Dynamic, 9> A(static_cast<Eigen::Index>(std::count(use.begin(), use.end(), 1)), 9);
+  // Kept: A and the SVD reallocate only when the number of pairs changes.
+  A_.resize(static_cast<Eigen::Index>(std::count(use.begin(), use.end(), 1)), 9);
   Eigen::Index row = 0;
   for (std::size_t i = 0; i < xy1.size(); ++i) {
     if (!use[i]) continue;
     const Vec3 a = T1 * Vec3(xy1[i].x, xy1[i].y, 1.0), b = T2 * Vec3(xy2[i].x, xy2[i].y, 1.0);
-    A.row(row++) << b.x() * a.x(), b.x() * a.y(), b.x(), b.y() * a.x(), b.y() * a.y(), b.y(), a.x(), a.y(), 1.0;
+    A_.row(row++) << b.x() * a.x(), b.x() * a.y(), b.x(), b.y() * a.x(), b.y() * a.y(), b.y(), a.x(), a.y(), 1.0;
   }
-  const Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 9>> svd_a(A, Eigen::ComputeFullV);
-  const Eigen::Matrix<double, 9, 1> e = svd_a.matrixV().col(8);
+  svd_a_.compute(A_, Eigen::ComputeFullV);
+  const Eigen::Matrix<double, 9, 1> e = svd_a_.matrixV().col(8);
   Mat3 E_normalized;
   E_normalized << e(0), e(1), e(2), e(3), e(4), e(5), e(6), e(7), e(8);
   Mat3 E = T2.transpose() * E_normalized * T1;
@@ -80,45 +94,42 @@ Mat3 fitEpipolar(const std::vector<cv::Point2d>& xy1, const std::vector<cv::Poin
 /// distance; keep the new classification only when it has at least as many
 /// inliers. The minimal-sample model RANSAC scores with is noisy, so without
 /// this a few true pairs near the threshold are rejected.
-void refineInliers(const std::vector<cv::Point2d>& xy1, const std::vector<cv::Point2d>& xy2, bool essential,
-                   double threshold, std::vector<unsigned char>& inlier) {
-  const double threshold2 = threshold * threshold;
+void RansacOutlierRejector::refineInliers(bool essential) {
+  const double threshold2 = threshold_normalized_ * threshold_normalized_;
   for (int round = 0; round < kRefinementRounds; ++round) {
-    const long count = std::count(inlier.begin(), inlier.end(), 1);
+    const long count = std::count(inlier_.begin(), inlier_.end(), 1);
     if (count < kMinRansacPoints) return;
-    const Mat3 E = fitEpipolar(xy1, xy2, inlier, essential);
+    const Mat3 E = fitEpipolar(inlier_, essential);
     if (!E.allFinite()) return;
-    std::vector<unsigned char> refined(inlier.size());
-    for (std::size_t i = 0; i < xy1.size(); ++i) refined[i] = sampsonSquared(E, xy1[i], xy2[i]) <= threshold2;
-    if (std::count(refined.begin(), refined.end(), 1) < count) return;
-    inlier.swap(refined);
+    refined_.resize(inlier_.size());
+    for (std::size_t i = 0; i < xy_prev_.size(); ++i)
+      refined_[i] = sampsonSquared(E, xy_prev_[i], xy_next_[i]) <= threshold2;
+    if (std::count(refined_.begin(), refined_.end(), 1) < count) return;
+    inlier_.swap(refined_);
   }
 }
 
-}  // namespace
-
-RansacOutlierRejector::RansacOutlierRejector(const FrontendOptions& options, std::shared_ptr<const CameraModel> camera)
-    : options_(options), camera_(std::move(camera)) {
-  const std::string problem = frontendOptionsProblem(options);
-  if (!problem.empty()) throw std::invalid_argument(problem);
-  if (!camera_) throw std::invalid_argument("RansacOutlierRejector: camera model is null");
-  const CameraIntrinsics& k = camera_->intrinsics();
-  threshold_normalized_ = options.ransac_threshold_px / (0.5 * (k.fx + k.fy));
+RansacResult RansacOutlierRejector::classify(const std::vector<cv::Point2f>& prev_uv,
+                                             const std::vector<cv::Point2f>& next_uv) {
+  RansacResult result;
+  classify(prev_uv, next_uv, result);
+  return result;
 }
 
-RansacResult RansacOutlierRejector::classify(const std::vector<cv::Point2f>& prev_uv,
-                                             const std::vector<cv::Point2f>& next_uv) const {
+void RansacOutlierRejector::classify(const std::vector<cv::Point2f>& prev_uv, const std::vector<cv::Point2f>& next_uv,
+                                     RansacResult& result) {
   if (prev_uv.size() != next_uv.size())
     throw std::invalid_argument("RansacOutlierRejector::classify: point lists differ in length");
-  RansacResult result;
   result.status.assign(prev_uv.size(), RansacStatus::kInlier);
+  result.model_fitted = false;
 
   // Normalized coordinates of the pairs that undistort; index maps back.
-  std::vector<cv::Point2d> xy_prev, xy_next;
-  std::vector<std::size_t> index;
-  xy_prev.reserve(prev_uv.size());
-  xy_next.reserve(prev_uv.size());
-  index.reserve(prev_uv.size());
+  std::vector<cv::Point2d>& xy_prev = xy_prev_;
+  std::vector<cv::Point2d>& xy_next = xy_next_;
+  std::vector<std::size_t>& index = index_;
+  xy_prev.clear();
+  xy_next.clear();
+  index.clear();
   for (std::size_t i = 0; i < prev_uv.size(); ++i) {
     const std::optional<Vec2> a = camera_->undistort(Vec2(prev_uv[i].x, prev_uv[i].y));
     const std::optional<Vec2> b = camera_->undistort(Vec2(next_uv[i].x, next_uv[i].y));
@@ -131,32 +142,30 @@ RansacResult RansacOutlierRejector::classify(const std::vector<cv::Point2f>& pre
     index.push_back(i);
   }
   if (options_.ransac_model == OutlierRejectionModel::kNone || static_cast<int>(index.size()) < kMinRansacPoints)
-    return result;
+    return;
 
-  cv::Mat inlier_mask;
+  // The mask is a kept vector: OpenCV resizes it in place, where a cv::Mat
+  // of another length would be reallocated every frame.
+  ransac_mask_.clear();
   cv::Mat model;
   try {
     if (options_.ransac_model == OutlierRejectionModel::kEssential) {
-      model = cv::findEssentialMat(xy_prev, xy_next, cv::Mat::eye(3, 3, CV_64F), cv::RANSAC,
-                                   options_.ransac_confidence, threshold_normalized_, kMaxRansacIterations,
-                                   inlier_mask);
+      model = cv::findEssentialMat(xy_prev, xy_next, identity_, cv::RANSAC, options_.ransac_confidence,
+                                   threshold_normalized_, kMaxRansacIterations, ransac_mask_);
     } else {
       model = cv::findFundamentalMat(xy_prev, xy_next, cv::USAC_DEFAULT, threshold_normalized_,
-                                     options_.ransac_confidence, kMaxRansacIterations, inlier_mask);
+                                     options_.ransac_confidence, kMaxRansacIterations, ransac_mask_);
     }
   } catch (const cv::Exception&) {
-    return result;  // degenerate configuration: keep the tracks, the filter's gating decides
+    return;  // degenerate configuration: keep the tracks, the filter's gating decides
   }
-  if (model.empty() || inlier_mask.total() != index.size()) return result;
+  if (model.empty() || ransac_mask_.size() != index.size()) return;
   result.model_fitted = true;
-  const unsigned char* mask = inlier_mask.ptr<unsigned char>();
-  std::vector<unsigned char> inlier(index.size());
-  for (std::size_t k = 0; k < index.size(); ++k) inlier[k] = mask[k] ? 1 : 0;
-  refineInliers(xy_prev, xy_next, options_.ransac_model == OutlierRejectionModel::kEssential, threshold_normalized_,
-                inlier);
+  inlier_.resize(index.size());
+  for (std::size_t k = 0; k < index.size(); ++k) inlier_[k] = ransac_mask_[k] ? 1 : 0;
+  refineInliers(options_.ransac_model == OutlierRejectionModel::kEssential);
   for (std::size_t k = 0; k < index.size(); ++k)
-    if (!inlier[k]) result.status[index[k]] = RansacStatus::kOutlier;
-  return result;
+    if (!inlier_[k]) result.status[index[k]] = RansacStatus::kOutlier;
 }
 
 }  // namespace skidvio

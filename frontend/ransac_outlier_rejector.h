@@ -9,6 +9,8 @@
 /// with the pixel threshold divided by the mean focal length.
 #include <opencv2/core.hpp>
 
+#include <Eigen/SVD>
+
 #include <memory>
 #include <vector>
 
@@ -42,15 +44,35 @@ class RansacOutlierRejector {
   /// Classifies the pairs (prev_uv[i], next_uv[i]) (distorted px, the same
   /// camera at two times). When the fit fails (degenerate data), every pair
   /// that undistorts is kept. Deterministic: OpenCV's RANSAC uses a fixed seed.
-  RansacResult classify(const std::vector<cv::Point2f>& prev_uv, const std::vector<cv::Point2f>& next_uv) const;
+  RansacResult classify(const std::vector<cv::Point2f>& prev_uv, const std::vector<cv::Point2f>& next_uv);
+  /// The same into `result`, whose storage is reused. Keeps its work storage
+  /// between calls (not thread-safe).
+  void classify(const std::vector<cv::Point2f>& prev_uv, const std::vector<cv::Point2f>& next_uv,
+                RansacResult& result);
 
   /// The RANSAC threshold in normalized units: ransac_threshold_px / ((fx + fy) / 2).
   double thresholdNormalized() const { return threshold_normalized_; }
 
  private:
+  /// Least-squares (normalized 8-point) epipolar matrix of the pairs marked
+  /// in `use`, with the essential constraint (two equal singular values, one
+  /// zero) or the fundamental one (rank 2).
+  Mat3 fitEpipolar(const std::vector<unsigned char>& use, bool essential);
+  /// LO-RANSAC's refit and re-classification of `inlier_` (see the .cpp).
+  void refineInliers(bool essential);
+
   FrontendOptions options_;
   std::shared_ptr<const CameraModel> camera_;
   double threshold_normalized_;
+  cv::Mat identity_ = cv::Mat::eye(3, 3, CV_64F);  ///< the camera matrix of normalized points
+
+  // Work storage kept between calls: normalized coordinates of the pairs that
+  // undistort, their indices, RANSAC's mask and the refinement's.
+  std::vector<cv::Point2d> xy_prev_, xy_next_;
+  std::vector<std::size_t> index_;
+  std::vector<unsigned char> ransac_mask_, inlier_, refined_;
+  Eigen::Matrix<double, Eigen::Dynamic, 9> A_;
+  Eigen::JacobiSVD<Eigen::Matrix<double, Eigen::Dynamic, 9>> svd_a_;
 };
 
 }  // namespace skidvio

@@ -71,7 +71,7 @@ TEST_CASE("RansacOutlierRejector: swapped pairs are rejected, the rest kept", "[
     INFO((model == OutlierRejectionModel::kEssential ? "essential" : "fundamental"));
     FrontendOptions options;
     options.ransac_model = model;
-    const RansacOutlierRejector rejector(options, camera);
+    RansacOutlierRejector rejector(options, camera);
     CHECK(rejector.thresholdNormalized() == Approx(1.0 / 387.5));
 
     PairSet pairs = makePairs(*camera, 150, 3u, 0.2);
@@ -118,7 +118,7 @@ TEST_CASE("RansacOutlierRejector: the lens distortion is undone before the fit",
 TEST_CASE("RansacOutlierRejector: few pairs, model none and failed undistortion", "[frontend]") {
   const std::shared_ptr<const CameraModel> camera = makeCamera(strongRadtan());
   const FrontendOptions options;
-  const RansacOutlierRejector rejector(options, camera);
+  RansacOutlierRejector rejector(options, camera);
 
   // Fewer than kMinRansacPoints: nothing is fitted, nothing rejected (even a swap).
   PairSet few = makePairs(*camera, kMinRansacPoints - 1, 9u, 0.0);
