@@ -33,7 +33,9 @@ GridDetector::GridDetector(const FrontendOptions& options, int width, int height
   bucket_size_px_ = std::max(min_distance_px_, kMinBucketSizePx);
   bucket_cols_ = static_cast<int>(std::ceil(width / bucket_size_px_));
   bucket_rows_ = static_cast<int>(std::ceil(height / bucket_size_px_));
-  buckets_.resize(static_cast<std::size_t>(bucket_cols_ * bucket_rows_));
+  bucket_head_.resize(static_cast<std::size_t>(bucket_cols_ * bucket_rows_));
+  points_.reserve(static_cast<std::size_t>(options.num_features));
+  next_.reserve(static_cast<std::size_t>(options.num_features));
   cell_count_.resize(static_cast<std::size_t>(cells));
 }
 
@@ -49,7 +51,9 @@ bool GridDetector::farFromAll(const cv::Point2f& p) const {
   const double d2_min = min_distance_px_ * min_distance_px_;
   for (int r = std::max(br - 1, 0); r <= std::min(br + 1, bucket_rows_ - 1); ++r) {
     for (int c = std::max(bc - 1, 0); c <= std::min(bc + 1, bucket_cols_ - 1); ++c) {
-      for (const cv::Point2f& q : buckets_[static_cast<std::size_t>(r * bucket_cols_ + c)]) {
+      for (int i = bucket_head_[static_cast<std::size_t>(r * bucket_cols_ + c)]; i >= 0;
+           i = next_[static_cast<std::size_t>(i)]) {
+        const cv::Point2f& q = points_[static_cast<std::size_t>(i)];
         const double dx = p.x - q.x, dy = p.y - q.y;
         if (dx * dx + dy * dy < d2_min) return false;
       }
@@ -61,7 +65,10 @@ bool GridDetector::farFromAll(const cv::Point2f& p) const {
 void GridDetector::insert(const cv::Point2f& p) {
   const int bc = std::clamp(static_cast<int>(p.x / bucket_size_px_), 0, bucket_cols_ - 1);
   const int br = std::clamp(static_cast<int>(p.y / bucket_size_px_), 0, bucket_rows_ - 1);
-  buckets_[static_cast<std::size_t>(br * bucket_cols_ + bc)].push_back(p);
+  int& head = bucket_head_[static_cast<std::size_t>(br * bucket_cols_ + bc)];
+  next_.push_back(head);
+  head = static_cast<int>(points_.size());
+  points_.push_back(p);
 }
 
 void GridDetector::accept(const std::vector<cv::KeyPoint>& candidates, const cv::Mat& usable, int wanted,
@@ -84,22 +91,31 @@ void GridDetector::accept(const std::vector<cv::KeyPoint>& candidates, const cv:
 
 std::vector<cv::Point2f> GridDetector::detect(const cv::Mat& grey, const std::vector<cv::Point2f>& existing,
                                               const cv::Mat& usable) {
+  std::vector<cv::Point2f> out;
+  detect(grey, existing, usable, out);
+  return out;
+}
+
+void GridDetector::detect(const cv::Mat& grey, const std::vector<cv::Point2f>& existing, const cv::Mat& usable,
+                          std::vector<cv::Point2f>& out) {
   if (grey.type() != CV_8UC1 || grey.cols != width_ || grey.rows != height_)
     throw std::invalid_argument("GridDetector::detect: image must be CV_8UC1 of the detector's size");
   if (!usable.empty() && (usable.type() != CV_8UC1 || usable.size() != grey.size()))
     throw std::invalid_argument("GridDetector::detect: usable mask must be CV_8UC1 of the image size");
 
-  std::vector<cv::Point2f> out;
+  out.clear();
   const int wanted = options_.num_features - static_cast<int>(existing.size());
-  if (wanted <= 0) return out;
+  if (wanted <= 0) return;
 
   std::fill(cell_count_.begin(), cell_count_.end(), 0);
-  for (auto& bucket : buckets_) bucket.clear();
+  std::fill(bucket_head_.begin(), bucket_head_.end(), -1);
+  points_.clear();
+  next_.clear();
   for (const cv::Point2f& p : existing) {
     ++cell_count_[static_cast<std::size_t>(cellOf(p))];
     insert(p);
   }
-  out.reserve(static_cast<std::size_t>(wanted));
+  out.reserve(static_cast<std::size_t>(options_.num_features));  // once: at most num_features - existing
 
   cornersInOpenCells(grey, options_.fast_threshold);
   std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
@@ -111,7 +127,6 @@ std::vector<cv::Point2f> GridDetector::detect(const cv::Mat& grey, const std::ve
     std::sort(keypoints_.begin(), keypoints_.end(), strongerFirst);
     accept(keypoints_, usable, wanted, out);
   }
-  return out;
 }
 
 void GridDetector::cornersInOpenCells(const cv::Mat& grey, int threshold) {

@@ -33,6 +33,9 @@ class GridDetector {
   /// lie. Throws std::invalid_argument on a wrong image type or size.
   std::vector<cv::Point2f> detect(const cv::Mat& grey, const std::vector<cv::Point2f>& existing,
                                   const cv::Mat& usable = cv::Mat());
+  /// The same into `out` (cleared first; its storage is reused).
+  void detect(const cv::Mat& grey, const std::vector<cv::Point2f>& existing, const cv::Mat& usable,
+              std::vector<cv::Point2f>& out);
 
   /// Largest number of features (tracks plus new corners) one cell receives.
   int cellCapacity() const { return cell_capacity_; }
@@ -64,7 +67,12 @@ class GridDetector {
 
   // Per-call scratch, kept to avoid reallocating every keyframe.
   std::vector<int> cell_count_;
-  std::vector<std::vector<cv::Point2f>> buckets_;
+  // The spatial hash as linked lists in flat storage (reserved for
+  // num_features points, so inserting never allocates): bucket_head_[b] is
+  // the first point of bucket b, next_[i] the one after point i, -1 ends.
+  std::vector<int> bucket_head_;
+  std::vector<cv::Point2f> points_;
+  std::vector<int> next_;
   std::vector<cv::KeyPoint> keypoints_;
   std::vector<cv::KeyPoint> cell_keypoints_;
 };
