@@ -42,7 +42,15 @@ FeatureTracker::FeatureTracker(const FrontendOptions& options, std::shared_ptr<c
       usable_(usableRegionOf(mask, requireCamera(camera_), options.border_px)),
       detector_(options, camera_->width(), camera_->height()),
       klt_(options),
-      rejector_(options, camera_) {}
+      rejector_(options, camera_) {
+  // A frame holds at most num_features features: reserved once, no vector grows later.
+  const std::size_t n = static_cast<std::size_t>(options_.num_features);
+  for (auto* v : {&previous_uv_, &predicted_uv_, &next_uv_, &kept_prev_, &kept_uv_, &fresh_}) v->reserve(n);
+  previous_ids_.reserve(n);
+  kept_ids_.reserve(n);
+  klt_status_.reserve(n);
+  ransac_.status.reserve(n);
+}
 
 void FeatureTracker::reset() {
   has_previous_ = false;
@@ -53,20 +61,30 @@ void FeatureTracker::reset() {
 
 FeatureFrame FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats,
                                    const std::optional<Mat3>& R_Ccur_Cprev) {
+  FeatureFrame frame;
+  track(t_ns, grey, frame, stats, R_Ccur_Cprev);
+  return frame;
+}
+
+void FeatureTracker::track(TimeNs t_ns, const cv::Mat& grey, FeatureFrame& frame, TrackingStats* stats,
+                           const std::optional<Mat3>& R_Ccur_Cprev) {
   if (R_Ccur_Cprev && options_.klt_predict_rotation && has_previous_ && !previous_uv_.empty()) {
-    const std::vector<cv::Point2f> predicted = predictRotatedPixels(*camera_, *R_Ccur_Cprev, previous_uv_);
-    return trackImpl(t_ns, grey, &predicted, stats);
+    predictRotatedPixels(*camera_, *R_Ccur_Cprev, previous_uv_, predicted_uv_);
+    trackImpl(t_ns, grey, &predicted_uv_, stats, frame);
+    return;
   }
-  return trackImpl(t_ns, grey, nullptr, stats);
+  trackImpl(t_ns, grey, nullptr, stats, frame);
 }
 
 FeatureFrame FeatureTracker::trackPredicted(TimeNs t_ns, const cv::Mat& grey,
                                             const std::vector<cv::Point2f>& predicted_uv, TrackingStats* stats) {
-  return trackImpl(t_ns, grey, predicted_uv.size() == previous_uv_.size() ? &predicted_uv : nullptr, stats);
+  FeatureFrame frame;
+  trackImpl(t_ns, grey, predicted_uv.size() == previous_uv_.size() ? &predicted_uv : nullptr, stats, frame);
+  return frame;
 }
 
-FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
-                                       TrackingStats* stats) {
+void FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
+                               TrackingStats* stats, FeatureFrame& frame) {
   if (grey.type() != CV_8UC1 || grey.cols != camera_->width() || grey.rows != camera_->height()) {
     throw std::invalid_argument("FeatureTracker::track: image must be CV_8UC1 of " + std::to_string(camera_->width()) +
                                 " x " + std::to_string(camera_->height()) + " px (the camera's resolution)");
@@ -78,15 +96,16 @@ FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const s
   klt_.buildPyramid(grey, pyramid_);
 
   // 1. KLT from the previous frame, with its own checks.
-  std::vector<cv::Point2f> kept_prev, kept_uv;
-  std::vector<std::int64_t> kept_ids;
+  std::vector<cv::Point2f>& kept_prev = kept_prev_;
+  std::vector<cv::Point2f>& kept_uv = kept_uv_;
+  std::vector<std::int64_t>& kept_ids = kept_ids_;
+  kept_prev.clear();
+  kept_uv.clear();
+  kept_ids.clear();
   if (has_previous_ && !previous_uv_.empty()) {
-    std::vector<cv::Point2f> next_uv;
-    std::vector<KltStatus> klt_status;
+    std::vector<cv::Point2f>& next_uv = next_uv_;
+    std::vector<KltStatus>& klt_status = klt_status_;
     klt_.track(previous_pyramid_, pyramid_, previous_uv_, next_uv, klt_status, usable_, predicted_uv);
-    kept_prev.reserve(previous_uv_.size());
-    kept_uv.reserve(previous_uv_.size());
-    kept_ids.reserve(previous_uv_.size());
     for (std::size_t i = 0; i < previous_uv_.size(); ++i) {
       switch (klt_status[i]) {
         case KltStatus::kTracked:
@@ -101,7 +120,8 @@ FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const s
     }
 
     // 2. RANSAC on the undistorted pairs.
-    const RansacResult ransac = rejector_.classify(kept_prev, kept_uv);
+    const RansacResult& ransac = ransac_;
+    rejector_.classify(kept_prev, kept_uv, ransac_);
     s.ransac_fitted = ransac.model_fitted;
     std::size_t n = 0;
     for (std::size_t k = 0; k < kept_uv.size(); ++k) {
@@ -121,7 +141,8 @@ FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const s
   s.tracked = static_cast<int>(kept_uv.size());
 
   // 3. Top up with new corners away from the tracks.
-  const std::vector<cv::Point2f> fresh = detector_.detect(grey, kept_uv, usable_);
+  std::vector<cv::Point2f>& fresh = fresh_;
+  detector_.detect(grey, kept_uv, usable_, fresh);
   s.new_features = static_cast<int>(fresh.size());
   for (const cv::Point2f& p : fresh) {
     kept_uv.push_back(p);
@@ -129,7 +150,6 @@ FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const s
   }
   s.total = static_cast<int>(kept_uv.size());
 
-  FeatureFrame frame;
   frame.t_ns = t_ns;
   frame.features.resize(kept_uv.size());
   for (std::size_t i = 0; i < kept_uv.size(); ++i) {
@@ -137,13 +157,13 @@ FeatureFrame FeatureTracker::trackImpl(TimeNs t_ns, const cv::Mat& grey, const s
     frame.features[i].uv = Vec2(kept_uv[i].x, kept_uv[i].y);
   }
 
-  previous_uv_ = std::move(kept_uv);
-  previous_ids_ = std::move(kept_ids);
+  // Swapped, not moved: both vectors keep their storage for the next frame.
+  previous_uv_.swap(kept_uv);
+  previous_ids_.swap(kept_ids);
   std::swap(previous_pyramid_, pyramid_);
   previous_t_ns_ = t_ns;
   has_previous_ = true;
   if (stats) *stats = s;
-  return frame;
 }
 
 }  // namespace skidvio

@@ -65,6 +65,10 @@ class FeatureTracker {
   /// KLT starts at each feature's rotated position (predictRotatedPixels).
   FeatureFrame track(TimeNs t_ns, const cv::Mat& grey, TrackingStats* stats = nullptr,
                      const std::optional<Mat3>& R_Ccur_Cprev = std::nullopt);
+  /// The same into `frame`, whose storage is reused: after the first frames
+  /// a call allocates only inside OpenCV (docs/library.md "Memory").
+  void track(TimeNs t_ns, const cv::Mat& grey, FeatureFrame& frame, TrackingStats* stats = nullptr,
+             const std::optional<Mat3>& R_Ccur_Cprev = std::nullopt);
 
   /// As track, with the caller's prediction of where each feature of the
   /// previous output frame lies in this image (px, in that frame's order;
@@ -81,8 +85,8 @@ class FeatureTracker {
   const cv::Mat& usableRegion() const { return usable_; }
 
  private:
-  FeatureFrame trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
-                         TrackingStats* stats);
+  void trackImpl(TimeNs t_ns, const cv::Mat& grey, const std::vector<cv::Point2f>* predicted_uv,
+                 TrackingStats* stats, FeatureFrame& frame);
 
   FrontendOptions options_;
   std::shared_ptr<const CameraModel> camera_;
@@ -97,6 +101,13 @@ class FeatureTracker {
   std::vector<cv::Point2f> previous_uv_;
   std::vector<std::int64_t> previous_ids_;
   std::int64_t next_id_ = 0;
+
+  // Per-frame work storage, kept so that a frame reuses it (swapped with
+  // previous_uv_ and previous_ids_ at the end of each frame).
+  std::vector<cv::Point2f> predicted_uv_, next_uv_, kept_prev_, kept_uv_, fresh_;
+  std::vector<std::int64_t> kept_ids_;
+  std::vector<KltStatus> klt_status_;
+  RansacResult ransac_;
 };
 
 }  // namespace skidvio

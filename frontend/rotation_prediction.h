@@ -23,5 +23,8 @@ namespace skidvio {
 /// its C0 position, i.e. no prediction.
 std::vector<cv::Point2f> predictRotatedPixels(const CameraModel& camera, const Mat3& R_C1_C0,
                                               const std::vector<cv::Point2f>& uv_C0);
+/// The same into `uv_C1` (resized to uv_C0's size; its storage is reused).
+void predictRotatedPixels(const CameraModel& camera, const Mat3& R_C1_C0, const std::vector<cv::Point2f>& uv_C0,
+                          std::vector<cv::Point2f>& uv_C1);
 
 }  // namespace skidvio

@@ -112,12 +112,12 @@ void SensorPipelineOf<AnyEstimator>::processFrame(const CameraSample& frame) {
   const double t1 = threadCpuSeconds();
   std::optional<Mat3> R_Ccur_Cprev;
   if (gyro_.started()) R_Ccur_Cprev = cameraRotationFromImu(gyro_.rotationAt(frame.t_ns), calib_.T_I_C.R);
-  const FeatureFrame features = tracker_->track(frame.t_ns, grey, nullptr, R_Ccur_Cprev);
+  tracker_->track(frame.t_ns, grey, tracked_, nullptr, R_Ccur_Cprev);
   gyro_.restart(frame.t_ns);
   decode_ms_.add(1e3 * (t1 - t0));
   tracking_ms_.add(1e3 * (threadCpuSeconds() - t1));
-  if (sinks_.on_tracked_frame) sinks_.on_tracked_frame(features);
-  estimator_.addFrame(features);
+  if (sinks_.on_tracked_frame) sinks_.on_tracked_frame(tracked_);
+  estimator_.addFrame(tracked_);
 }
 
 template <class AnyEstimator>

@@ -79,6 +79,7 @@ class SensorPipelineOf {
   AnyEstimator estimator_;
   std::optional<ImageLoader> loader_;
   std::optional<FeatureTracker> tracker_;
+  FeatureFrame tracked_;  ///< the tracker's output, kept so that its storage is reused
   GyroRotationIntegrator gyro_;
   double estimator_cpu_s_ = 0.0;
   LatencyHistogram decode_ms_, tracking_ms_;
