@@ -82,9 +82,20 @@ cv::Mat loadGreyImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "image file does not exist");
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not an image file");
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw InputError(path, "cannot open image file");
-  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Sized from the file: one allocation, where reading through stream
+  // iterators grows the vector ~19 times for a 150 kB PNG.
+  std::vector<unsigned char> bytes;
+  const std::streamoff file_size = in.tellg();
+  if (file_size > 0 && in.seekg(0)) {
+    bytes.resize(static_cast<std::size_t>(file_size));
+    in.read(reinterpret_cast<char*>(bytes.data()), file_size);
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {  // no size (not a regular file): what the stream gives
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (bytes.empty()) throw InputError(path, "image file is empty");
   if (const auto size = encodedImageSize(bytes); size && tooLarge(*size))
     throw InputError(path, "the image header states " + sizeText(size->width, size->height) + ", more than the " +
