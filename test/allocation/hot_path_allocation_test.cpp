@@ -3,10 +3,13 @@
 // (570 s) and the tracker over a long synthetic sequence. What they
 // guarantee is bounded memory: the live heap and the allocations per
 // keyframe do not grow with the length of the run. The paths are not
-// allocation-free (issue 21's goal): the estimator's count is held at what
-// the reused workspaces reached (15-16 per keyframe, from 442); what is left
-// and the tracker's count are in docs/library.md "Memory".
+// allocation-free (issue 21's goal): each count is held at what the reused
+// workspaces reached (estimator 15-16 per keyframe, from 442; tracker 168
+// per frame, from 294, all of them inside OpenCV); what is left is in
+// docs/library.md "Memory".
 #include <catch2/catch.hpp>
+
+#include <opencv2/core/utility.hpp>
 
 #include <algorithm>
 
@@ -73,8 +76,17 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
 }
 
 TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat over 300 frames", "[allocation]") {
+  // OpenCV sequential on this thread, as the skidvio executable runs it
+  // (tools/cli/main.cpp): with worker threads TBB's task split varies from
+  // run to run, and with it the count (~1064 a frame, docs/library.md).
+  struct SequentialOpenCv {
+    const int threads = cv::getNumThreads();
+    SequentialOpenCv() { cv::setNumThreads(0); }
+    ~SequentialOpenCv() { cv::setNumThreads(threads); }
+  } sequential;
   const test::AnalyticTexture texture(3200.0, 900.0, 7u, 3000);
   FeatureTracker tracker(FrontendOptions{}, test::syntheticCamera());
+  FeatureFrame frame;  // kept: track() reuses its storage
   Thirds thirds;
   const int warm = 10, frames = 300;
   for (int n = 0; n < frames; ++n) {
@@ -84,7 +96,7 @@ TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat o
         test::viewMap(0.05 * std::sin(0.05 * n), cv::Point2d(300.0 + along, 250.0), test::syntheticPrincipalPoint()),
         test::syntheticViewSize());
     const test::AllocationCounter counter;
-    const FeatureFrame frame = tracker.track(fromSeconds(0.1 * (n + 1)), grey);
+    tracker.track(fromSeconds(0.1 * (n + 1)), grey, frame);
     if (n < warm) continue;
     const int k = std::min(2, 3 * (n - warm) / (frames - warm));
     thirds.allocations[k] += counter.count();
@@ -96,4 +108,11 @@ TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat o
                   << " allocations per frame, live heap max " << thirds.live_max[k] / 1024 << " kB");
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
   CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
+  // Issue 21: measured 167.6 / 168.2 / 167.7 per frame in the thirds with
+  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage and
+  // FastCorners replaced cv::FAST), all inside OpenCV: findEssentialMat ~146,
+  // calcOpticalFlowPyrLK 11, buildOpticalFlowPyramid 8, plus the LO refit's
+  // SVD when the inlier count changes (~2.5). One more allocation per frame
+  // fails this.
+  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 169.0);
 }
