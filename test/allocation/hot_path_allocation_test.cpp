@@ -108,11 +108,11 @@ TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat o
                   << " allocations per frame, live heap max " << thirds.live_max[k] / 1024 << " kB");
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
   CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
-  // Issue 21: measured 167.6 / 168.2 / 167.7 per frame in the thirds with
-  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage and
-  // FastCorners replaced cv::FAST), all inside OpenCV: findEssentialMat ~146,
-  // calcOpticalFlowPyrLK 11, buildOpticalFlowPyramid 8, plus the LO refit's
-  // SVD when the inlier count changes (~2.5). One more allocation per frame
-  // fails this.
-  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 169.0);
+  // Issue 21: measured 265.7 / 271.1 / 270.3 per frame in the thirds with
+  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage), all
+  // inside OpenCV: findEssentialMat ~146, cv::FAST ~101 (~9 a call, the count
+  // of calls varies with the frame), calcOpticalFlowPyrLK 11,
+  // buildOpticalFlowPyramid 8, the LO refit's SVD when the inlier count
+  // changes (~2.5). One more allocation per frame fails this in the second third.
+  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 272.0);
 }
