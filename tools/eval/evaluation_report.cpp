@@ -71,7 +71,15 @@ EvaluationReport evaluate(const EvaluationInputs& in, const EvaluationOptions& o
     }
     TrajectoryEvaluation t;
     t.associated = static_cast<int>(pairs.t_ns.size());
-    t.groundtruth_poses = static_cast<int>(in.groundtruth.size());
+    GroundtruthExtent extent;
+    if (in.groundtruth_extent) {
+      extent = *in.groundtruth_extent;
+    } else {
+      std::vector<Pose> full;
+      for (const StampedPose& g : in.groundtruth) full.push_back(g.T);
+      extent = {static_cast<int>(in.groundtruth.size()), pathLength(full)};
+    }
+    t.groundtruth_poses = extent.poses;
     t.groundtruth_length_m = pathLength(pairs.gt);
     t.ate = absoluteTrajectoryError(pairs, options.alignment);
     t.final_drift = finalDrift(pairs);
@@ -83,9 +91,7 @@ EvaluationReport evaluate(const EvaluationInputs& in, const EvaluationOptions& o
     }
     // Drift as a percentage of a path of a few steps says nothing (a 2-pose
     // estimate gave "7433 % of length"); it is still printed, with this note.
-    std::vector<Pose> full;
-    for (const StampedPose& g : in.groundtruth) full.push_back(g.T);
-    const double full_length_m = pathLength(full);
+    const double full_length_m = extent.length_m;
     if (t.groundtruth_length_m < std::max(1.0, 0.1 * full_length_m)) {
       char buf[256];
       std::snprintf(buf, sizeof(buf),

@@ -30,11 +30,21 @@ const char* alignmentName(Alignment alignment);
 /// Parses alignmentName's names; std::invalid_argument listing them otherwise.
 Alignment parseAlignment(const std::string& name);
 
+/// The whole ground truth's size, when EvaluationInputs::groundtruth holds
+/// only the poses around the estimate's stamps (samples_around.h).
+struct GroundtruthExtent {
+  int poses = 0;
+  double length_m = 0.0;  ///< path length of all its positions
+};
+
 /// The data to evaluate, already read. Empty vectors are absent inputs; the
 /// names are the files they came from (for the report and messages).
 struct EvaluationInputs {
   std::vector<StampedPose> estimate;  ///< T_G_O per keyframe (required)
   std::vector<StampedPose> groundtruth;
+  /// Set when `groundtruth` is a streamed subset (`skidvio run` does so);
+  /// unset, the count and length are those of `groundtruth`.
+  std::optional<GroundtruthExtent> groundtruth_extent;
   std::vector<GpsSample> gps;
   std::vector<StampedXi> xi_estimate;
   std::vector<StampedXi> xi_truth;
