@@ -5,12 +5,20 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tools/run/dataset_runner.h"
 #include "tools/run/run_evaluation.h"
 
 namespace skidvio::test {
+
+/// What the tests look at of one keyframe.
+struct KeyframeRecord {
+  TimeNs t_ns = 0;
+  Pose T_G_O;
+  double camera_time_offset_s = 0.0;
+};
 
 struct SimulatedRun {
   RunSummary summary;
@@ -22,13 +30,17 @@ struct SimulatedRun {
 inline SimulatedRun runDatasetFolder(const std::filesystem::path& dataset, const std::vector<std::string>& overrides = {}) {
   const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
   SimulatedRun out;
+  RunEstimate estimate;  // in memory, as the run's files would hold it
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) {
     if (!out.records.empty()) out.path_m += (e.T_G_O.p - out.records.back().T_G_O.p).head<2>().norm();
-    out.records.push_back(keyframeRecord(e));
+    out.records.push_back({e.t_ns, e.T_G_O, e.camera_time_offset_s});
+    estimate.poses.push_back({e.t_ns, e.T_G_O});
+    estimate.xi.push_back({e.t_ns, e.xi, e.xi_sigma});
+    estimate.pose_covariance.push_back({e.t_ns, e.P_O});
   };
   out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
-  out.accuracy = evaluateRun(out.records, dataset.string());
+  out.accuracy = evaluateRun(std::move(estimate), dataset.string());
   return out;
 }
 

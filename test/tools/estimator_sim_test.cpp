@@ -86,7 +86,7 @@ TEST_CASE("a 10 s camera blackout falls back to wheel-inertial keyframes and rec
   CHECK(back);
   // Keyframes continue through the blackout: no gap longer than the policy's max interval.
   TimeNs previous = r.records.front().t_ns, largest_gap = 0;
-  for (const KeyframeRecord& k : r.records) {
+  for (const test::KeyframeRecord& k : r.records) {
     largest_gap = std::max(largest_gap, k.t_ns - previous);
     previous = k.t_ns;
   }
@@ -142,7 +142,7 @@ TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and 
   // with t_d estimated the key of the frame at 21 s, the first after the gap,
   // lies just before it, between the held sample and the first new one.
   int inside = 0;
-  for (const KeyframeRecord& k : r.records) {
+  for (const test::KeyframeRecord& k : r.records) {
     const TimeNs stamp_ms = std::llround(toSeconds(k.t_ns - fromSeconds(k.camera_time_offset_s)) * 1e3);
     inside += stamp_ms > 20'000 && stamp_ms < 21'000;
   }

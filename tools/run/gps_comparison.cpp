@@ -36,15 +36,11 @@ std::string gpsComparisonJson(const GpsComparison& c) {
   return j.dump(2) + "\n";
 }
 
-std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records,
+std::optional<GpsComparison> compareWithGps(const std::vector<StampedPose>& estimate,
                                             const std::vector<GpsSample>& gps, const std::vector<ImuSample>& imu,
                                             const std::vector<WheelSample>& wheels, const RunConfig& config) {
-  if (gps.empty() || records.empty()) return std::nullopt;
+  if (gps.empty() || estimate.empty()) return std::nullopt;
   const RobotConfig& robot = config.base.robot;
-
-  std::vector<StampedPose> estimate;
-  estimate.reserve(records.size());
-  for (const KeyframeRecord& r : records) estimate.push_back({r.t_ns, r.T_G_O});
   GpsComparison c;
   c.estimate = score("skidvio (keyframes)", estimate, gps);
   c.wheel_gyro = score("wheels + gyro, 2-D",

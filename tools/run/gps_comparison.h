@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "core/sensor_data.h"
 #include "tools/run/run_config.h"
-#include "tools/run/run_outputs.h"
 
 namespace skidvio {
 
@@ -32,9 +32,10 @@ struct GpsComparison {
 /// rmse_horizontal_m and path_m.
 std::string gpsComparisonJson(const GpsComparison& c);
 
-/// nullopt when `gps` or the run's records are empty. imu and wheels: the
-/// dataset's streams, as read once for the end-of-run checks.
-std::optional<GpsComparison> compareWithGps(const std::vector<KeyframeRecord>& records,
+/// estimate: the run's keyframe poses T_G_O; nullopt when it or `gps` is
+/// empty. imu and wheels: the dataset's streams, as read once for the
+/// end-of-run checks.
+std::optional<GpsComparison> compareWithGps(const std::vector<StampedPose>& estimate,
                                             const std::vector<GpsSample>& gps, const std::vector<ImuSample>& imu,
                                             const std::vector<WheelSample>& wheels, const RunConfig& config);
 

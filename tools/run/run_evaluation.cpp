@@ -1,30 +1,75 @@
 #include "tools/run/run_evaluation.h"
 
+#include <utility>
+
 #include "core/dataset.h"
+#include "core/tum_file.h"
+#include "tools/eval/samples_around.h"
 
 namespace skidvio {
+namespace {
 
-std::optional<RunAccuracy> evaluateRun(const std::vector<KeyframeRecord>& records, const std::string& dataset_dir) {
+template <typename Stamped>
+std::vector<TimeNs> stampsOf(const std::vector<Stamped>& samples) {
+  std::vector<TimeNs> t_ns;
+  t_ns.reserve(samples.size());
+  for (const Stamped& s : samples) t_ns.push_back(s.t_ns);
+  return t_ns;
+}
+
+/// The truth's samples around `stamps`, the stream read once.
+template <typename Reader, typename Sample = typename Reader::Sample>
+std::vector<Sample> readAround(Reader reader, std::vector<TimeNs> stamps) {
+  SamplesAround<Sample> around(std::move(stamps));
+  for (Sample s; reader.next(s);) around.add(s);
+  return around.take();
+}
+
+}  // namespace
+
+RunEstimate readRunEstimate(const std::filesystem::path& run_dir) {
+  RunEstimate e;
+  e.poses = TumReader(run_dir / "trajectory.tum").readAll();
+  e.xi = XiReader(run_dir / "xi.csv").readAll();
+  e.pose_covariance = PoseCovReader(run_dir / "pose_cov.csv").readAll();
+  return e;
+}
+
+std::optional<RunAccuracy> evaluateRun(RunEstimate estimate, const std::string& dataset_dir) {
   const Dataset dataset(dataset_dir);
-  if (!dataset.has(DatasetFile::kGroundtruth) || records.empty()) return std::nullopt;
+  if (!dataset.has(DatasetFile::kGroundtruth) || estimate.poses.empty()) return std::nullopt;
   EvaluationInputs in;
   in.estimate_name = "run keyframes";
-  for (const KeyframeRecord& r : records) {
-    in.estimate.push_back({r.t_ns, r.T_G_O});
-    in.xi_estimate.push_back({r.t_ns, r.xi, r.xi_sigma});
-    in.pose_covariance.push_back({r.t_ns, r.P_O});
-  }
   in.xi_estimate_name = in.pose_covariance_name = in.estimate_name;
-  in.groundtruth = dataset.openGroundtruth().readAll();
+  {
+    // One pass over the ground truth: the poses around the keyframes, and
+    // the count and path length of all of them (summed in file order, as
+    // pathLength sums them).
+    SamplesAround<StampedPose> around(stampsOf(estimate.poses));
+    GroundtruthExtent extent;
+    GroundtruthReader reader = dataset.openGroundtruth();
+    Vec3 previous_p = Vec3::Zero();
+    for (StampedPose g; reader.next(g);) {
+      if (around.count() > 0) extent.length_m += (g.T.p - previous_p).norm();
+      previous_p = g.T.p;
+      around.add(g);
+    }
+    extent.poses = static_cast<int>(around.count());
+    in.groundtruth = around.take();
+    in.groundtruth_extent = extent;
+  }
   in.groundtruth_name = dataset.layout().path(DatasetFile::kGroundtruth).string();
   if (dataset.has(DatasetFile::kGps)) {
-    in.gps = dataset.openGps().readAll();
+    in.gps = dataset.openGps().readAll();  // about 1 Hz: small
     in.gps_name = dataset.layout().path(DatasetFile::kGps).string();
   }
   if (dataset.has(DatasetFile::kXiTruth)) {
-    in.xi_truth = dataset.openXiTruth().readAll();
+    in.xi_truth = readAround(dataset.openXiTruth(), stampsOf(estimate.xi));
     in.xi_truth_name = dataset.layout().path(DatasetFile::kXiTruth).string();
   }
+  in.estimate = std::move(estimate.poses);
+  in.xi_estimate = std::move(estimate.xi);
+  in.pose_covariance = std::move(estimate.pose_covariance);
 
   RunAccuracy acc;
   acc.report = evaluate(in);

@@ -1,15 +1,16 @@
 #pragma once
 /// The accuracy of a run against the dataset's ground truth, computed by the
 /// same code as `skidvio eval` (tools/eval/evaluation_report.h) from the
-/// run's keyframes kept in memory, plus the SE(3)-aligned ATE beside the
-/// pos-yaw one, and a few headline numbers for reports and tests.
+/// run's keyframe estimates (read back from its files), plus the
+/// SE(3)-aligned ATE beside the pos-yaw one, and a few headline numbers for
+/// reports and tests.
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "tools/eval/evaluation_report.h"
-#include "tools/run/run_outputs.h"
 
 namespace skidvio {
 
@@ -35,8 +36,22 @@ struct RunAccuracy {
   std::optional<XiAccuracy> xi;
 };
 
-/// Evaluates the records against the dataset's groundtruth/, gps0/ and
-/// truth/xi.csv (those present); nullopt when the dataset has no ground truth.
-std::optional<RunAccuracy> evaluateRun(const std::vector<KeyframeRecord>& records, const std::string& dataset_dir);
+/// A run's keyframe estimates, as its folder holds them (docs/outputs.md).
+struct RunEstimate {
+  std::vector<StampedPose> poses;                      ///< trajectory.tum: T_G_O
+  std::vector<StampedXi> xi;                           ///< xi.csv, with sigma
+  std::vector<StampedPoseCovariance> pose_covariance;  ///< pose_cov.csv
+};
+
+/// Reads trajectory.tum, xi.csv and pose_cov.csv of a finished run with at
+/// least one keyframe (InputError naming the file otherwise).
+RunEstimate readRunEstimate(const std::filesystem::path& run_dir);
+
+/// Evaluates the estimate against the dataset's groundtruth/, gps0/ and
+/// truth/xi.csv (those present); nullopt when the dataset has no ground truth
+/// or the estimate no pose. The two truths are streamed once, keeping only
+/// their samples around the keyframe stamps (samples_around.h), so memory
+/// follows the keyframes, not the length of the truth at IMU rate.
+std::optional<RunAccuracy> evaluateRun(RunEstimate estimate, const std::string& dataset_dir);
 
 }  // namespace skidvio

@@ -12,18 +12,11 @@ RunOutputs::RunOutputs(const std::filesystem::path& dir, bool imu_rate, double i
     : trajectory_(created(dir) / "trajectory.tum"),
       xi_(dir / "xi.csv", true),
       pose_cov_(dir / "pose_cov.csv"),
-      timing_(dir / "timing.csv",
-              "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,"
-              "odometry_outcome,xi_degenerate"),
+      timing_(dir / "timing.csv", kTimingHeader),
       imu_state_(dir / "imu_state.csv",
                  "#timestamp [ns],v_x [m s^-1],v_y [m s^-1],v_z [m s^-1],b_gx [rad s^-1],b_gy [rad s^-1],"
                  "b_gz [rad s^-1],b_ax [m s^-2],b_ay [m s^-2],b_az [m s^-2],t_d [s],t_d_sigma [s]") {
   if (imu_rate) imu_rate_.emplace(dir / "trajectory_imu.tum", imu_rate_hold_s);
-}
-
-KeyframeRecord keyframeRecord(const KeyframeEstimate& e) {
-  return {e.t_ns,   e.T_G_O,           e.P_O, e.xi, e.xi_sigma, e.xi_degenerate, e.timing.total_ms,
-          e.camera_time_offset_s, e.camera_time_offset_sigma_s};
 }
 
 void RunOutputs::write(const KeyframeEstimate& e) {
@@ -45,7 +38,7 @@ void RunOutputs::write(const KeyframeEstimate& e) {
     for (int i = 0; i < 3; ++i) imu_state_.addReal((*v)(i));
   imu_state_.addReal(e.camera_time_offset_s).addReal(e.camera_time_offset_sigma_s);
   imu_state_.endRow();
-  records_.push_back(keyframeRecord(e));
+  last_camera_time_offset_ = {e.camera_time_offset_s, e.camera_time_offset_sigma_s};
   if (imu_rate_) imu_rate_->addKeyframePose({e.t_ns, e.T_G_O});
 }
 

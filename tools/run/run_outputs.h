@@ -5,11 +5,12 @@
 /// imu_state.csv (velocity, IMU biases and the camera time offset, to
 /// diagnose a run), and
 /// with imu_rate trajectory_imu.tum (T_G_O per IMU sample and keyframe,
-/// imu_rate_trajectory.h). Streams: nothing is kept in memory but a compact
-/// copy of the keyframe poses and covariances for the evaluation at the end.
+/// imu_rate_trajectory.h). Streams: nothing of a keyframe is kept in memory
+/// but the last camera time offset (for the report); the end-of-run
+/// evaluation reads the files back (run_evaluation.h).
+#include <cstddef>
 #include <filesystem>
 #include <optional>
-#include <vector>
 
 #include "core/csv_writer.h"
 #include "core/pose_cov_file.h"
@@ -20,20 +21,17 @@
 
 namespace skidvio {
 
-/// What the end-of-run evaluation needs of one keyframe.
-struct KeyframeRecord {
-  TimeNs t_ns = 0;
-  Pose T_G_O;
-  Mat6 P_O = Mat6::Zero();
-  Xi xi = Xi::Zero();
-  Xi xi_sigma = Xi::Zero();
-  bool xi_degenerate = true;
-  double total_ms = 0.0;
-  double camera_time_offset_s = 0.0, camera_time_offset_sigma_s = 0.0;  ///< 0, 0: not estimated
-};
+/// The header of timing.csv; total [ms] is its column kTimingTotalMsColumn.
+inline constexpr const char* kTimingHeader =
+    "#timestamp [ns],propagation [ms],odometry [ms],msckf [ms],total [ms],clones,features_used,odometry_outcome,"
+    "xi_degenerate";
+inline constexpr std::size_t kTimingColumns = 9;
+inline constexpr std::size_t kTimingTotalMsColumn = 4;
 
-/// The record of one keyframe estimate.
-KeyframeRecord keyframeRecord(const KeyframeEstimate& e);
+/// The camera-IMU time offset t_d of a keyframe beyond camera.time_offset_s (0, 0: not estimated).
+struct CameraTimeOffsetEstimate {
+  double t_d_s = 0.0, sigma_s = 0.0;
+};
 
 class RunOutputs {
  public:
@@ -47,7 +45,9 @@ class RunOutputs {
   bool imuRate() const { return imu_rate_.has_value(); }
   /// Flushes and closes; std::runtime_error naming the file on failure.
   void close();
-  const std::vector<KeyframeRecord>& records() const { return records_; }
+  std::size_t keyframes() const { return trajectory_.rows(); }
+  /// Of the last keyframe written.
+  const CameraTimeOffsetEstimate& lastCameraTimeOffset() const { return last_camera_time_offset_; }
 
  private:
   TumWriter trajectory_;
@@ -56,7 +56,7 @@ class RunOutputs {
   CsvWriter timing_;
   CsvWriter imu_state_;
   std::optional<ImuRateTrajectoryWriter> imu_rate_;
-  std::vector<KeyframeRecord> records_;
+  CameraTimeOffsetEstimate last_camera_time_offset_;
 };
 
 }  // namespace skidvio

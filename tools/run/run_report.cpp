@@ -33,9 +33,9 @@ double peakResidentMegabytes() { return procStatusMegabytes("VmHWM:"); }
 
 double residentMegabytes() { return procStatusMegabytes("VmRSS:"); }
 
-std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRecord>& records,
-                              const std::optional<RunAccuracy>& acc, double peak_rss_mb,
-                              const std::optional<GpsComparison>& gps,
+std::string runReportMarkdown(const RunSummary& s, const KeyframeCost& cost,
+                              const CameraTimeOffsetEstimate& t_d, const std::optional<RunAccuracy>& acc,
+                              const ProcessMemory& memory, const std::optional<GpsComparison>& gps,
                               const std::optional<WheelTimeOffset>& offset) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(3);
@@ -61,8 +61,6 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
         << s.first_unreadable_image << " |\n";
   out << "\n";
 
-  std::vector<double> ms;
-  for (const KeyframeRecord& r : records) ms.push_back(r.total_ms);
   out << "## Timing\n\n| | |\n| --- | --- |\n"
       << "| wall time | " << s.wall_s << " s (" << (s.wall_s > 0 ? s.data_duration_s / s.wall_s : 0.0)
       << "x real time) |\n"
@@ -78,9 +76,10 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
     row("frontend tracking (CPU)", s.tracking_ms);
   }
   out
-      << "| estimator per keyframe | median " << percentile(ms, 0.5) << " ms, p99 " << percentile(ms, 0.99) << " ms, max "
-      << percentile(ms, 1.0) << " ms |\n"
-      << "| peak memory | " << peak_rss_mb << " MB |\n\n";
+      << "| estimator per keyframe | median " << cost.median_ms << " ms, p99 " << cost.p99_ms << " ms, max "
+      << cost.max_ms << " ms |\n"
+      << "| resident memory of the process (compare, demo, montecarlo: the whole study's) | " << memory.end_of_data_mb
+      << " MB at the end of the data, peak " << memory.peak_mb << " MB |\n\n";
 
   out << "## Estimator\n\n| | |\n| --- | --- |\n"
       << "| keyframes | " << c.keyframes << " (" << c.wheel_keyframes << " wheel-inertial), " << c.frames_skipped
@@ -111,10 +110,10 @@ std::string runReportMarkdown(const RunSummary& s, const std::vector<KeyframeRec
                                 : "")
         << " |\n\n";
   }
-  if (!records.empty() && records.back().camera_time_offset_sigma_s > 0.0) {
+  if (t_d.sigma_s > 0.0) {
     out << "## Camera-IMU time offset\n\n| | |\n| --- | --- |\n"
-        << "| estimated t_d, beyond camera.time_offset_s (last keyframe) | " << 1e3 * records.back().camera_time_offset_s
-        << " ms, sigma " << 1e3 * records.back().camera_time_offset_sigma_s << " ms |\n"
+        << "| estimated t_d, beyond camera.time_offset_s (last keyframe) | " << 1e3 * t_d.t_d_s << " ms, sigma "
+        << 1e3 * t_d.sigma_s << " ms |\n"
         << "| resets (beyond filter.camera_time_offset.max_abs_s) | " << c.camera_time_offset_resets << " |\n\n";
   }
   if (!s.events.empty()) {

@@ -4,11 +4,14 @@
 #include <iomanip>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "core/dataset.h"
 #include "core/error.h"
 #include "core/text_file.h"
 #include "tools/eval/evaluation_report_format.h"
+#include "tools/run/keyframe_cost.h"
+#include "tools/run/run_outputs.h"
 #include "tools/run/run_report.h"
 #include "tools/run/xi_init_offset.h"
 
@@ -85,27 +88,33 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   r.dataset = datasetName(dataset);
   r.out_dir = out_dir;
   r.summary = runDataset(dataset.string(), effective, source, callbacks);
+  ProcessMemory memory;
+  memory.end_of_data_mb = residentMegabytes();
   outputs.close();
-  r.accuracy = evaluateRun(outputs.records(), dataset.string());
+  // The evaluation reads the estimate back from the closed files: the run
+  // kept nothing per keyframe (docs/library.md "Memory").
+  std::optional<RunEstimate> estimate;
+  if (outputs.keyframes() > 0) estimate = readRunEstimate(out_dir);
   {
     // The end-of-run checks read the motion streams once, for both.
     const Dataset data(dataset, config.base.dataset.timestamp_policy);
     const std::vector<ImuSample> imu = data.openImu().readAll();
     const std::vector<WheelSample> wheels = data.openWheels().readAll();
-    if (data.has(DatasetFile::kGps))
-      r.gps = compareWithGps(outputs.records(), data.openGps().readAll(), imu, wheels, effective);
+    if (data.has(DatasetFile::kGps) && estimate)
+      r.gps = compareWithGps(estimate->poses, data.openGps().readAll(), imu, wheels, effective);
     if (offset_from_data) {
       r.wheel_time_offset = offset_from_data;
     } else if (config.filter.use_wheels) {
       r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
     }
   }
-  std::vector<double> keyframe_ms;
-  for (const KeyframeRecord& k : outputs.records()) keyframe_ms.push_back(k.total_ms);
-  r.keyframe_ms_median = percentile(keyframe_ms, 0.5);
-  r.keyframe_ms_p99 = percentile(keyframe_ms, 0.99);
-  r.report_markdown =
-      runReportMarkdown(r.summary, outputs.records(), r.accuracy, peakResidentMegabytes(), r.gps, r.wheel_time_offset);
+  if (estimate) r.accuracy = evaluateRun(std::move(*estimate), dataset.string());
+  const KeyframeCost cost = outputs.keyframes() > 0 ? readKeyframeCost(out_dir / "timing.csv") : KeyframeCost{};
+  r.keyframe_ms_median = cost.median_ms;
+  r.keyframe_ms_p99 = cost.p99_ms;
+  memory.peak_mb = peakResidentMegabytes();
+  r.report_markdown = runReportMarkdown(r.summary, cost, outputs.lastCameraTimeOffset(), r.accuracy, memory, r.gps,
+                                        r.wheel_time_offset);
   writeTextFile(out_dir / "report.md", r.report_markdown);
   if (r.accuracy) writeTextFile(out_dir / "report.json", evaluationReportJson(r.accuracy->report));
   if (r.gps) writeTextFile(out_dir / "gps_comparison.json", gpsComparisonJson(*r.gps));
