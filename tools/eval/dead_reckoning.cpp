@@ -36,51 +36,68 @@ std::vector<StampedPose> deadReckonWheelGyro(const std::vector<ImuSample>& imu, 
                                              const Mat3& R_O_I, const Vec3& gyro_bias_I,
                                              double wheel_time_offset_s) {
   std::vector<StampedPose> trajectory;
-  if (wheels.empty()) return trajectory;
+  deadReckonWheelGyro(sourceOf(imu), sourceOf(wheels), R_O_I, gyro_bias_I, wheel_time_offset_s,
+                      [&](const StampedPose& T) { trajectory.push_back(T); });
+  return trajectory;
+}
+
+void deadReckonWheelGyro(SampleSource<ImuSample> imu, SampleSource<WheelSample> wheels, const Mat3& R_O_I,
+                         const Vec3& gyro_bias_I, double wheel_time_offset_s, const PoseSink& sink) {
+  // The wheel sample at or before the IMU stamp (on the IMU clock) and the
+  // one after it, read ahead as the IMU stamps move on.
+  WheelSample wheel, next_wheel;
+  if (!wheels(wheel)) return;
+  bool has_next = wheels(next_wheel);
   const TimeNs offset_ns = fromSeconds(wheel_time_offset_s);
+  const TimeNs first_wheel_ns = wheel.t_ns;
   const Vec3 yaw_axis_I = R_O_I.row(2).transpose();
   PlanarIntegrator integrator;
-  std::size_t j = 0;  // wheels[j] <= t < wheels[j + 1] on the IMU clock
   bool started = false;
   double last_speed = 0.0, last_yaw_rate = 0.0;
   TimeNs last_t_ns = 0;
-  for (const ImuSample& s : imu) {
-    if (s.t_ns < wheels.front().t_ns + offset_ns || s.t_ns > wheels.back().t_ns + offset_ns) continue;
-    while (j + 1 < wheels.size() && wheels[j + 1].t_ns + offset_ns <= s.t_ns) ++j;
-    double speed = forwardSpeed(wheels[j]);
-    if (j + 1 < wheels.size()) {
-      const double a = toSeconds(s.t_ns - wheels[j].t_ns - offset_ns) / toSeconds(wheels[j + 1].t_ns - wheels[j].t_ns);
-      speed += a * (forwardSpeed(wheels[j + 1]) - speed);
+  for (ImuSample s; imu(s);) {
+    if (s.t_ns < first_wheel_ns + offset_ns) continue;
+    while (has_next && next_wheel.t_ns + offset_ns <= s.t_ns) {
+      wheel = next_wheel;
+      has_next = wheels(next_wheel);
+    }
+    if (!has_next && s.t_ns > wheel.t_ns + offset_ns) continue;  // after the last wheel sample
+    double speed = forwardSpeed(wheel);
+    if (has_next) {
+      const double a = toSeconds(s.t_ns - wheel.t_ns - offset_ns) / toSeconds(next_wheel.t_ns - wheel.t_ns);
+      speed += a * (forwardSpeed(next_wheel) - speed);
     }
     const double yaw_rate = yaw_axis_I.dot(s.w_m - gyro_bias_I);
     if (started) {
       integrator.step(toSeconds(s.t_ns - last_t_ns), 0.5 * (speed + last_speed), 0.5 * (yaw_rate + last_yaw_rate));
     }
     started = true;
-    trajectory.push_back(integrator.pose(s.t_ns));
+    sink(integrator.pose(s.t_ns));
     last_speed = speed;
     last_yaw_rate = yaw_rate;
     last_t_ns = s.t_ns;
   }
-  return trajectory;
 }
 
 std::vector<StampedPose> deadReckonWheels(const std::vector<WheelSample>& wheels, double b_eff) {
+  std::vector<StampedPose> trajectory;
+  deadReckonWheels(sourceOf(wheels), b_eff, [&](const StampedPose& T) { trajectory.push_back(T); });
+  return trajectory;
+}
+
+void deadReckonWheels(SampleSource<WheelSample> wheels, double b_eff, const PoseSink& sink) {
   if (std::abs(b_eff) < 0.01) {
     throw std::invalid_argument("deadReckonWheels: effective track " + std::to_string(b_eff) + " m is below 1 cm");
   }
-  std::vector<StampedPose> trajectory;
   PlanarIntegrator integrator;
-  for (std::size_t k = 0; k < wheels.size(); ++k) {
-    if (k > 0) {
-      const WheelSample& a = wheels[k - 1];
-      const WheelSample& b = wheels[k];
-      const double yaw_rate = 0.5 * ((a.v_right - a.v_left) + (b.v_right - b.v_left)) / b_eff;
-      integrator.step(toSeconds(b.t_ns - a.t_ns), 0.5 * (forwardSpeed(a) + forwardSpeed(b)), yaw_rate);
-    }
-    trajectory.push_back(integrator.pose(wheels[k].t_ns));
+  WheelSample a, b;
+  if (!wheels(a)) return;
+  sink(integrator.pose(a.t_ns));
+  for (; wheels(b); a = b) {
+    const double yaw_rate = 0.5 * ((a.v_right - a.v_left) + (b.v_right - b.v_left)) / b_eff;
+    integrator.step(toSeconds(b.t_ns - a.t_ns), 0.5 * (forwardSpeed(a) + forwardSpeed(b)), yaw_rate);
+    sink(integrator.pose(b.t_ns));
   }
-  return trajectory;
 }
 
 }  // namespace skidvio

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/dataset.h"
 #include "core/sensor_data.h"
 #include "tools/run/run_config.h"
 
@@ -33,10 +34,10 @@ struct GpsComparison {
 std::string gpsComparisonJson(const GpsComparison& c);
 
 /// estimate: the run's keyframe poses T_G_O; nullopt when it or `gps` is
-/// empty. imu and wheels: the dataset's streams, as read once for the
-/// end-of-run checks.
+/// empty. The dead reckonings stream the dataset's imu0 and wheel0 files and
+/// keep only their poses around the GPS stamps (samples_around.h).
 std::optional<GpsComparison> compareWithGps(const std::vector<StampedPose>& estimate,
-                                            const std::vector<GpsSample>& gps, const std::vector<ImuSample>& imu,
-                                            const std::vector<WheelSample>& wheels, const RunConfig& config);
+                                            const std::vector<GpsSample>& gps, const Dataset& dataset,
+                                            const RunConfig& config);
 
 }  // namespace skidvio

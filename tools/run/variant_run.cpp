@@ -95,18 +95,13 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   // kept nothing per keyframe (docs/library.md "Memory").
   std::optional<RunEstimate> estimate;
   if (outputs.keyframes() > 0) estimate = readRunEstimate(out_dir);
-  {
-    // The end-of-run checks read the motion streams once, for both.
-    const Dataset data(dataset, config.base.dataset.timestamp_policy);
-    const std::vector<ImuSample> imu = data.openImu().readAll();
-    const std::vector<WheelSample> wheels = data.openWheels().readAll();
-    if (data.has(DatasetFile::kGps) && estimate)
-      r.gps = compareWithGps(estimate->poses, data.openGps().readAll(), imu, wheels, effective);
-    if (offset_from_data) {
-      r.wheel_time_offset = offset_from_data;
-    } else if (config.filter.use_wheels) {
-      r.wheel_time_offset = measureWheelTimeOffset(imu, wheels, config);
-    }
+  // The GPS comparison streams the motion files.
+  if (checked.has(DatasetFile::kGps) && estimate)
+    r.gps = compareWithGps(estimate->poses, checked.openGps().readAll(), checked, effective);
+  if (offset_from_data) {
+    r.wheel_time_offset = offset_from_data;
+  } else if (config.filter.use_wheels) {
+    r.wheel_time_offset = measureWheelTimeOffset(checked.openImu().readAll(), checked.openWheels().readAll(), config);
   }
   if (estimate) r.accuracy = evaluateRun(std::move(*estimate), dataset.string());
   const KeyframeCost cost = outputs.keyframes() > 0 ? readKeyframeCost(out_dir / "timing.csv") : KeyframeCost{};
