@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace skidvio {
 namespace {
@@ -46,6 +47,35 @@ UniformSignal resampleLinear(const std::vector<double>& t_s, const std::vector<d
     out.values[k] = values[j] + s * (values[j + 1] - values[j]);
   }
   return out;
+}
+
+void LinearResampler::add(double t_s, double value) {
+  if (samples_ == 0) {
+    // Before the first sample: missing. A grid point at it waits for the
+    // second, as resampleLinear interpolates it between the first two.
+    while (timeAt(values_.size()) < t_s) values_.push_back(kNaN);
+  } else {
+    // The points up to this sample lie between it and the previous one.
+    const double span = t_s - last_t_s_;
+    for (double t = timeAt(values_.size()); t <= t_s; t = timeAt(values_.size())) {
+      if (span > max_gap_s_) {
+        values_.push_back(kNaN);
+        continue;
+      }
+      const double s = (t - last_t_s_) / span;
+      values_.push_back(last_value_ + s * (value - last_value_));
+    }
+  }
+  ++samples_;
+  last_t_s_ = t_s;
+  last_value_ = value;
+}
+
+std::vector<double> LinearResampler::take(std::size_t count) {
+  // A single sample: the grid point at its time, if any, is that sample.
+  if (samples_ == 1 && values_.size() < count && timeAt(values_.size()) == last_t_s_) values_.push_back(last_value_);
+  values_.resize(count, kNaN);  // after the last sample: missing
+  return std::move(values_);
 }
 
 std::vector<double> centredMovingAverage(const std::vector<double>& values, int window) {

@@ -23,6 +23,28 @@ struct UniformSignal {
 UniformSignal resampleLinear(const std::vector<double>& t_s, const std::vector<double>& values, double t0_s,
                              double dt_s, std::size_t count, double max_gap_s);
 
+/// resampleLinear on a stream: the samples come one at a time, in strictly
+/// increasing time, and only the grid is kept (a run's 2-hour IMU stream is
+/// 1.3 M samples, its 50 Hz grid 0.33 M values). take(count) is
+/// resampleLinear(all t_s, all values, t0_s, dt_s, count, max_gap_s).values,
+/// value for value.
+class LinearResampler {
+ public:
+  LinearResampler(double t0_s, double dt_s, double max_gap_s) : t0_s_(t0_s), dt_s_(dt_s), max_gap_s_(max_gap_s) {}
+
+  void add(double t_s, double value);
+  /// The grid values t0_s + k dt_s, k = 0..count-1.
+  std::vector<double> take(std::size_t count);
+
+ private:
+  double timeAt(std::size_t k) const { return t0_s_ + dt_s_ * static_cast<double>(k); }
+
+  double t0_s_, dt_s_, max_gap_s_;
+  std::size_t samples_ = 0;
+  double last_t_s_ = 0.0, last_value_ = 0.0;
+  std::vector<double> values_;  ///< the grid up to the last sample's time (the first's needs the second)
+};
+
 /// The mean of the `window` samples centred on each sample (window odd, >= 1;
 /// an even window is made odd by adding one). NaN where the window reaches
 /// past either end or holds a NaN.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "tools/doctor/sample_statistics.h"
 #include "tools/doctor/uniform_signal.h"
@@ -40,50 +41,71 @@ YawRateMatch bestMatch(const std::vector<double>& gyro, const std::vector<double
 
 double unexplained(double r) { return 1.0 - r * r; }
 
-}  // namespace
+/// Both yaw rates on the common grid from t0_s (the later of the two first
+/// samples) to the earlier of the two last, times in s after the first IMU
+/// stamp. Each stream is read once; only the grids are kept.
+struct YawRateGrids {
+  TimeNs t_ref_ns = 0;  ///< the first IMU stamp: time 0
+  double t0_s = 0.0, dt_s = 0.0;
+  std::vector<double> gyro, wheel;
+};
 
-YawRateAlignment alignYawRates(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
-                               const Vec3& yaw_axis_I, const Vec3& gyro_bias_I, double b_eff,
-                               const YawRateAlignmentOptions& options) {
-  if (imu.empty() || wheels.empty()) throw std::invalid_argument("alignYawRates: an empty stream");
-  const TimeNs t_ref = imu.front().t_ns;
-  std::vector<double> t_imu, gyro_yaw, t_wheel, wheel_yaw;
-  for (const ImuSample& s : imu) {
-    t_imu.push_back(toSeconds(s.t_ns - t_ref));
-    gyro_yaw.push_back(yaw_axis_I.dot(s.w_m - gyro_bias_I));
-  }
-  for (const WheelSample& s : wheels) {
-    t_wheel.push_back(toSeconds(s.t_ns - t_ref));
-    wheel_yaw.push_back((s.v_right - s.v_left) / b_eff);
-  }
-  const double t0 = std::max(t_imu.front(), t_wheel.front());
-  const double t1 = std::min(t_imu.back(), t_wheel.back());
-  if (t1 - t0 < 4.0 * options.max_lag_s) {
+YawRateGrids resampleYawRates(SampleSource<ImuSample> imu, SampleSource<WheelSample> wheels, const Vec3& yaw_axis_I,
+                              const Vec3& gyro_bias_I, double b_eff, const YawRateAlignmentOptions& options) {
+  ImuSample first_imu;
+  WheelSample first_wheel;
+  if (!imu(first_imu) || !wheels(first_wheel)) throw std::invalid_argument("alignYawRates: an empty stream");
+  YawRateGrids g;
+  g.t_ref_ns = first_imu.t_ns;
+  g.dt_s = 1.0 / options.grid_hz;
+  const auto seconds = [&](TimeNs t_ns) { return toSeconds(t_ns - g.t_ref_ns); };
+  g.t0_s = std::max(seconds(first_imu.t_ns), seconds(first_wheel.t_ns));
+  LinearResampler gyro(g.t0_s, g.dt_s, options.max_gap_s), wheel(g.t0_s, g.dt_s, options.max_gap_s);
+  double t1_imu = 0.0, t1_wheel = 0.0;
+  ImuSample s = first_imu;
+  do {
+    t1_imu = seconds(s.t_ns);
+    gyro.add(t1_imu, yaw_axis_I.dot(s.w_m - gyro_bias_I));
+  } while (imu(s));
+  WheelSample w = first_wheel;
+  do {
+    t1_wheel = seconds(w.t_ns);
+    wheel.add(t1_wheel, (w.v_right - w.v_left) / b_eff);
+  } while (wheels(w));
+  const double t1 = std::min(t1_imu, t1_wheel);
+  if (t1 - g.t0_s < 4.0 * options.max_lag_s) {
     throw std::invalid_argument("imu0 and wheel0 overlap for less than " + std::to_string(4.0 * options.max_lag_s) +
                                 " s: too short to align their yaw rates");
   }
-  const double dt = 1.0 / options.grid_hz;
-  const auto count = static_cast<std::size_t>((t1 - t0) * options.grid_hz) + 1;
-  const std::vector<double> gyro = resampleLinear(t_imu, gyro_yaw, t0, dt, count, options.max_gap_s).values;
-  const std::vector<double> wheel = resampleLinear(t_wheel, wheel_yaw, t0, dt, count, options.max_gap_s).values;
+  const auto count = static_cast<std::size_t>((t1 - g.t0_s) * options.grid_hz) + 1;
+  g.gyro = gyro.take(count);
+  g.wheel = wheel.take(count);
+  return g;
+}
+
+int windowSamples(double window_s, const YawRateAlignmentOptions& options) {
+  return static_cast<int>(std::lround(window_s * options.grid_hz));
+}
+
+/// Everything but the gain, from the grids; the moving averages one at a time.
+YawRateAlignment matchYawRates(const YawRateGrids& g, const YawRateAlignmentOptions& options) {
   const int max_lag = static_cast<int>(std::lround(options.max_lag_s * options.grid_hz));
-
   YawRateAlignment result;
-  std::vector<double> both_gyro, both_wheel;
-  for (std::size_t i = 0; i < count; ++i) {
-    if (!std::isfinite(gyro[i]) || !std::isfinite(wheel[i])) continue;
-    both_gyro.push_back(gyro[i]);
-    both_wheel.push_back(wheel[i]);
+  {
+    std::vector<double> both_gyro, both_wheel;
+    for (std::size_t i = 0; i < g.gyro.size(); ++i) {
+      if (!std::isfinite(g.gyro[i]) || !std::isfinite(g.wheel[i])) continue;
+      both_gyro.push_back(g.gyro[i]);
+      both_wheel.push_back(g.wheel[i]);
+    }
+    result.grid_samples = both_gyro.size();
+    result.gyro_yaw_rate_std = stdOf(both_gyro);
+    result.wheel_yaw_rate_std = stdOf(both_wheel);
   }
-  result.grid_samples = both_gyro.size();
-  result.gyro_yaw_rate_std = stdOf(both_gyro);
-  result.wheel_yaw_rate_std = stdOf(both_wheel);
-
-  result.raw = bestMatch(gyro, wheel, max_lag, dt);
-  std::vector<std::vector<double>> averages;
+  result.raw = bestMatch(g.gyro, g.wheel, max_lag, g.dt_s);
   for (double window_s : options.smoothing_windows_s) {
-    averages.push_back(centredMovingAverage(gyro, static_cast<int>(std::lround(window_s * options.grid_hz))));
-    YawRateMatch match = bestMatch(averages.back(), wheel, max_lag, dt);
+    YawRateMatch match =
+        bestMatch(centredMovingAverage(g.gyro, windowSamples(window_s, options)), g.wheel, max_lag, g.dt_s);
     match.smoothing_s = window_s;
     result.smoothed.push_back(match);
   }
@@ -98,17 +120,37 @@ YawRateAlignment alignYawRates(const std::vector<ImuSample>& imu, const std::vec
       result.smoothing = m;
     }
   }
+  return result;
+}
+
+}  // namespace
+
+YawRateAlignment alignYawRates(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
+                               const Vec3& yaw_axis_I, const Vec3& gyro_bias_I, double b_eff,
+                               const YawRateAlignmentOptions& options) {
+  const YawRateGrids g = resampleYawRates(sourceOf(imu), sourceOf(wheels), yaw_axis_I, gyro_bias_I, b_eff, options);
+  YawRateAlignment result = matchYawRates(g, options);
 
   // The gain at the (sub-sample) lag: the wheels resampled at grid + lag, so
   // the two line up without rounding the lag to the grid.
   const YawRateMatch& fit = result.smoothing ? *result.smoothing : result.raw;
-  std::vector<double> t_wheel_shifted(t_wheel);
-  for (double& t : t_wheel_shifted) t -= fit.lag_s;
+  std::vector<double> t_wheel_shifted, wheel_yaw;
+  for (const WheelSample& s : wheels) {
+    t_wheel_shifted.push_back(toSeconds(s.t_ns - g.t_ref_ns) - fit.lag_s);
+    wheel_yaw.push_back((s.v_right - s.v_left) / b_eff);
+  }
   const std::vector<double> wheel_aligned =
-      resampleLinear(t_wheel_shifted, wheel_yaw, t0, dt, count, options.max_gap_s).values;
-  const std::vector<double>& reference = result.smoothing ? averages[best] : gyro;
+      resampleLinear(t_wheel_shifted, wheel_yaw, g.t0_s, g.dt_s, g.gyro.size(), options.max_gap_s).values;
+  const std::vector<double> reference =
+      result.smoothing ? centredMovingAverage(g.gyro, windowSamples(result.smoothing->smoothing_s, options)) : g.gyro;
   result.gain = gainAtLag(reference, wheel_aligned, 0);
   return result;
+}
+
+YawRateAlignment alignYawRates(SampleSource<ImuSample> imu, SampleSource<WheelSample> wheels, const Vec3& yaw_axis_I,
+                               const Vec3& gyro_bias_I, double b_eff, const YawRateAlignmentOptions& options) {
+  return matchYawRates(
+      resampleYawRates(std::move(imu), std::move(wheels), yaw_axis_I, gyro_bias_I, b_eff, options), options);
 }
 
 }  // namespace skidvio

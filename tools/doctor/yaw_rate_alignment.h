@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/sample_source.h"
 #include "core/sensor_data.h"
 
 namespace skidvio {
@@ -55,5 +56,10 @@ struct YawRateAlignment {
 YawRateAlignment alignYawRates(const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels,
                                const Vec3& yaw_axis_I, const Vec3& gyro_bias_I, double b_eff,
                                const YawRateAlignmentOptions& options = {});
+
+/// The same from streams read once (a run's IMU and wheel files: only the
+/// grids are held), without the gain (0: it needs the wheels a second time).
+YawRateAlignment alignYawRates(SampleSource<ImuSample> imu, SampleSource<WheelSample> wheels, const Vec3& yaw_axis_I,
+                               const Vec3& gyro_bias_I, double b_eff, const YawRateAlignmentOptions& options = {});
 
 }  // namespace skidvio

@@ -68,10 +68,10 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   if (resolveCameraSource(checked, source, config) == CameraSource::kNone) effective.filter.use_camera = false;
   std::optional<WheelTimeOffset> offset_from_data;
   if (config.filter.use_wheels && config.base.robot.wheels.time_offset_from_data) {
-    // Read for the measurement and let go: the run itself streams. Used only
-    // where it clearly differs from the config (WheelTimeOffset::differs).
-    const Dataset data(dataset, config.base.dataset.timestamp_policy);
-    offset_from_data = measureWheelTimeOffset(data.openImu().readAll(), data.openWheels().readAll(), config);
+    // The files streamed once more before the run (only the yaw rates' grids
+    // are held). Used only where it clearly differs from the config
+    // (WheelTimeOffset::differs).
+    offset_from_data = measureWheelTimeOffset(checked, config);
     if (offset_from_data && offset_from_data->differs()) {
       offset_from_data->applied = true;
       effective.base.robot.wheels.time_offset_s = offset_from_data->measured_s;
@@ -95,13 +95,13 @@ VariantResult runIntoFolder(const std::filesystem::path& dataset, const RunConfi
   // kept nothing per keyframe (docs/library.md "Memory").
   std::optional<RunEstimate> estimate;
   if (outputs.keyframes() > 0) estimate = readRunEstimate(out_dir);
-  // The GPS comparison streams the motion files.
+  // The end-of-run checks stream the motion files: nothing at IMU rate is held.
   if (checked.has(DatasetFile::kGps) && estimate)
     r.gps = compareWithGps(estimate->poses, checked.openGps().readAll(), checked, effective);
   if (offset_from_data) {
     r.wheel_time_offset = offset_from_data;
   } else if (config.filter.use_wheels) {
-    r.wheel_time_offset = measureWheelTimeOffset(checked.openImu().readAll(), checked.openWheels().readAll(), config);
+    r.wheel_time_offset = measureWheelTimeOffset(checked, config);
   }
   if (estimate) r.accuracy = evaluateRun(std::move(*estimate), dataset.string());
   const KeyframeCost cost = outputs.keyframes() > 0 ? readKeyframeCost(out_dir / "timing.csv") : KeyframeCost{};

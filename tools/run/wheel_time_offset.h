@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/dataset.h"
 #include "core/sensor_data.h"
 
 #include "tools/run/run_config.h"
@@ -32,5 +33,8 @@ constexpr double kMaxOffsetDisagreementS = 0.05;
 /// nullopt when the streams are too short or the robot never turned.
 std::optional<WheelTimeOffset> measureWheelTimeOffset(const std::vector<ImuSample>& imu,
                                                       const std::vector<WheelSample>& wheels, const RunConfig& config);
+/// The same from the dataset's imu0 and wheel0 files, streamed: only the
+/// yaw rates' 50 Hz grids are held, not the samples.
+std::optional<WheelTimeOffset> measureWheelTimeOffset(const Dataset& dataset, const RunConfig& config);
 
 }  // namespace skidvio
