@@ -61,8 +61,9 @@ TEST_CASE("run evaluation from the files and streamed truths equals the evaluati
             .translation_m.rmse);
 
   // The keyframes as the estimator gave them (in memory): the positions are
-  // written exactly, the rotations as quaternions, so only the rotation
-  // metrics move, in the last digits.
+  // written exactly, the rotations as quaternions, so the rotation metrics
+  // move in the last digits; so may position NEES, as pose_cov.csv keeps the
+  // upper triangle of a covariance whose two triangles can differ in the last bit.
   const test::SimulatedRun in_memory = test::runDatasetFolder(dataset, overrides);
   REQUIRE(in_memory.accuracy.has_value());
   const RunAccuracy& a = *r.accuracy;
@@ -72,7 +73,7 @@ TEST_CASE("run evaluation from the files and streamed truths equals the evaluati
   CHECK(a.final_drift == b.final_drift);
   CHECK(a.ate_posyaw.translation_m.rmse == b.ate_posyaw.translation_m.rmse);
   CHECK(a.ate_se3.translation_m.rmse == b.ate_se3.translation_m.rmse);
-  CHECK(a.nees_position == b.nees_position);
+  CHECK(a.nees_position == Approx(b.nees_position).epsilon(1e-12));
   CHECK(a.xi->rmse == b.xi->rmse);
   CHECK(a.ate_posyaw.rotation_deg.rmse == Approx(b.ate_posyaw.rotation_deg.rmse).epsilon(1e-9));
   CHECK(a.nees_orientation == Approx(b.nees_orientation).epsilon(1e-9));
