@@ -22,7 +22,7 @@ using BoundedX4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::ColMajor, 2 * 
 int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Index dim, const char* who) {
   const Eigen::Index rows = fj.r.size();
   const int n = static_cast<int>(columns.size());
-  if (rows != 2 * n || fj.H_x.rows() != rows || fj.H_x.cols() != kC * n || fj.H_f.rows() != rows ||
+  if (rows != 2 * n || fj.H_x.rows() != rows || fj.H_f.rows() != rows ||
       fj.H_f.cols() != 3) {
     throw std::invalid_argument(std::string(who) + ": r has " + std::to_string(rows) + " rows, H_x " +
                                 std::to_string(fj.H_x.rows()) + "x" + std::to_string(fj.H_x.cols()) + ", H_f " +
@@ -75,13 +75,13 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
   auto& U = w.U;
   U.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
-    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    const auto H_k = fj.H_x.middleRows<2>(2 * k);
     U[static_cast<std::size_t>(k)].noalias() = H_k.transpose() * Q1.middleRows<2>(2 * k);
   }
   for (int k = 0; k < n; ++k) {
     const std::size_t sk = static_cast<std::size_t>(k);
     const int ck = columns[sk];
-    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    const auto H_k = fj.H_x.middleRows<2>(2 * k);
     g->segment<kC>(ck).noalias() += H_k.transpose() * fj.r.segment<2>(2 * k) - U[sk] * Q1t_r;
     // Block (k, l) of H_x^T H_x - U U^T, for the pairs that land in the lower
     // block triangle. Over all ordered pairs, so that two observations of one
@@ -115,7 +115,7 @@ void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& column
   const Eigen::HouseholderQR<Eigen::Ref<BoundedX4>> qr(Hf_r);
   auto H = w.H_x.view<MatX>(rows, H_rows.cols());
   H.setZero();
-  for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns[static_cast<std::size_t>(k)]) += fj.H_x.block<2, kC>(2 * k, kC * k);
+  for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns[static_cast<std::size_t>(k)]) += fj.H_x.middleRows<2>(2 * k);
   // At most kMaxFeatureObservations clones wide: the reflectors' work row on the stack.
   if (H.cols() > kC * kMaxFeatureObservations)
     throw std::invalid_argument("projectedRowsInto: more than " + std::to_string(kC * kMaxFeatureObservations) +
@@ -140,9 +140,9 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
   const int n = checkFeature(fj, columns, P_clones.rows(), "featureResidualCovariance");
   if (C.rows() != 2 * n || C.cols() != 2 * n) throw std::invalid_argument("featureResidualCovariance: C is not 2n x 2n");
   for (int k = 0; k < n; ++k) {
-    const auto H_k = fj.H_x.block<2, kC>(2 * k, kC * k);
+    const auto H_k = fj.H_x.middleRows<2>(2 * k);
     for (int l = 0; l <= k; ++l) {
-      const auto H_l = fj.H_x.block<2, kC>(2 * l, kC * l);
+      const auto H_l = fj.H_x.middleRows<2>(2 * l);
       const Eigen::Matrix<double, 2, kC> HP = H_k * P_clones.block<kC, kC>(columns[static_cast<std::size_t>(k)],
                                                                          columns[static_cast<std::size_t>(l)]);
       const Mat2 C_kl = HP * H_l.transpose();
@@ -158,14 +158,14 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
   C.diagonal().array() += variance;
 }
 
-bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2) {
+bool projectedMahalanobisSquared(const MatX& C, const Eigen::Ref<const MatX>& H_f, const Eigen::Ref<const VecX>& r,
+                                 double* d2) {
   MatX C_factor = C;
-  FeatureEliminationScratch scratch;
-  return projectedMahalanobisSquaredInPlace(C_factor, H_f, r, d2, &scratch);
+  return projectedMahalanobisSquaredInPlace(C_factor, H_f, r, d2);
 }
 
-bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const MatX& H_f, const VecX& r, double* d2,
-                                        FeatureEliminationScratch* scratch) {
+bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const Eigen::Ref<const MatX>& H_f,
+                                        const Eigen::Ref<const VecX>& r, double* d2) {
   const Eigen::Index rows = r.size();
   if (C.rows() != rows || C.cols() != rows || H_f.rows() != rows || H_f.cols() != 3) {
     throw std::invalid_argument("projectedMahalanobisSquared: C is " + std::to_string(C.rows()) + "x" +

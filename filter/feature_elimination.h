@@ -21,10 +21,6 @@
 
 namespace skidvio {
 
-/// Most observations of one track the functions below take: the longest
-/// window (filter.max_clones <= 100) plus the new clone.
-constexpr int kMaxFeatureObservations = 101;
-
 /// Work storage of the functions below, kept by a caller that eliminates a
 /// feature every keyframe (the MSCKF updater) so that they do not allocate.
 struct FeatureEliminationScratch {
@@ -36,11 +32,10 @@ struct FeatureEliminationScratch {
 /// Adds one feature's H_o^T H_o to `Lambda` and H_o^T r_o to `g` (the normal
 /// equations of the stacked projected measurement, noise not applied: divide
 /// by sigma^2 for the information). `columns[k]` is where the clone of
-/// observation k (the 6 columns of block k of fj.H_x, error [dtheta; dp]) sits in
+/// observation k (its block H_k, rows 2k and 2k+1 of fj.H_x, error [dtheta; dp]) sits in
 /// Lambda and g. Only the 6x6 blocks with row offset >= column offset are
 /// written (diagonal blocks in full): read Lambda as selfadjointView<Lower>().
-/// fj.H_x must be block diagonal as computeFeatureJacobian makes it (its other
-/// blocks are not read). Throws std::invalid_argument on inconsistent sizes, a
+/// Throws std::invalid_argument on inconsistent sizes, a
 /// column outside Lambda, fewer than 4 rows (2 observations) or more than
 /// kMaxFeatureObservations observations.
 void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
@@ -76,10 +71,11 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
 /// L^-1 [H_f r] (C = L L^T). Returns false (d2 untouched) when C is not
 /// positive definite. Throws std::invalid_argument on inconsistent sizes or
 /// fewer than 4 rows.
-bool projectedMahalanobisSquared(const MatX& C, const MatX& H_f, const VecX& r, double* d2);
-/// The same with C factorized in place (its content is lost) and the
-/// whitened [H_f r] in `scratch`: no allocation once the scratch has grown.
-bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const MatX& H_f, const VecX& r, double* d2,
-                                        FeatureEliminationScratch* scratch);
+bool projectedMahalanobisSquared(const MatX& C, const Eigen::Ref<const MatX>& H_f, const Eigen::Ref<const VecX>& r,
+                                 double* d2);
+/// The same with C factorized in place (its content is lost): no allocation
+/// (the whitened [H_f r] is on the stack).
+bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const Eigen::Ref<const MatX>& H_f,
+                                        const Eigen::Ref<const VecX>& r, double* d2);
 
 }  // namespace skidvio

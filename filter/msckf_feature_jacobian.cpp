@@ -2,7 +2,6 @@
 
 #include <stdexcept>
 #include <string>
-#include <utility>
 
 namespace skidvio {
 
@@ -35,13 +34,21 @@ bool computeFeatureJacobian(const std::vector<CloneObservation>& observations, c
                             const Vec3& p_G_f, FeatureJacobian* out, const std::vector<Pose>* T_G_I_fej) {
   const int n = static_cast<int>(observations.size());
   if (n == 0) throw std::invalid_argument("computeFeatureJacobian: no observations");
+  if (n > kMaxFeatureObservations)
+    throw std::invalid_argument("computeFeatureJacobian: " + std::to_string(n) + " observations, more than " +
+                                std::to_string(kMaxFeatureObservations));
   if (T_G_I_fej != nullptr && static_cast<int>(T_G_I_fej->size()) != n) {
     throw std::invalid_argument("computeFeatureJacobian: " + std::to_string(T_G_I_fej->size()) +
                                 " FEJ poses for " + std::to_string(n) + " observations");
   }
-  VecX r(2 * n);
-  MatX H_x = MatX::Zero(2 * n, kPoseDim * n);
-  MatX H_f(2 * n, 3);
+  // Filled aside: `out` stays unchanged when the feature is behind a camera.
+  FeatureJacobian J;
+  auto& r = J.r;
+  auto& H_x = J.H_x;
+  auto& H_f = J.H_f;
+  r.resize(2 * n);
+  H_x.resize(2 * n, kPoseDim);
+  H_f.resize(2 * n, 3);
   for (int k = 0; k < n; ++k) {
     const CloneObservation& obs = observations[static_cast<std::size_t>(k)];
     double depth = 0.0;
@@ -58,13 +65,18 @@ bool computeFeatureJacobian(const std::vector<CloneObservation>& observations, c
       projectIntoClone((*T_G_I_fej)[static_cast<std::size_t>(k)], T_I_C, p_G_f, &H_clone, &H_point, &depth);
       if (!(depth > 0.0)) return false;
     }
-    H_x.block<2, kPoseDim>(2 * k, kPoseDim * k) = H_clone;
-    H_f.block<2, 3>(2 * k, 0) = H_point;
+    H_x.middleRows<2>(2 * k) = H_clone;
+    H_f.middleRows<2>(2 * k) = H_point;
   }
-  out->r = std::move(r);
-  out->H_x = std::move(H_x);
-  out->H_f = std::move(H_f);
+  *out = J;
   return true;
+}
+
+MatX FeatureJacobian::denseHx() const {
+  const Eigen::Index n = H_x.rows() / 2;
+  MatX H = MatX::Zero(H_x.rows(), kPoseDim * n);
+  for (Eigen::Index k = 0; k < n; ++k) H.block<2, kPoseDim>(2 * k, kPoseDim * k) = H_x.middleRows<2>(2 * k);
+  return H;
 }
 
 }  // namespace skidvio

@@ -27,11 +27,25 @@ using Mat26 = Eigen::Matrix<double, 2, 6>;
 Vec2 projectIntoClone(const Pose& T_G_I, const Pose& T_I_C, const Vec3& p_G_f, Mat26* d_xy_d_clone = nullptr,
                       Mat23* d_xy_d_p_G_f = nullptr, double* depth = nullptr);
 
+/// Most observations of one track: the longest window (filter.max_clones <=
+/// 100) plus the new clone.
+constexpr int kMaxFeatureObservations = 101;
+
+/// 2n rows, n <= kMaxFeatureObservations: storage of a fixed largest size, so
+/// that a track of any length needs no heap (issue 21).
+template <int Cols>
+using FeatureRows = Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::ColMajor, 2 * kMaxFeatureObservations, Cols>;
+
 /// Stacked residual and Jacobians of one feature (n observations, one per clone).
 struct FeatureJacobian {
-  VecX r;    ///< 2n: r.segment<2>(2k) = z_k - h_k, normalized units.
-  MatX H_x;  ///< 2n x 6n: block (2k, 6k) is d h_k / d [dtheta_k; dp_k]; other blocks are zero.
-  MatX H_f;  ///< 2n x 3: d h / d p_G_f.
+  FeatureRows<1> r;    ///< 2n: r.segment<2>(2k) = z_k - h_k, normalized units.
+  /// 2n x 6, compact: rows 2k, 2k+1 are H_k = d h_k / d [dtheta_k; dp_k]. The
+  /// Jacobian w.r.t. all n clones is block diagonal with these blocks (denseHx).
+  FeatureRows<kPoseDim> H_x;
+  FeatureRows<3> H_f;  ///< 2n x 3: d h / d p_G_f.
+
+  /// The 2n x 6n block-diagonal Jacobian w.r.t. the n clones' errors.
+  MatX denseHx() const;
 };
 
 /// Fills `out` for the feature p_G_f observed in `observations` (clone order =
@@ -40,7 +54,8 @@ struct FeatureJacobian {
 /// poses. H_x and H_f are evaluated at the same poses, so the left nullspace of
 /// H_f is consistent with H_x. Returns false (out unchanged) when the feature is
 /// not in front of some camera (depth <= 0) at the residual or FEJ poses.
-/// Throws std::invalid_argument when T_G_I_fej has the wrong size or there is no observation.
+/// Throws std::invalid_argument when T_G_I_fej has the wrong size, there is no
+/// observation or more than kMaxFeatureObservations.
 bool computeFeatureJacobian(const std::vector<CloneObservation>& observations, const Pose& T_I_C,
                             const Vec3& p_G_f, FeatureJacobian* out,
                             const std::vector<Pose>* T_G_I_fej = nullptr);

@@ -123,7 +123,7 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     featureResidualCovarianceInto(fj, P_clones, columns, var, C);
     double d2 = 0.0;
     const int rows_o = 2 * n - 3;
-    if (!projectedMahalanobisSquaredInPlace(C, fj.H_f, fj.r, &d2, &work_.elimination) ||
+    if (!projectedMahalanobisSquaredInPlace(C, fj.H_f, fj.r, &d2) ||
         d2 > options_.chi2_multiplier * chi2_.threshold(rows_o)) {
       ++stats.gated_out;
       continue;

@@ -27,7 +27,8 @@ FeatureJacobian randomFeature(std::mt19937& rng, int n, double min_depth, double
 
 /// The feature's H_x spread over a dim-column state: block k at columns[k]
 /// (equal columns add up, as in a dense H).
-MatX scatter(const MatX& H_x, const std::vector<int>& columns, int dim) {
+MatX scatter(const FeatureJacobian& J, const std::vector<int>& columns, int dim) {
+  const MatX H_x = J.denseHx();
   MatX H = MatX::Zero(H_x.rows(), dim);
   for (std::size_t k = 0; k < columns.size(); ++k) H.middleCols(columns[k], 6) += H_x.middleCols(6 * static_cast<long>(k), 6);
   return H;
@@ -63,7 +64,7 @@ TEST_CASE("feature elimination in normal-equation form equals the nullspace proj
       const std::vector<int> columns(slots.begin(), slots.begin() + n);
 
       // Reference: project with Givens rotations, then form the normal equations densely.
-      MatX H_f = J.H_f, H_o = scatter(J.H_x, columns, dim);
+      MatX H_f = J.H_f, H_o = scatter(J, columns, dim);
       VecX r_o = J.r;
       nullspaceProjectInPlace(H_f, H_o, r_o);
       const MatX Lambda_ref = H_o.transpose() * H_o;
@@ -88,7 +89,7 @@ TEST_CASE("feature elimination in normal-equation form equals the nullspace proj
         CHECK((g.segment(c, 6) - g0.segment(c, 6)).cwiseAbs().maxCoeff() == 0.0);
       }
       // Eliminating the feature matters: H_o^T H_o is far from H_x^T H_x.
-      const MatX H = scatter(J.H_x, columns, dim);
+      const MatX H = scatter(J, columns, dim);
       CHECK((H.transpose() * H - Lambda_ref).cwiseAbs().maxCoeff() > 1e-2 * scale);
     }
   }
@@ -99,7 +100,7 @@ TEST_CASE("feature elimination adds both cross terms when two observations share
   const FeatureJacobian J = randomFeature(rng, 4, 1.0, 8.0);
   const std::vector<int> columns = {6, 0, 6, 12};  // observations 0 and 2 on the same clone
   const int dim = 18;
-  MatX H_f = J.H_f, H_o = scatter(J.H_x, columns, dim);
+  MatX H_f = J.H_f, H_o = scatter(J, columns, dim);
   VecX r_o = J.r;
   nullspaceProjectInPlace(H_f, H_o, r_o);
   MatX Lambda = MatX::Zero(dim, dim);
@@ -121,7 +122,7 @@ TEST_CASE("feature residual covariance and the projected gate statistic", "[msck
       for (int k = n; k >= 1; --k) columns.push_back(6 * k);  // reversed, skipping slot 0
       const MatX P = randomSpd(rng, dim, 1e-4);
       const double var = 0.0025 * 0.0025;
-      const MatX H = scatter(J.H_x, columns, dim);
+      const MatX H = scatter(J, columns, dim);
       const MatX C_ref = H * P * H.transpose() + var * MatX::Identity(2 * n, 2 * n);
       const MatX C = featureResidualCovariance(J, P, columns, var);
       INFO("n = " << n << ", depth " << min_depth << ".." << max_depth);
@@ -196,7 +197,7 @@ TEST_CASE("projected rows are an orthonormal nullspace projection with the norma
       CHECK((H_o.transpose() * H_o - Lambda_full).cwiseAbs().maxCoeff() < 1e-12 * scale);
       CHECK((H_o.transpose() * r_o - g).cwiseAbs().maxCoeff() < 1e-12 * g.cwiseAbs().maxCoeff() + 1e-15);
       // |r_o| is the residual left after the best feature correction: |N^T r|.
-      MatX H_f = J.H_f, H_x = scatter(J.H_x, columns, dim);
+      MatX H_f = J.H_f, H_x = scatter(J, columns, dim);
       VecX r_ref = J.r;
       nullspaceProjectInPlace(H_f, H_x, r_ref);
       CHECK(std::abs(r_o.norm() - r_ref.norm()) < 1e-12 * r_ref.norm() + 1e-15);

@@ -28,12 +28,14 @@ void stackedMeasurement(std::mt19937& rng, int clones, int features, MatX* H, Ve
     const Vec3 p_G_f = test::visiblePoint(rng, seen, T_I_C, 1.0, 8.0);
     FeatureJacobian J;
     REQUIRE(computeFeatureJacobian(test::observe(seen, T_I_C, p_G_f, &rng, 0.0025), T_I_C, p_G_f, &J));
-    nullspaceProjectInPlace(J.H_f, J.H_x, J.r);
-    MatX H_window = MatX::Zero(J.H_x.rows(), 6 * clones);
-    H_window.middleCols(6 * k0, J.H_x.cols()) = J.H_x;
-    rows += static_cast<int>(J.H_x.rows());
+    MatX H_f = J.H_f, H_x = J.denseHx();
+    VecX r = J.r;
+    nullspaceProjectInPlace(H_f, H_x, r);
+    MatX H_window = MatX::Zero(H_x.rows(), 6 * clones);
+    H_window.middleCols(6 * k0, H_x.cols()) = H_x;
+    rows += static_cast<int>(H_x.rows());
     blocks.push_back(H_window);
-    residuals.push_back(J.r);
+    residuals.push_back(r);
   }
   H->setZero(rows, 6 * clones);
   r->resize(rows);

@@ -32,8 +32,9 @@ void checkJacobians(const std::vector<Pose>& T_G_I, const Pose& T_I_C, const Vec
   FeatureJacobian J;
   REQUIRE(computeFeatureJacobian(obs, T_I_C, p_G_f, &J));
   REQUIRE(J.r.size() == 2 * n);
-  REQUIRE(J.H_x.rows() == 2 * n);
-  REQUIRE(J.H_x.cols() == 6 * n);
+  REQUIRE(J.H_x.rows() == 2 * n);  // compact: block k in rows 2k, 2k+1
+  const MatX H_x = J.denseHx();
+  REQUIRE(H_x.cols() == 6 * n);
   REQUIRE(J.H_f.rows() == 2 * n);
   REQUIRE(J.H_f.cols() == 3);
 
@@ -42,12 +43,13 @@ void checkJacobians(const std::vector<Pose>& T_G_I, const Pose& T_I_C, const Vec
 
   const MatX numeric = numericalJacobian(
       [&](const VecX& d) -> VecX { return stackedPrediction(T_G_I, T_I_C, p_G_f, d) - h0; }, 6 * n + 3);
-  requireJacobianNear(J.H_x, numeric.leftCols(6 * n), 1e-7, 1e-6, name + ": H_x");
+  requireJacobianNear(H_x, numeric.leftCols(6 * n), 1e-7, 1e-6, name + ": H_x");
   requireJacobianNear(J.H_f, numeric.rightCols(3), 1e-7, 1e-6, name + ": H_f");
-  // Blocks of other clones are exactly zero.
+  // Blocks of other clones are exactly zero in the dense form.
   for (int k = 0; k < n; ++k) {
+    CHECK(H_x.block(2 * k, 6 * k, 2, 6) == J.H_x.middleRows(2 * k, 2));
     for (int j = 0; j < n; ++j) {
-      if (j != k) CHECK(J.H_x.block(2 * k, 6 * j, 2, 6).cwiseAbs().maxCoeff() == 0.0);
+      if (j != k) CHECK(H_x.block(2 * k, 6 * j, 2, 6).cwiseAbs().maxCoeff() == 0.0);
     }
   }
 }
@@ -128,4 +130,6 @@ TEST_CASE("feature Jacobian refuses a point behind a camera", "[msckf]") {
   CHECK(J.r.size() == 1);  // untouched
   CHECK(computeFeatureJacobian(obs, T_I_C, Vec3(5.0, 0.5, 0.0), &J));
   CHECK_THROWS_AS(computeFeatureJacobian({}, T_I_C, Vec3(5.0, 0.5, 0.0), &J), std::invalid_argument);
+  const std::vector<CloneObservation> too_many(kMaxFeatureObservations + 1, obs[0]);
+  CHECK_THROWS_AS(computeFeatureJacobian(too_many, T_I_C, Vec3(5.0, 0.5, 0.0), &J), std::invalid_argument);
 }

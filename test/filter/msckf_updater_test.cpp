@@ -95,14 +95,16 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     if (!tri.ok()) continue;
     FeatureJacobian fj;
     REQUIRE(computeFeatureJacobian(obs, T_I_C, tri.p_G_f, &fj, use_fej ? &fej : nullptr));
-    nullspaceProjectInPlace(fj.H_f, fj.H_x, fj.r);
-    MatX H = MatX::Zero(fj.H_x.rows(), cols);
+    MatX H_f = fj.H_f, H_x = fj.denseHx();
+    VecX r_o = fj.r;
+    nullspaceProjectInPlace(H_f, H_x, r_o);
+    MatX H = MatX::Zero(H_x.rows(), cols);
     for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
-      H.middleCols(column_of[track.clone_times[k]], 6) = fj.H_x.middleCols(6 * static_cast<long>(k), 6);
+      H.middleCols(column_of[track.clone_times[k]], 6) = H_x.middleCols(6 * static_cast<long>(k), 6);
     }
     if (gate) {
       const MatX S = state.projectCovariance(H, blocks) + sigma * sigma * MatX::Identity(H.rows(), H.rows());
-      const double d2 = fj.r.dot(S.ldlt().solve(fj.r));
+      const double d2 = r_o.dot(S.ldlt().solve(r_o));
       if (d2 > options.chi2_multiplier * chiSquareQuantile(static_cast<int>(H.rows()), 0.95)) {
         ++*gated;
         continue;
@@ -110,7 +112,7 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     }
     rows += static_cast<int>(H.rows());
     H_rows.push_back(H);
-    r_rows.push_back(fj.r);
+    r_rows.push_back(r_o);
   }
   MatX H(rows, cols);
   VecX r(rows);

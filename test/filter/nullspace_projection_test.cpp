@@ -37,7 +37,7 @@ TEST_CASE("nullspace projection removes the feature and keeps the rest orthonorm
   for (int n : {2, 3, 6, 11}) {
     const FeatureJacobian J = randomFeature(rng, n);
     const int m = 2 * n;
-    MatX H_f = J.H_f, H_x = J.H_x;
+    MatX H_f = J.H_f, H_x = J.denseHx();
     VecX r = J.r;
     nullspaceProjectInPlace(H_f, H_x, r);
     REQUIRE(H_x.rows() == m - 3);
@@ -55,7 +55,7 @@ TEST_CASE("nullspace projection removes the feature and keeps the rest orthonorm
     const MatX Nt = projectionRows(J.H_f);
     CHECK((Nt * Nt.transpose() - MatX::Identity(m - 3, m - 3)).cwiseAbs().maxCoeff() < 1e-13);  // N^T N = I
     CHECK((Nt * J.H_f).cwiseAbs().maxCoeff() < 1e-13 * scale);                                // N^T H_f = 0
-    CHECK((Nt * J.H_x - H_x).cwiseAbs().maxCoeff() < 1e-12 * J.H_x.norm());
+    CHECK((Nt * J.denseHx() - H_x).cwiseAbs().maxCoeff() < 1e-12 * J.H_x.norm());
     CHECK((Nt * J.r - r).cwiseAbs().maxCoeff() < 1e-14);
   }
 }
@@ -73,10 +73,10 @@ TEST_CASE("nullspace projection agrees with an explicit full-QR nullspace", "[ms
   // Both bases span the same space: the projectors N N^T are equal ...
   CHECK((Nt.transpose() * Nt - N_qr * N_qr.transpose()).cwiseAbs().maxCoeff() < 1e-12);
   // ... so the information the update sees is the same.
-  MatX H_f = J.H_f, H_x = J.H_x;
+  MatX H_f = J.H_f, H_x = J.denseHx();
   VecX r = J.r;
   nullspaceProjectInPlace(H_f, H_x, r);
-  const MatX H_x_qr = N_qr.transpose() * J.H_x;
+  const MatX H_x_qr = N_qr.transpose() * J.denseHx();
   const VecX r_qr = N_qr.transpose() * J.r;
   CHECK(r.norm() == Approx(r_qr.norm()).epsilon(1e-12));
   CHECK((H_x.transpose() * H_x - H_x_qr.transpose() * H_x_qr).cwiseAbs().maxCoeff() < 1e-10);
@@ -92,7 +92,7 @@ TEST_CASE("the projected residual does not depend on the feature parameterizatio
   A << 2.0, 0.3, -0.5,
        0.1, -1.5, 0.2,
        0.4, 0.7, 3.0;
-  MatX H_f1 = J.H_f, H_x1 = J.H_x, H_f2 = J.H_f * A, H_x2 = J.H_x;
+  MatX H_f1 = J.H_f, H_x1 = J.denseHx(), H_f2 = J.H_f * A, H_x2 = H_x1;
   VecX r1 = J.r, r2 = J.r;
   nullspaceProjectInPlace(H_f1, H_x1, r1);
   nullspaceProjectInPlace(H_f2, H_x2, r2);
