@@ -269,7 +269,11 @@ TimeNs State::augmentClone(const Vec6& d_capture_d_time_offset) {
   rows = P().middleRows<kC>(imuPoseBlock().offset);
   if (with_t_d) rows.noalias() += d_capture_d_time_offset * P().row(cameraTimeOffsetBlock().offset);
   Mat6 P_cc = rows.middleCols<kC>(imuPoseBlock().offset);
-  if (with_t_d) P_cc += rows.col(cameraTimeOffsetBlock().offset) * d_capture_d_time_offset.transpose();
+  if (with_t_d) {
+    // Fixed-size operands: a product with the view's dynamic column would go through a heap temporary.
+    const Vec6 P_c_td = rows.col(cameraTimeOffsetBlock().offset);
+    P_cc += P_c_td * d_capture_d_time_offset.transpose();
+  }
   resizeCovariance(n + kC);
   auto P = this->P();
   P.block(n, 0, kC, n) = rows;

@@ -80,7 +80,11 @@ void XiObservabilityWindow::add(TimeNs t_ns, const Xi& xi, double o_l, double o_
   const double var_s = 0.5 * noise_.wheel_speed_density * noise_.wheel_speed_density / duration_s;
   const double var_w = noise_.yaw_rate_density * noise_.yaw_rate_density / duration_s;
   samples_.push_back({t_ns, D.transpose() * D, xiObservabilityNoiseGram(xi, var_s, var_w)});
-  while (!samples_.empty() && samples_.front().t_ns < t_ns - window_ns_) samples_.pop_front();
+  // A vector, oldest first, trimmed at the front: a few dozen blocks, and no
+  // allocation once its capacity is reached (a deque allocated a chunk per block).
+  const auto first_kept = std::find_if(samples_.begin(), samples_.end(),
+                                       [&](const Sample& s) { return s.t_ns >= t_ns - window_ns_; });
+  samples_.erase(samples_.begin(), first_kept);
   last_sample_ns_ = t_ns;
   block_start_ns_ = -1;
   block_count_ = 0;

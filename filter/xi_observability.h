@@ -26,7 +26,7 @@
 /// evaluated at denoised track speeds: the measured mean speed, with the
 /// differential that makes the ICR model turn at the gyro's yaw rate
 /// (denoisedTrackSpeeds), as the odometry update's xi Jacobian does.
-#include <deque>
+#include <vector>
 
 #include "core/icr_model.h"
 
@@ -103,7 +103,7 @@ class XiObservabilityWindow {
   double min_excitation_;
   XiObservabilityNoise noise_;
   TimeNs block_ns_;
-  std::deque<Sample> samples_;
+  std::vector<Sample> samples_;  ///< oldest first
   // The block being averaged.
   TimeNs block_start_ns_ = -1;  ///< first sample of the block
   TimeNs last_sample_ns_ = -1;  ///< last sample of the previous block (-1: none)

@@ -20,13 +20,14 @@ ZeroVelocityResidual zeroVelocityResidual(const ImuState& x, const ImuState& x_f
 
 UpdateResult zeroVelocityUpdate(State& state, const Vec3& mean_w_m, const ZeroVelocityOptions& options) {
   const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), mean_w_m);
-  const std::vector<StateBlock> blocks = {{StateLayout::kImuOffset + ImuErr::kTheta, 3},
-                                          {StateLayout::kImuOffset + ImuErr::kVel, 3},
-                                          {StateLayout::kImuOffset + ImuErr::kBg, 3}};
-  MatX R = MatX::Zero(6, 6);
+  // Fixed sizes and a constant block list: no heap at a still keyframe (issue 21).
+  static const std::vector<StateBlock> kBlocks = {{StateLayout::kImuOffset + ImuErr::kTheta, 3},
+                                                  {StateLayout::kImuOffset + ImuErr::kVel, 3},
+                                                  {StateLayout::kImuOffset + ImuErr::kBg, 3}};
+  Mat6 R = Mat6::Zero();
   R.diagonal() << Vec3::Constant(options.sigma_velocity * options.sigma_velocity),
       Vec3::Constant(options.sigma_gyro * options.sigma_gyro);
-  return state.update(MatX(res.H), blocks, VecX(res.r), R);
+  return state.update(res.H, kBlocks, res.r, R);
 }
 
 }  // namespace skidvio
