@@ -67,9 +67,9 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   }
 
   // Two forms of one update (docs/msckf_update.md "Two forms"). While the
-  // gated features have fewer projected rows than the clones have columns,
-  // their rows H_o, r_o are stacked and the update is the Kalman one (cost
-  // linear in the rows). Past that, the normal equations Lambda = sum H_o^T
+  // gated features' projected rows number at most stacked_rows_fraction x the
+  // clone columns, the rows H_o, r_o are stacked and the update is the Kalman
+  // one (cost linear in the rows). Past that, the normal equations Lambda = sum H_o^T
   // H_o (lower block triangle) and g = sum H_o^T r_o, accumulated feature by
   // feature without forming H_o (cost fixed by cols, "The updater").
   const int max_stacked_rows = static_cast<int>(options_.stacked_rows_fraction * cols);
