@@ -4,6 +4,7 @@
 /// robot actually drove, with a grid index for visibility queries. It also
 /// keeps the surfaces the points lie on (walls, boxes, the ground normal at
 /// each point) so that the image renderer (image_renderer.h) can draw them.
+#include <cstdint>
 #include <random>
 #include <unordered_map>
 #include <vector>
@@ -65,7 +66,12 @@ class LandmarkWorld {
   std::vector<int> near(const Vec3& p_G, double radius_m) const;
 
  private:
-  static std::int64_t cellKey(int cx, int cy) { return (static_cast<std::int64_t>(cx) << 32) ^ (cy & 0xffffffffLL); }
+  /// cx in the high, cy in the low 32 bits; shifted as unsigned, since a
+  /// negative signed left shift is undefined before C++20 (UBSan found it).
+  static std::int64_t cellKey(int cx, int cy) {
+    return static_cast<std::int64_t>((std::uint64_t{static_cast<std::uint32_t>(cx)} << 32) |
+                                     std::uint64_t{static_cast<std::uint32_t>(cy)});
+  }
   void add(const Vec3& p, const Vec3& normal_G);
 
   double cell_m_ = 10.0;
