@@ -86,7 +86,7 @@ TEST_CASE("filter.zupt still keys: each limit decides a window on its edge", "[c
 TEST_CASE("filter.zupt.sigma_velocity and sigma_gyro: the zero-velocity update's noise", "[config][keys][zupt]") {
   // After one update from a loose state, the velocity and gyro-bias variances
   // are about the update's own sigma^2 (the prior is far looser).
-  auto updated = [](const std::vector<std::string>& overrides) {
+  auto updated = [](const std::vector<std::string>& overrides) -> VecX {  // a VecX: the diagonal of a temporary would dangle
     StateInit init;
     init.P_imu = Mat15::Identity();
     init.xi = (Vec5() << 0.0, 0.28, -0.28, 1.0, 1.0).finished();
