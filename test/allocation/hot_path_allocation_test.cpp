@@ -4,7 +4,7 @@
 // guarantee is bounded memory: the live heap and the allocations per
 // keyframe do not grow with the length of the run. The paths are not
 // allocation-free (issue 21's goal): each count is held at what the reused
-// workspaces reached (estimator 0.6-0.7 per keyframe, from 442; tracker 266-271
+// workspaces reached (estimator 0.6-0.7 per keyframe, from 442; tracker 117-122
 // per frame, from 294, all of them inside OpenCV); what is left is in
 // docs/library.md "Memory".
 #include <catch2/catch.hpp>
@@ -111,11 +111,12 @@ TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat o
                   << " allocations per frame, live heap max " << thirds.live_max[k] / 1024 << " kB");
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
   CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
-  // Issue 21: measured 265.7 / 271.1 / 270.3 per frame in the thirds with
-  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage), all
-  // inside OpenCV: findEssentialMat ~146, cv::FAST ~101 (~9 a call, the count
-  // of calls varies with the frame), calcOpticalFlowPyrLK 11,
-  // buildOpticalFlowPyramid 8, the LO refit's SVD when the inlier count
-  // changes (~2.5). One more allocation per frame fails this in the second third.
-  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 272.0);
+  // Issue 21: measured 117.1 / 121.9 / 121.7 per frame in the thirds with
+  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage, 265.7 /
+  // 271.1 / 270.3 before our own 5-point RANSAC replaced findEssentialMat's
+  // ~146 and the LO refit's SVD went fixed-size, ~2.5), all inside OpenCV:
+  // cv::FAST ~101 (~9 a call, the count of calls varies with the frame),
+  // calcOpticalFlowPyrLK 11, buildOpticalFlowPyramid 8. One more allocation
+  // per frame fails this in the second third.
+  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 122.0);
 }

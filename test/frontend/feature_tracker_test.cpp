@@ -396,13 +396,12 @@ TEST_CASE("frontend KLT and RANSAC keys from the config: each changes what the t
   // A forward-backward limit below the tracking noise drops good tracks.
   CHECK(base.stats.lost_fb == 0);
   CHECK(trackShift(frontendOptionsFrom("fb_threshold_px: 0.001"), small).stats.lost_fb > 15);
-  // RANSAC: a threshold below the tracking noise rejects good tracks; with it
-  // that tight, a low confidence stops before the best model is found.
+  // RANSAC: a threshold below the tracking noise rejects good tracks (0.005
+  // px: 79; at 0.01 px the LO refit keeps all but 26). ransac_confidence:
+  // ransac_outlier_rejector_test.cpp (on this planar scene the LO refit
+  // gives the same tracks at any confidence).
   CHECK(base.stats.lost_ransac == 0);
-  const int tight = trackShift(frontendOptionsFrom("ransac_threshold_px: 0.01"), small).stats.lost_ransac;
-  CHECK(tight > 30);
-  CHECK(trackShift(frontendOptionsFrom("ransac_threshold_px: 0.01\nransac_confidence: 0.01"), small).stats.lost_ransac >
-        tight + 5);
+  CHECK(trackShift(frontendOptionsFrom("ransac_threshold_px: 0.005"), small).stats.lost_ransac > 30);
   // (ransac_model: "a patch moving against the scene" above; klt_predict_rotation:
   // "the gyro-predicted rotation keeps tracks"; mask_path: tools/sensor_pipeline_mask_test.cpp.)
 }

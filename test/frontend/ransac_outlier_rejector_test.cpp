@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -152,4 +153,70 @@ TEST_CASE("RansacOutlierRejector: few pairs, model none and failed undistortion"
 
   CHECK_THROWS_AS(rejector.classify(few.prev, many.next), std::invalid_argument);
   CHECK_THROWS_AS(RansacOutlierRejector(options, nullptr), std::invalid_argument);
+}
+
+TEST_CASE("RansacOutlierRejector: planted outliers are rejected, nearly as the true geometry rejects them",
+          "[frontend]") {
+  // Random displacements of 3-40 px on 20 % and 45 % of the pairs, ten seeds
+  // each. Reference: the classification by the true essential matrix with
+  // the same Sampson threshold (an outlier displaced along its epipolar line
+  // cannot be found). Measured: 20 %: 294 outliers, missed 21 (true E 19),
+  // false rejections 26 (true E 14); 45 %: 714, missed 53 (48), 17 (6). The
+  // rejector before issue 21 (cv::findEssentialMat, the same LO refit): 20
+  // and 22, 55 and 18.
+  const std::shared_ptr<const CameraModel> camera = makeCamera(strongRadtan());
+  const FrontendOptions options;
+  RansacOutlierRejector rejector(options, camera);
+  FrontendOptions hasty = options;  // stops after the first model at these ratios
+  hasty.ransac_confidence = 0.01;
+  RansacOutlierRejector hasty_rejector(hasty, camera);
+  Pose T_C1_C2;  // as in makePairs
+  T_C1_C2.R = Exp(Vec3(0.02, 0.06, 0.03));
+  T_C1_C2.p = Vec3(0.25, -0.05, 0.15);
+  const Pose T_C2_C1 = T_C1_C2.inverse();
+  const Mat3 E_true = skew(T_C2_C1.p) * T_C2_C1.R;  // x2^T E x1 = 0
+  const double threshold2 = rejector.thresholdNormalized() * rejector.thresholdNormalized();
+  for (double fraction : {0.2, 0.45}) {
+    int missed = 0, false_rejections = 0, true_missed = 0, true_rejections = 0, outliers = 0, hasty_wrong = 0;
+    for (unsigned seed = 1; seed <= 10; ++seed) {
+      PairSet pairs = makePairs(*camera, 150, 100u + seed, 0.3);
+      std::mt19937 rng(seed);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      std::vector<bool> outlier(pairs.prev.size(), false);
+      for (std::size_t i = 0; i < pairs.prev.size(); ++i) {
+        if (unit(rng) >= fraction) continue;
+        const double r = 3.0 + 37.0 * unit(rng), angle = 2.0 * M_PI * unit(rng);
+        cv::Point2f& p = pairs.next[i];
+        p += cv::Point2f(static_cast<float>(r * std::cos(angle)), static_cast<float>(r * std::sin(angle)));
+        p.x = std::clamp(p.x, 5.0f, 634.0f);
+        p.y = std::clamp(p.y, 5.0f, 394.0f);
+        outlier[i] = true;
+        ++outliers;
+      }
+      const RansacResult result = rejector.classify(pairs.prev, pairs.next);
+      REQUIRE(result.model_fitted);
+      const RansacResult hasty_result = hasty_rejector.classify(pairs.prev, pairs.next);
+      for (std::size_t i = 0; i < outlier.size(); ++i) {
+        const Vec2 a = *camera->undistort(Vec2(pairs.prev[i].x, pairs.prev[i].y));
+        const Vec2 b = *camera->undistort(Vec2(pairs.next[i].x, pairs.next[i].y));
+        const Vec3 x1(a.x(), a.y(), 1.0), x2(b.x(), b.y(), 1.0);
+        const Vec3 Ex1 = E_true * x1, Etx2 = E_true.transpose() * x2;
+        const double e = x2.dot(Ex1);
+        const bool fits = e * e <= threshold2 * (Ex1.head<2>().squaredNorm() + Etx2.head<2>().squaredNorm());
+        const bool kept = result.status[i] == RansacStatus::kInlier;
+        missed += outlier[i] && kept;
+        false_rejections += !outlier[i] && !kept;
+        true_missed += outlier[i] && fits;
+        true_rejections += !outlier[i] && !fits;
+        hasty_wrong += outlier[i] == (hasty_result.status[i] == RansacStatus::kInlier);
+      }
+    }
+    INFO(fraction << ": " << outliers << " outliers; missed " << missed << " (true E " << true_missed
+                  << "), false rejections " << false_rejections << " (true E " << true_rejections
+                  << "); wrong at confidence 0.01: " << hasty_wrong);
+    CHECK(missed <= true_missed + outliers / 100);
+    CHECK(false_rejections <= 30);
+    // ransac_confidence: stopping after the first model is far worse (measured 247 and 194 wrong).
+    CHECK(hasty_wrong > 2 * (missed + false_rejections));
+  }
 }
