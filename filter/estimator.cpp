@@ -60,6 +60,17 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       divergence_(options.divergence),
       imu_spacing_(options.sampling.imu_rate_hz),
       wheel_spacing_(options.sampling.wheel_rate_hz) {
+  // Events come at rejections and faults, any time in a run: their storage is
+  // taken now so that they allocate nothing later (issue 21). The same for
+  // the sample buffers below.
+  events_.reserve(kMaxEvents);
+  // The sample buffers hold the still window and the samples ahead of the
+  // state (trimBuffers): a few hundred at 200 Hz. Reserved so that a new
+  // high (a late keyframe, a faster IMU) does not reallocate them mid-run.
+  imu_.reserve(kReservedSamples);
+  wheels_.reserve(kReservedSamples);
+  event_text_pool_.resize(kMaxEvents);
+  for (std::string& text : event_text_pool_) text.reserve(kEventTextCapacity);
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
@@ -838,8 +849,15 @@ void Estimator::trimBuffers() {
   trim(wheels_, keep_wheels);
 }
 
-void Estimator::event(TimeNs t_ns, const std::string& what) {
-  if (events_.size() < kMaxEvents) events_.push_back({t_ns, what});
+void Estimator::event(TimeNs t_ns, std::string_view what) {
+  if (events_.size() >= kMaxEvents) return;
+  std::string text;
+  if (!event_text_pool_.empty()) {
+    text = std::move(event_text_pool_.back());
+    event_text_pool_.pop_back();
+  }
+  text.assign(what);
+  events_.push_back({t_ns, std::move(text)});
 }
 
 }  // namespace skidvio

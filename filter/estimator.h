@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/camera_model.h"
@@ -222,7 +223,10 @@ class Estimator {
   /// stamps the report of a rate that disagrees with the config.
   void updateSamplingLimits(TimeNs t_ns);
   void reportRateMismatch(TimeNs t_ns, const char* stream, const SampleSpacing& spacing, bool& reported);
-  void event(TimeNs t_ns, const std::string& what);
+  /// Keeps the event while fewer than kMaxEvents are kept. Its text goes into
+  /// a string of event_text_pool_ (reserved at construction), so an event
+  /// costs no allocation unless its text is longer than kEventTextCapacity.
+  void event(TimeNs t_ns, std::string_view what);
   KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
   /// T_G_O = T_G_I T_I_O of an IMU state (DESIGN.md section 6).
   Pose odometerPose(const ImuState& x) const { return x.pose() * calib_.T_I_O; }
@@ -279,6 +283,9 @@ class Estimator {
   mutable std::vector<WheelSample> still_wheels_;
   EstimatorCounters counters_;
   std::vector<HealthEvent> events_;
+  static constexpr std::size_t kEventTextCapacity = 160;
+  static constexpr std::size_t kReservedSamples = 4096;
+  std::vector<std::string> event_text_pool_;
 };
 
 }  // namespace skidvio

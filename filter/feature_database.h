@@ -29,7 +29,12 @@ class FeatureDatabase {
  public:
   /// max_track_length: observations a track can reach (the clone window);
   /// each new track's vectors reserve it, so that they never grow later.
-  explicit FeatureDatabase(std::size_t max_track_length = 0) : max_track_length_(max_track_length) {}
+  explicit FeatureDatabase(std::size_t max_track_length = 0) : max_track_length_(max_track_length) {
+    // The node lists grow to the most tracks taken or spare at once (a few
+    // hundred); reserved so that a new high does not allocate mid-run.
+    taken_.reserve(kReservedNodes);
+    spare_.reserve(kReservedNodes);
+  }
 
   /// Adds the observation of feature `id` at clone time t_ns (times must not
   /// decrease for one feature).
@@ -66,6 +71,7 @@ class FeatureDatabase {
 
   std::size_t max_track_length_;
   Map tracks_;
+  static constexpr std::size_t kReservedNodes = 1024;
   std::vector<Map::node_type> taken_;  ///< handed out by take*, until recycleTaken
   std::vector<Map::node_type> spare_;  ///< emptied nodes, for new ids
 };

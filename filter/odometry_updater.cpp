@@ -112,8 +112,10 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
     // noise at every further rejection, so xi's variance grew without bound
     // during any long rejection streak and xi wandered far from the truth.)
     const Vec5 var_release = options_.xi_release_sigma.array().square().matrix();
-    const MatX S_released = S + res.H_xi * var_release.asDiagonal() * res.H_xi.transpose();
-    const ChiSquareTest retry = chiSquareTest(res.r, S_released, chi2_, options_.chi2_multiplier);
+    MatX& S_released = work_.S_released;
+    S_released = S;
+    S_released.noalias() += res.H_xi * var_release.asDiagonal() * res.H_xi.transpose();
+    const ChiSquareTest retry = chiSquareTest(res.r, S_released, chi2_, options_.chi2_multiplier, &work_.chi2);
     if (retry.passed) {
       state.addProcessNoise(State::xiBlock(), var_release);
       gate = retry;

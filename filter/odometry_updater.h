@@ -104,7 +104,7 @@ class OdometryUpdater {
   /// Work of update() (no meaning between calls), kept so that a keyframe
   /// allocates nothing once warm: the sizes are the same every time.
   struct Work {
-    MatX H, R, HPHt, S;
+    MatX H, R, HPHt, S, S_released;
     VecX r, bias_correction;
     std::vector<StateBlock> blocks;
     ChiSquareWork chi2;

@@ -2,11 +2,11 @@
 // (counting_allocator.h): the estimator over a whole simulated paper-loop
 // (570 s) and the tracker over a long synthetic sequence. What they
 // guarantee is bounded memory: the live heap and the allocations per
-// keyframe do not grow with the length of the run. The paths are not
-// allocation-free (issue 21's goal): each count is held at what the reused
-// workspaces reached (estimator 0.6-0.7 per keyframe, from 442; tracker 117-122
-// per frame, from 294, all of them inside OpenCV); what is left is in
-// docs/library.md "Memory".
+// keyframe do not grow with the length of the run. Issue 21 wants them
+// allocation-free: the estimator is (none after the warm-up, from 442 per
+// keyframe); the tracker is held at what its reused workspaces reached
+// (117-122 per frame, from 294, all of them inside OpenCV); what is left is
+// in docs/library.md "Memory".
 #include <catch2/catch.hpp>
 
 #include <opencv2/core/utility.hpp>
@@ -67,15 +67,17 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
   REQUIRE(thirds.units[0] > 100);
   REQUIRE(thirds.units[2] > 100);
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
-  CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
-  // Issue 21: measured 0.68 / 0.57 / 0.68 per keyframe in the thirds (442
-  // before the feature database and the MSCKF reused their storage, 91 before
-  // the state's covariance and the odometry and manifold updates did, 15.6
-  // before the feature Jacobian's rows had a fixed capacity, 2.2 before
-  // augmentClone's t_d product, the ZUPT and the xi observability window went
-  // fixed-size). What is left is listed in docs/library.md "Memory". One more
-  // allocation per keyframe fails this.
-  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 1.0);
+  CHECK(thirds.perUnit(2) <= 1.25 * thirds.perUnit(0));
+  // Issue 21: none after the warm-up (442 per keyframe before the feature
+  // database and the MSCKF reused their storage, 91 before the state's
+  // covariance and the odometry and manifold updates did, 15.6 before the
+  // feature Jacobian's rows had a fixed capacity, 2.2 before augmentClone's
+  // t_d product, the ZUPT and the xi observability window went fixed-size,
+  // 0.6-0.7 before Eigen's product blocks came from the stack
+  // (EIGEN_STACK_ALLOCATION_LIMIT, core/CMakeLists.txt), the gate's retry
+  // kept its storage, the events their text and the sample buffers and the
+  // feature database's node lists were reserved). A single allocation fails this.
+  for (int k = 0; k < 3; ++k) CHECK(thirds.allocations[k] == 0);
 }
 
 TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat over 300 frames", "[allocation]") {
