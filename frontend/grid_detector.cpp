@@ -152,7 +152,7 @@ void GridDetector::cornersInOpenCells(const cv::Mat& grey, int threshold) {
       const int x1 = std::min((end * width_ + cols_ - 1) / cols_ + kMarginPx, width_);
       const int y0 = std::max(row * height_ / rows_ - kMarginPx, 0);
       const int y1 = std::min(((row + 1) * height_ + rows_ - 1) / rows_ + kMarginPx, height_);
-      cv::FAST(grey(cv::Rect(x0, y0, x1 - x0, y1 - y0)), cell_keypoints_, threshold, /*nonmaxSuppression=*/true);
+      fast_.detect(grey(cv::Rect(x0, y0, x1 - x0, y1 - y0)), threshold, cell_keypoints_);
       for (cv::KeyPoint& kp : cell_keypoints_) {
         kp.pt.x += static_cast<float>(x0);
         kp.pt.y += static_cast<float>(y0);

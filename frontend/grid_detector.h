@@ -12,10 +12,10 @@
 /// FAST scans only the cells that are not full yet (after the tracks, and
 /// after the first pass for the second).
 #include <opencv2/core.hpp>
-#include <opencv2/features2d.hpp>
 
 #include <vector>
 
+#include "frontend/fast_corners.h"
 #include "frontend/frontend_options.h"
 
 namespace skidvio {
@@ -75,6 +75,7 @@ class GridDetector {
   std::vector<int> next_;
   std::vector<cv::KeyPoint> keypoints_;
   std::vector<cv::KeyPoint> cell_keypoints_;
+  FastCorners fast_;  ///< cv::FAST's corners, with kept buffers
 };
 
 }  // namespace skidvio

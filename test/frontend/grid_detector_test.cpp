@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <opencv2/features2d.hpp>
+
 #include <cmath>
 #include <stdexcept>
 #include <vector>
