@@ -6,16 +6,22 @@
 
 namespace skidvio {
 
-KltTracker::KltTracker(const FrontendOptions& options)
-    : options_(options),
-      window_(options.klt_window_px, options.klt_window_px),
-      criteria_(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, options.klt_max_iterations, options.klt_epsilon) {
+namespace {
+
+/// Throws before the members are built from unusable options.
+const FrontendOptions& checked(const FrontendOptions& options) {
   const std::string problem = frontendOptionsProblem(options);
   if (!problem.empty()) throw std::invalid_argument(problem);
-  flow_ = cv::SparsePyrLKOpticalFlow::create(window_, options_.klt_pyramid_levels, criteria_);
+  return options;
+}
+
+}  // namespace
+
+KltTracker::KltTracker(const FrontendOptions& options)
+    : options_(checked(options)),
+      lucas_kanade_(options.klt_window_px, options.klt_max_iterations, options.klt_epsilon) {
   const std::size_t n = static_cast<std::size_t>(options_.num_features);  // the usual point count
   ok_.reserve(n);
-  err_.reserve(n);
   alive_.reserve(n);
   forward_.reserve(n);
   back_.reserve(n);
@@ -23,12 +29,7 @@ KltTracker::KltTracker(const FrontendOptions& options)
 
 void KltTracker::buildPyramid(const cv::Mat& grey, ImagePyramid& pyramid) const {
   if (grey.type() != CV_8UC1) throw std::invalid_argument("KltTracker::buildPyramid: image must be CV_8UC1");
-  // With gradients: each image is the template of two flows (backward check
-  // of this frame, forward flow to the next), so they are computed once.
-  // The input is copied (tryReuseInputImage = false), so the caller may reuse
-  // its buffer.
-  cv::buildOpticalFlowPyramid(grey, pyramid, window_, options_.klt_pyramid_levels, /*withDerivatives=*/true,
-                              cv::BORDER_REFLECT_101, cv::BORDER_CONSTANT, /*tryReuseInputImage=*/false);
+  pyramid.build(grey, options_.klt_pyramid_levels, options_.klt_window_px);
 }
 
 bool KltTracker::inUsableRegion(const cv::Point2f& p, const cv::Size& size, const cv::Mat& usable) const {
@@ -39,20 +40,6 @@ bool KltTracker::inUsableRegion(const cv::Point2f& p, const cv::Size& size, cons
   return usable.at<unsigned char>(v, u) != 0;
 }
 
-void KltTracker::flow(const ImagePyramid& from, const ImagePyramid& to, const std::vector<cv::Point2f>& from_uv,
-                      std::vector<cv::Point2f>& to_uv, int max_level, int flags) {
-  // calc() leaves its criteria squared (epsilon) and may lower its level, so
-  // both are set again on every call: the same as a fresh
-  // cv::calcOpticalFlowPyrLK, without creating the object each time.
-  cv::TermCriteria criteria = criteria_;
-  flow_->setTermCriteria(criteria);
-  flow_->setMaxLevel(max_level);
-  flow_->setFlags(flags);
-  // err_ is unused but asked for, as before: with it OpenCV also fails a
-  // point whose final window leaves the image.
-  flow_->calc(from, to, from_uv, to_uv, ok_, err_);
-}
-
 void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
                        std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
                        const cv::Mat& usable, const std::vector<cv::Point2f>* predicted_uv) {
@@ -61,10 +48,8 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
   status.assign(n, KltStatus::kLostFlow);
   if (n == 0) return;
   if (prev.empty() || next.empty()) throw std::invalid_argument("KltTracker::track: empty pyramid");
-  // Level 0 of a pyramid with gradients is the image padded by the window;
-  // its ROI size is the image size.
-  const cv::Size image_size = prev[0].size();
-  if (next[0].size() != image_size) throw std::invalid_argument("KltTracker::track: images differ in size");
+  const cv::Size image_size = prev.image(0).size();
+  if (next.image(0).size() != image_size) throw std::invalid_argument("KltTracker::track: images differ in size");
   if (!usable.empty() && (usable.type() != CV_8UC1 || usable.size() != image_size))
     throw std::invalid_argument("KltTracker::track: usable mask must be CV_8UC1 of the image size");
 
@@ -72,7 +57,7 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
     throw std::invalid_argument("KltTracker::track: predicted_uv must have one point per prev_uv");
 
   if (predicted_uv) next_uv = *predicted_uv;
-  flow(prev, next, prev_uv, next_uv, options_.klt_pyramid_levels, predicted_uv ? cv::OPTFLOW_USE_INITIAL_FLOW : 0);
+  lucas_kanade_.track(prev, next, prev_uv, next_uv, options_.klt_pyramid_levels, predicted_uv != nullptr, ok_);
 
   // Backward flow only for the points that survived the forward checks.
   alive_.clear();
@@ -94,7 +79,7 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
   // of the check.
   back_.clear();
   for (std::size_t i : alive_) back_.push_back(prev_uv[i]);
-  flow(next, prev, forward_, back_, std::min(options_.klt_pyramid_levels, 1), cv::OPTFLOW_USE_INITIAL_FLOW);
+  lucas_kanade_.track(next, prev, forward_, back_, std::min(options_.klt_pyramid_levels, 1), /*start_at_to_uv=*/true, ok_);
   const double fb2 = options_.fb_threshold_px * options_.fb_threshold_px;
   for (std::size_t k = 0; k < alive_.size(); ++k) {
     const std::size_t i = alive_[k];

@@ -3,12 +3,13 @@
 /// with a forward-backward check and a border/mask check (docs/frontend.md
 /// "Tracking").
 #include <opencv2/core.hpp>
-#include <opencv2/video/tracking.hpp>
 
 #include <cstdint>
 #include <vector>
 
 #include "frontend/frontend_options.h"
+#include "frontend/image_pyramid.h"
+#include "frontend/pyramidal_lucas_kanade.h"
 
 namespace skidvio {
 
@@ -20,10 +21,6 @@ enum class KltStatus : std::uint8_t {
   kLostForwardBackward,  ///< tracking back missed the start by more than fb_threshold_px (or failed)
 };
 
-/// An image pyramid as cv::calcOpticalFlowPyrLK takes it (levels, with
-/// their gradients), built once per image and used for both directions.
-using ImagePyramid = std::vector<cv::Mat>;
-
 class KltTracker {
  public:
   /// Uses the klt_*, fb_threshold_px and border_px options. Throws
@@ -31,8 +28,9 @@ class KltTracker {
   explicit KltTracker(const FrontendOptions& options);
 
   /// The pyramid of a CV_8UC1 image for track(), with klt_pyramid_levels
-  /// levels above the image and borders for the KLT window. Throws
-  /// std::invalid_argument when `grey` is not CV_8UC1.
+  /// levels above the image (fewer for a small image), their gradients and
+  /// borders for the KLT window, built once per image and used for both
+  /// directions. Throws std::invalid_argument when `grey` is not CV_8UC1.
   void buildPyramid(const cv::Mat& grey, ImagePyramid& pyramid) const;
 
   /// Tracks `prev_uv` (px) from the image of `prev` into the image of `next`
@@ -41,26 +39,20 @@ class KltTracker {
   /// kTracked). `usable` is empty or CV_8UC1 of the image size, non-zero
   /// where a tracked point may land; the image-edge margin border_px always applies.
   /// `predicted_uv`, when given (same size as prev_uv), is where the search
-  /// for each point starts (cv::OPTFLOW_USE_INITIAL_FLOW); otherwise it
-  /// starts at prev_uv. The backward check always aims at prev_uv.
-  /// Keeps its work vectors between calls (not thread-safe).
+  /// for each point starts; otherwise it starts at prev_uv. The backward
+  /// check always aims at prev_uv. Keeps its work vectors between calls, so
+  /// that a keyframe allocates nothing (not thread-safe).
   void track(const ImagePyramid& prev, const ImagePyramid& next, const std::vector<cv::Point2f>& prev_uv,
              std::vector<cv::Point2f>& next_uv, std::vector<KltStatus>& status,
              const cv::Mat& usable = cv::Mat(), const std::vector<cv::Point2f>* predicted_uv = nullptr);
 
  private:
   bool inUsableRegion(const cv::Point2f& p, const cv::Size& size, const cv::Mat& usable) const;
-  /// calcOpticalFlowPyrLK through the kept flow object.
-  void flow(const ImagePyramid& from, const ImagePyramid& to, const std::vector<cv::Point2f>& from_uv,
-            std::vector<cv::Point2f>& to_uv, int max_level, int flags);
 
   FrontendOptions options_;
-  cv::Size window_;
-  cv::TermCriteria criteria_;
+  PyramidalLucasKanade lucas_kanade_;
   // Kept between calls so that a keyframe allocates none of them.
-  cv::Ptr<cv::SparsePyrLKOpticalFlow> flow_;
   std::vector<unsigned char> ok_;
-  std::vector<float> err_;
   std::vector<std::size_t> alive_;
   std::vector<cv::Point2f> forward_, back_;
 };

@@ -2,10 +2,10 @@
 // (counting_allocator.h): the estimator over a whole simulated paper-loop
 // (570 s) and the tracker over a long synthetic sequence. What they
 // guarantee is bounded memory: the live heap and the allocations per
-// keyframe do not grow with the length of the run. The paths are not
-// allocation-free (issue 21's goal): each count is held at what the reused
-// workspaces reached (estimator 0.6-0.7 per keyframe, from 442; tracker 117-122
-// per frame, from 294, all of them inside OpenCV); what is left is in
+// keyframe do not grow with the length of the run. The tracker allocates
+// nothing per frame after its first (issue 21's goal; 294 per frame before
+// its storage was kept); the estimator is held at what its reused workspaces
+// reached (0.6-0.7 per keyframe, from 442); what is left is in
 // docs/library.md "Memory".
 #include <catch2/catch.hpp>
 
@@ -80,8 +80,9 @@ TEST_CASE("heap: the estimator's live memory and allocations per keyframe stay f
 
 TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat over 300 frames", "[allocation]") {
   // OpenCV sequential on this thread, as the skidvio executable runs it
-  // (tools/cli/main.cpp): with worker threads TBB's task split varies from
-  // run to run, and with it the count (~1064 a frame, docs/library.md).
+  // (tools/cli/main.cpp). The tracker no longer runs OpenCV's parallel loops
+  // (with them TBB's task split varied the count from run to run, ~1064 a
+  // frame): with worker threads it is 0 as well.
   struct SequentialOpenCv {
     const int threads = cv::getNumThreads();
     SequentialOpenCv() { cv::setNumThreads(0); }
@@ -110,13 +111,11 @@ TEST_CASE("heap: the tracker's live memory and allocations per frame stay flat o
     WARN("third " << k << ": " << thirds.units[k] << " frames, " << thirds.perUnit(k)
                   << " allocations per frame, live heap max " << thirds.live_max[k] / 1024 << " kB");
   CHECK(thirds.live_max[2] < thirds.live_max[0] + 256 * 1024);
-  CHECK(thirds.perUnit(2) < 1.25 * thirds.perUnit(0));
-  // Issue 21: measured 117.1 / 121.9 / 121.7 per frame in the thirds with
-  // Debian's OpenCV 4.6 (293.5 before the tracker kept its storage, 265.7 /
-  // 271.1 / 270.3 before our own 5-point RANSAC replaced findEssentialMat's
-  // ~146 and the LO refit's SVD went fixed-size, ~2.5), all inside OpenCV:
-  // cv::FAST ~101 (~9 a call, the count of calls varies with the frame),
-  // calcOpticalFlowPyrLK 11, buildOpticalFlowPyramid 8. One more allocation
-  // per frame fails this in the second third.
-  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 122.0);
+  // Issue 21: measured 0 per frame in every third with Debian's OpenCV 4.6
+  // (293.5 before the tracker kept its storage; 117-122 before our own FAST,
+  // pyramid and Lucas-Kanade replaced cv::FAST's ~101 a frame,
+  // buildOpticalFlowPyramid's 8 and calcOpticalFlowPyrLK's 11; ~146 more
+  // before our own 5-point RANSAC replaced findEssentialMat). A single
+  // allocation every other frame fails this.
+  for (int k = 0; k < 3; ++k) CHECK(thirds.perUnit(k) < 0.5);
 }
