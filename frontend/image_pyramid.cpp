@@ -26,7 +26,8 @@ void ImagePyramid::build(const cv::Mat& grey, int max_level, int window_px) {
     shapeLevel(level, size);
     Level& here = level_[static_cast<std::size_t>(level)];
     if (level == 0) {
-      for (int y = 0; y < size.height; ++y) std::memcpy(here.image.ptr(y), grey.ptr(y), static_cast<std::size_t>(size.width));
+      for (int y = 0; y < size.height; ++y)
+        std::memcpy(here.image.ptr(y), grey.ptr(y), static_cast<std::size_t>(size.width));
     } else {
       pyrDown(level_[static_cast<std::size_t>(level - 1)].image, here.image);
     }

@@ -79,7 +79,8 @@ void KltTracker::track(const ImagePyramid& prev, const ImagePyramid& next, const
   // of the check.
   back_.clear();
   for (std::size_t i : alive_) back_.push_back(prev_uv[i]);
-  lucas_kanade_.track(next, prev, forward_, back_, std::min(options_.klt_pyramid_levels, 1), /*start_at_to_uv=*/true, ok_);
+  lucas_kanade_.track(next, prev, forward_, back_, std::min(options_.klt_pyramid_levels, 1), /*start_at_to_uv=*/true,
+                      ok_);
   const double fb2 = options_.fb_threshold_px * options_.fb_threshold_px;
   for (std::size_t k = 0; k < alive_.size(); ++k) {
     const std::size_t i = alive_[k];

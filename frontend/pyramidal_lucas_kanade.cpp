@@ -102,7 +102,8 @@ PyramidalLucasKanade::PyramidalLucasKanade(int window_px, int max_iterations, do
   patch_dx_.resize(patch);
   patch_dy_.resize(patch);
   last_lanes_.resize(kLanes);
-  for (int k = 0; k < kLanes; ++k) last_lanes_[static_cast<std::size_t>(k)] = (chunks_ - 1) * kLanes + k < window_px ? -1 : 0;
+  for (int k = 0; k < kLanes; ++k)
+    last_lanes_[static_cast<std::size_t>(k)] = (chunks_ - 1) * kLanes + k < window_px ? -1 : 0;
 }
 
 void PyramidalLucasKanade::track(const ImagePyramid& from, const ImagePyramid& to,

@@ -104,7 +104,8 @@ std::vector<cv::Point2d> mapped(const cv::Matx23d& M1, const cv::Matx23d& M2, co
 void report(const Comparison& c) {
   WARN(c.points << " points, found " << c.found_ours << " (ours) / " << c.found_theirs << " (OpenCV), status differs "
                 << c.status_differs << ", difference median " << c.median_difference_px << " max "
-                << c.max_difference_px << " px, median error " << c.median_error_ours_px << " / " << c.median_error_theirs_px << " px");
+                << c.max_difference_px << " px, median error " << c.median_error_ours_px << " / "
+                << c.median_error_theirs_px << " px");
 }
 
 }  // namespace
