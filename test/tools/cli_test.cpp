@@ -107,7 +107,7 @@ TEST_CASE("cli: simulate, run and eval a short run", "[cli]") {
     INFO(forced.output);
     REQUIRE(forced.exit_code == 0);
     CHECK(readLines(dir.path() / "R" / "trajectory.tum").size() < keyframes);  // low-cpu: fewer keyframes
-    CHECK_THAT(dir.read("R/config_used.yaml"), Catch::Contains("num_features: 80"));
+    CHECK_THAT(dir.read("R/config_used.yaml"), Catch::Contains("klt_window_px: 11"));
   }
   SECTION("--imu-rate adds trajectory_imu.tum at IMU rate; eval reads it") {
     const Result rated = runSkidvio("run --dataset data --out RI --quiet --imu-rate", dir.path());

@@ -8,8 +8,10 @@ const std::vector<RunProfile>& runProfiles() {
   // low-cpu: chosen by CPU per second of data against drift on rendered
   // images and over seeds (docs/config.md "Profiles"): fewer keyframes
   // (every decoded image and every update is per keyframe) and a cheaper
-  // frontend. The window and the MSCKF features stay: 12 clones and 25
-  // features halved the estimator's cost but doubled the drift on images.
+  // KLT. The window and the MSCKF features stay: 12 clones and 25 features
+  // halved the estimator's cost but doubled the drift on images. The
+  // tracked features stay too (150): 80 cost 1.35x-1.8x the default's drift
+  // once the KLT was our own (session 13), for 1-2 ms/s.
   static const std::vector<RunProfile> profiles = {
       {"default", "the shipped defaults", {}},
       {"low-cpu",
@@ -17,7 +19,6 @@ const std::vector<RunProfile>& runProfiles() {
        {
            "filter.keyframe.min_translation_m=0.4",
            "filter.keyframe.min_rotation_deg=6",
-           "frontend.num_features=80",
            "frontend.klt_window_px=11",
            "frontend.klt_pyramid_levels=3",
        }},
