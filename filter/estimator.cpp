@@ -61,16 +61,15 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
       imu_spacing_(options.sampling.imu_rate_hz),
       wheel_spacing_(options.sampling.wheel_rate_hz) {
   // Events come at rejections and faults, any time in a run: their storage is
-  // taken now so that they allocate nothing later (issue 21). The same for
-  // the sample buffers below.
+  // taken now so that they allocate nothing later (issue 21).
   events_.reserve(kMaxEvents);
+  event_text_pool_.resize(kMaxEvents);
+  for (std::string& text : event_text_pool_) text.reserve(kEventTextCapacity);
   // The sample buffers hold the still window and the samples ahead of the
   // state (trimBuffers): a few hundred at 200 Hz. Reserved so that a new
   // high (a late keyframe, a faster IMU) does not reallocate them mid-run.
   imu_.reserve(kReservedSamples);
   wheels_.reserve(kReservedSamples);
-  event_text_pool_.resize(kMaxEvents);
-  for (std::string& text : event_text_pool_) text.reserve(kEventTextCapacity);
   if (options_.use_camera) {
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
