@@ -6,6 +6,7 @@
 
 #include "core/config_file.h"
 #include "core/so3.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "tools/eval/trajectory_interpolation.h"
 #include "tools/run/imu_rate_trajectory.h"
@@ -75,12 +76,8 @@ TEST_CASE("trajectory_imu.tum: with a hold-back, a keyframe that comes after lat
 TEST_CASE("run --imu-rate: a pose per IMU sample, the keyframes' updated poses, the rest of the run unchanged",
           "[imu_rate]") {
   const test::TempDir dir;
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  const sim::SimulatorOptions options = sim::builtinScenario("short");
-  const sim::SimulatedData data = sim::simulate(robot.robot, options, 1);
   const std::filesystem::path dataset = dir.path() / "data";
-  sim::writeSimulatedDataset(data, dataset);
-  sim::writeSimulationConfig(robot, options, 1, dataset);
+  const sim::SimulatedData data = test::writeBuiltinDataset(dataset, "short", 1);
   const RunConfig config = loadRunConfig((dataset / "config.yaml").string());
 
   const VariantResult plain = runIntoFolder(dataset, config, CameraSource::kAuto, dir.path() / "plain");

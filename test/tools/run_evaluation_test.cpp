@@ -7,13 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "core/config_file.h"
+#include "support/simulated_dataset.h"
 #include "support/simulated_run.h"
 #include "support/temp_dir.h"
 #include "tools/eval/evaluation_inputs.h"
 #include "tools/eval/evaluation_report_format.h"
 #include "tools/run/variant_run.h"
-#include "tools/sim/dataset_export.h"
-#include "tools/sim/simulator.h"
 
 using namespace skidvio;
 
@@ -31,12 +30,8 @@ nlohmann::json numbers(const EvaluationReport& r) {
 TEST_CASE("run evaluation from the files and streamed truths equals the evaluation with the whole truth",
           "[run][memory]") {
   const test::TempDir dir;
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  const sim::SimulatorOptions options = sim::builtinScenario("short");
-  const sim::SimulatedData data = sim::simulate(robot.robot, options, 1);
   const std::filesystem::path dataset = dir.path() / "data";
-  sim::writeSimulatedDataset(data, dataset);
-  sim::writeSimulationConfig(robot, options, 1, dataset);
+  test::writeBuiltinDataset(dataset, "short", 1);
   const std::filesystem::path run = dir.path() / "run";
   // Both runs below with the config's wheel offset, as the in-memory one has no measurement before it.
   const std::vector<std::string> overrides = {"wheels.time_offset_from_data=false"};
