@@ -397,3 +397,37 @@ TEST_CASE("ba window: the factors on the prior's keyframe take its pose and spee
   CHECK((r_after - r_before).norm() > 1e-3);     // the residual at the current values
   CHECK((J_after - J_before).norm() < 1e-12);  // the Jacobians at the first estimates
 }
+
+TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factors out, and the trajectory stays closer",
+          "[ba][estimator][gate]") {
+  const test::CircleDrive drive;
+  const EstimatorOptions options = circleOptions(drive);
+  const double duration = 8.0;
+  const std::vector<ImuSample> imu = drive.imu(duration);
+  std::vector<WheelSample> wheels = drive.wheels(duration);
+  // A slip: for 0.1 s the left wheel turns twice as fast as than the ground moves it.
+  for (WheelSample& w : wheels)
+    if (w.t_ns >= fromSeconds(4.0) && w.t_ns < fromSeconds(4.1)) w.v_left *= 2.0;
+  auto run = [&](bool gate) {
+    const BaOptions ba = baWith({gate ? "ba.odometry_gate=true" : "ba.odometry_gate=false"});
+    BaEstimator estimator(options, ba, circleCalibration(drive));
+    feed(estimator, drive, imu, wheels, duration);
+    const std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
+    REQUIRE(!estimator.events().empty());
+    const Pose T_Gtruth_G = drive.T_G_O(toSeconds(estimator.events().front().t_ns));
+    double worst = 0.0;
+    for (const KeyframeEstimate& e : estimates)
+      worst = std::max(worst, (e.T_G_O.p - (T_Gtruth_G.inverse() * drive.T_G_O(toSeconds(e.t_ns))).p).norm());
+    const EstimatorCounters& c = estimator.counters();
+    INFO("gate " << gate << ": worst position error " << worst << " m; odometry " << c.odometry_applied
+                 << " applied, " << c.odometry_gated_out << " beyond the gate, " << c.xi_releases << " xi releases, "
+                 << estimates.size() << " keyframes");
+    CHECK(c.odometry_gated_out > 0);
+    return std::make_pair(worst, c.odometry_applied);
+  };
+  const auto [worst_off, applied_off] = run(false);
+  const auto [worst_on, applied_on] = run(true);
+  INFO("worst position error: " << worst_off << " m without the gate, " << worst_on << " m with it");
+  CHECK(applied_on < applied_off);
+  CHECK(worst_on < 0.5 * worst_off);
+}

@@ -21,6 +21,7 @@ void readBaOptions(ConfigReader& in, ba::BaOptions& o) {
   in.readPositive("reprojection_loss_px", o.reprojection_loss_px);
   in.readEnum("odometry_loss", o.odometry_loss, robustLossNames());
   in.readPositive("odometry_loss_sigma", o.odometry_loss_sigma);
+  in.read("odometry_gate", o.odometry_gate);
   in.readEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames());
   in.readPositive("xi_walk_loss_sigma", o.xi_walk_loss_sigma);
   in.readNonNegative("odometry_floor_sigma", o.odometry_floor_sigma);
@@ -43,6 +44,7 @@ void writeBaOptions(ConfigWriter& out, const ba::BaOptions& o) {
   out.write("reprojection_loss_px", o.reprojection_loss_px, "px");
   out.writeEnum("odometry_loss", o.odometry_loss, robustLossNames(), "none | huber | cauchy");
   out.write("odometry_loss_sigma", o.odometry_loss_sigma, "sigmas of the whitened residual");
+  out.write("odometry_gate", o.odometry_gate, "take out the newest odometry factor beyond the filter's gate, solve again");
   out.writeEnum("xi_walk_loss", o.xi_walk_loss, robustLossNames(), "none | huber | cauchy");
   out.write("xi_walk_loss_sigma", o.xi_walk_loss_sigma, "sigmas of the whitened xi walk");
   out.write("odometry_floor_sigma", o.odometry_floor_sigma, "m and rad, added to every component of the odometry covariance");

@@ -254,7 +254,7 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
 
   Clock::time_point t_stage = Clock::now();
   SolveReport solve = window_->solve();
-  if (releaseXiOnTerrainChange(p.t_ns)) solve = window_->solve();
+  if (gateNewestOdometry(p.t_ns)) solve = window_->solve();
   timing.msckf_ms = msSince(t_stage);
   counters_.msckf_features_used += solve.landmarks;
 
@@ -276,10 +276,11 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   trimBuffers();
 }
 
-bool BaEstimator::releaseXiOnTerrainChange(TimeNs t_ns) {
-  // The filter's rule (OdometryUpdateOptions::release_xi_after_rejections):
-  // intervals whose wheels disagree with the solved trajectory beyond the
-  // 95 % gate, this many in a row, are a terrain change, not a slip.
+bool BaEstimator::gateNewestOdometry(TimeNs t_ns) {
+  // The filter's gate and release rule (OdometryUpdateOptions::chi2_multiplier,
+  // release_xi_after_rejections): intervals whose wheels disagree with the
+  // solved trajectory beyond the 95 % gate are slips; this many in a row are
+  // a terrain change.
   const OdometryUpdateOptions& o = options_.odometry;
   const std::optional<double> d2 = window_->newestOdometryMahalanobis();
   if (!d2) return false;
@@ -289,13 +290,20 @@ bool BaEstimator::releaseXiOnTerrainChange(TimeNs t_ns) {
   }
   ++counters_.odometry_gated_out;
   ++consecutive_odometry_outliers_;
-  if (options_.kinematics.mode != KinematicsMode::kXi || o.release_xi_after_rejections <= 0 ||
-      consecutive_odometry_outliers_ < o.release_xi_after_rejections)
-    return false;
+  const bool may_release = options_.kinematics.mode == KinematicsMode::kXi && o.release_xi_after_rejections > 0;
+  if (!may_release || consecutive_odometry_outliers_ < o.release_xi_after_rejections) {
+    if (!ba_.odometry_gate) return false;
+    window_->rejectNewestOdometry();
+    --counters_.odometry_applied;
+    return true;
+  }
   // The first of those intervals used the xi of the keyframe that starts it:
   // the walk into that keyframe takes the step.
+  const auto streak = static_cast<std::size_t>(o.release_xi_after_rejections);
   consecutive_odometry_outliers_ = 0;
-  if (!window_->releaseXiWalk(static_cast<std::size_t>(o.release_xi_after_rejections), o.xi_release_sigma)) return false;
+  if (!window_->releaseXiWalk(streak, o.xi_release_sigma)) return false;
+  // A terrain change, not slips: the intervals the gate took out count again.
+  if (ba_.odometry_gate) counters_.odometry_applied += window_->restoreRejectedOdometry(streak);
   ++counters_.xi_releases;
   event(t_ns, "wheels disagree persistently (terrain change?): xi's walk released");
   return true;

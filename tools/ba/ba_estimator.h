@@ -81,9 +81,10 @@ class BaEstimator {
   void processPending();
   void processKeyframe(const PendingKeyframe& pending);
   void startWindow(TimeNs t_ns);
-  /// After a solve: counts the newest odometry interval as an outlier or not
-  /// and releases xi's walk on a terrain change; true when it did (solve again).
-  bool releaseXiOnTerrainChange(TimeNs t_ns);
+  /// After a solve: counts the newest odometry interval as an outlier or not,
+  /// takes it out (ba.odometry_gate) or releases xi's walk on a terrain
+  /// change; true when the window changed (solve again).
+  bool gateNewestOdometry(TimeNs t_ns);
   KeyframeEstimate makeEstimate(const PendingKeyframe& pending) const;
   void trimBuffers();
   void event(TimeNs t_ns, const std::string& what);

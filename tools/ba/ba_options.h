@@ -28,6 +28,15 @@ struct BaOptions {
   /// 6-dof residual (a slip burst is down-weighted, as the filter's gate rejects it).
   RobustLoss odometry_loss = RobustLoss::kHuber;
   double odometry_loss_sigma = 3.0;
+  /// The filter's gate on the odometry (filter.odometry.chi2_multiplier x the
+  /// 95 % chi-square of 6 dof): the newest interval's factor, beyond it after
+  /// the solve, is taken out and the window solved again (a slip burst is
+  /// rejected, not down-weighted). When `filter.odometry.release_xi_after_rejections`
+  /// intervals in a row are out, the xi walk is released and they are put back.
+  /// With the robust loss alone a slip still pulled with 3 sigmas per
+  /// interval: on the tuning seeds 50-53 ATE terrain-tour 1.20 -> 0.95 m,
+  /// short 0.083 -> 0.071 m, hills unchanged (docs/ba.md "Session 14").
+  bool odometry_gate = true;
   /// Robust loss of the xi random-walk factors, scale in sigmas: a terrain
   /// change steps xi by far more than the walk allows between two keyframes
   /// (alphas by up to 0.13 in 0.5 s on `short`); a heavy-tailed walk lets the

@@ -416,6 +416,27 @@ bool SlidingWindow::releaseXiWalk(std::size_t intervals_back, const Vec5& releas
   return true;
 }
 
+void SlidingWindow::rejectNewestOdometry() {
+  WindowKeyframe& kf = *keyframes_.back();
+  if (!kf.odometry) return;
+  kf.odometry.reset();
+  kf.odometry_compensation.reset();
+  kf.odometry_rejected = true;
+}
+
+int SlidingWindow::restoreRejectedOdometry(std::size_t intervals) {
+  int restored = 0;
+  for (std::size_t back = 0; back < intervals && back + 1 < keyframes_.size(); ++back) {
+    const std::size_t k = keyframes_.size() - 1 - back;
+    WindowKeyframe& kf = *keyframes_[k];
+    if (!kf.odometry_rejected) continue;
+    makeOdometryFactor(*keyframes_[k - 1], kf);
+    kf.odometry_rejected = false;
+    restored += kf.odometry ? 1 : 0;
+  }
+  return restored;
+}
+
 void SlidingWindow::marginalizeOldest() {
   if (keyframes_.size() < 2) return;
   fej_terms_.clear();

@@ -72,6 +72,7 @@ struct WindowKeyframe {
   /// speed bias (commonModeCompensationGradient); null without it.
   std::unique_ptr<LinearCostTerm> odometry_compensation;
   std::vector<WheelSample> wheel_samples;
+  bool odometry_rejected = false;  ///< the factor was taken out by the gate (rejectNewestOdometry)
   std::unique_ptr<XiRandomWalkFactor> xi_walk;
   std::unique_ptr<ManifoldRandomWalkFactor> m_walk;
   std::unique_ptr<ManifoldFactor> manifold;
@@ -131,6 +132,11 @@ class SlidingWindow {
   /// in quadrature, so the intervals since can take a new xi. False if there
   /// is no such walk factor.
   bool releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma);
+  /// Takes the newest interval's odometry factor out (a gated slip).
+  void rejectNewestOdometry();
+  /// Puts the rejected odometry factors of the newest `intervals` intervals
+  /// back (a terrain change after all: the xi walk was released); returns how many.
+  int restoreRejectedOdometry(std::size_t intervals);
   /// The wheel-speed white-noise density measured in the stream (filter/wheel_noise_meter.h):
   /// the common-mode compensation of the next odometry factors uses the smaller of it and the configured one.
   void setMeasuredSpeedDensity(double density) { measured_speed_density_ = density; }
