@@ -3,7 +3,9 @@
 #include "circle_drive.h"
 #include "support/key_effect_run.h"
 #include "tools/ba/ba_estimator.h"
+#include "tools/ba/marginalization.h"
 #include "tools/ba/odometry_factor.h"
+#include "tools/ba/pose_manifold.h"
 #include "tools/ba/random_walk_factors.h"
 #include "tools/ba/reprojection_factor.h"
 #include "tools/ba/sliding_window.h"
@@ -430,4 +432,46 @@ TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factors out, a
   INFO("worst position error: " << worst_off << " m without the gate, " << worst_on << " m with it");
   CHECK(applied_on < applied_off);
   CHECK(worst_on < 0.5 * worst_off);
+}
+
+TEST_CASE("ba window: the newest odometry interval's gate statistic is the one before it was added (S = I + J C J^T)",
+          "[ba][window][gate]") {
+  // The statistic is computed from the solved window with the factor in it;
+  // here it is checked against the brute force: the window solved without
+  // the factor, its residual there, and the covariance C of its blocks then.
+  const test::CircleDrive drive;
+  CircleWindow w = startedWindow(BaOptions());
+  SlidingWindow& window = *w.window;
+  const std::vector<ImuSample> imu = drive.imu(3.0);
+  std::vector<WheelSample> wheels = drive.wheels(3.0);
+  // The last interval (2.1-2.4 s): the left wheel 15 % fast, far beyond the gate.
+  for (WheelSample& s : wheels)
+    if (s.t_ns > fromSeconds(2.1)) s.v_left *= 1.15;
+  for (int k = 1; k <= 8; ++k) {
+    window.addKeyframe(fromSeconds(0.3 * k), imu, wheels);
+    window.addObservations(undistorted(drive.frame(0.3 * k), *drive.camera));
+    window.solve();
+  }
+  const std::optional<double> d2 = window.newestOdometryMahalanobis();
+  REQUIRE(d2);
+
+  window.rejectNewestOdometry();
+  window.solve();
+  WindowKeyframe& prev = const_cast<WindowKeyframe&>(window.keyframe(window.size() - 2));
+  WindowKeyframe& kf = window.newest();
+  const MatX C = marginalCovariance(window.terms(), {prev.pose, prev.xi, kf.pose});
+  REQUIRE(window.restoreRejectedOdometry(1) == 1);
+  const PoseManifold pose_manifold;
+  const ResidualTerm term{kf.odometry.get(),
+                          nullptr,
+                          {{prev.pose, kPoseParamSize, &pose_manifold}, {prev.xi, kXiSize}, {kf.pose, kPoseParamSize, &pose_manifold}}};
+  std::vector<MatX> J_blocks;
+  const VecX r = evaluateTangent(term, &J_blocks);
+  MatX J(6, 17);
+  J << J_blocks[0], J_blocks[1], J_blocks[2];
+  const MatX S = MatX::Identity(6, 6) + J * C * J.transpose();
+  const double d2_brute = r.dot(S.ldlt().solve(r));
+  INFO("from the solved window " << *d2 << ", brute force " << d2_brute);
+  CHECK(d2_brute > 20.0);
+  CHECK(*d2 == Approx(d2_brute).epsilon(0.1));
 }

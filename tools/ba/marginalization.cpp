@@ -53,6 +53,36 @@ int LinearSystem::indexOf(const double* x) const {
   return it == index.end() ? -1 : it->second;
 }
 
+VecX evaluateTangent(const ResidualTerm& t, std::vector<MatX>* J) {
+  const int m = t.cost->num_residuals();
+  const std::size_t nb = t.blocks.size();
+  std::vector<const double*> params(nb);
+  std::vector<RowMajorMatX> J_ambient(nb);
+  std::vector<double*> J_ptrs(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    params[i] = t.blocks[i].x;
+    J_ambient[i].resize(m, t.blocks[i].ambient_size);
+    J_ptrs[i] = J_ambient[i].data();
+  }
+  VecX r(m);
+  if (!t.cost->Evaluate(params.data(), r.data(), J_ptrs.data()))
+    throw std::runtime_error("linearize: a factor failed to evaluate");
+  J->resize(nb);
+  for (std::size_t i = 0; i < nb; ++i) {
+    const ParameterBlock& b = t.blocks[i];
+    if (b.constant) {
+      (*J)[i] = MatX(m, 0);
+    } else if (b.manifold) {
+      RowMajorMatX P(b.ambient_size, b.tangentSize());
+      b.manifold->PlusJacobian(b.x, P.data());
+      (*J)[i] = J_ambient[i] * P;
+    } else {
+      (*J)[i] = J_ambient[i];
+    }
+  }
+  return r;
+}
+
 LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector<double*>& first,
                        const LinearizationPointOf& lin_point) {
   LinearSystem sys;
@@ -75,33 +105,10 @@ LinearSystem linearize(const std::vector<ResidualTerm>& terms, const std::vector
   sys.H = MatX::Zero(sys.dim, sys.dim);
   sys.g = VecX::Zero(sys.dim);
 
+  std::vector<MatX> J;
   for (const ResidualTerm& t : terms) {
-    const int m = t.cost->num_residuals();
     const std::size_t nb = t.blocks.size();
-    std::vector<const double*> params(nb);
-    std::vector<RowMajorMatX> J_ambient(nb);
-    std::vector<double*> J_ptrs(nb);
-    for (std::size_t i = 0; i < nb; ++i) {
-      params[i] = t.blocks[i].x;
-      J_ambient[i].resize(m, t.blocks[i].ambient_size);
-      J_ptrs[i] = J_ambient[i].data();
-    }
-    VecX r(m);
-    if (!t.cost->Evaluate(params.data(), r.data(), J_ptrs.data()))
-      throw std::runtime_error("linearize: a factor failed to evaluate");
-    std::vector<MatX> J(nb);
-    for (std::size_t i = 0; i < nb; ++i) {
-      const ParameterBlock& b = t.blocks[i];
-      if (b.constant) {
-        J[i] = MatX(m, 0);
-      } else if (b.manifold) {
-        RowMajorMatX P(b.ambient_size, b.tangentSize());
-        b.manifold->PlusJacobian(b.x, P.data());
-        J[i] = J_ambient[i] * P;
-      } else {
-        J[i] = J_ambient[i];
-      }
-    }
+    VecX r = evaluateTangent(t, &J);
     if (t.loss) {
       double rho[3];
       t.loss->Evaluate(r.squaredNorm(), rho);

@@ -28,6 +28,11 @@ struct LinearSystem {
   int indexOf(const double* x) const;
 };
 
+/// Evaluates `term` at its blocks' current values: the residual (no robust
+/// loss) and one Jacobian per block in its tangent (m x 0 for a constant
+/// block). Throws if the factor fails to evaluate.
+VecX evaluateTangent(const ResidualTerm& term, std::vector<MatX>* J);
+
 /// The linearization point of a block (null: its current value). With one,
 /// the system is expressed in dx = x [-] x_lin: each term's residual is moved
 /// to r - J (x [-] x_lin) (first order), so the kept blocks of an earlier

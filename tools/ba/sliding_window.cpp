@@ -4,6 +4,8 @@
 #include <ceres/problem.h>
 #include <ceres/solver.h>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 
@@ -399,11 +401,39 @@ std::optional<double> SlidingWindow::newestOdometryMahalanobis() const {
   if (keyframes_.size() < 2 || !keyframes_.back()->odometry) return std::nullopt;
   WindowKeyframe& prev = *keyframes_[keyframes_.size() - 2];
   WindowKeyframe& kf = *keyframes_.back();
-  const ParameterBlock xi = xiBlock(prev);
-  const double* params[3] = {prev.pose, xi.x, kf.pose};
-  Vec6 r;
-  kf.odometry->Evaluate(params, r.data(), nullptr);
-  return r.squaredNorm();
+  fej_terms_.clear();
+  // The Jacobians the solve used (first estimates where it did).
+  const ResidualTerm term = withFirstEstimates({kf.odometry.get(), nullptr, {poseBlock(prev), xiBlock(prev), poseBlock(kf)}});
+  std::vector<MatX> J_blocks;
+  const VecX r_post = evaluateTangent(term, &J_blocks);
+  std::vector<double*> wanted;
+  int n = 0;
+  for (std::size_t i = 0; i < term.blocks.size(); ++i) {
+    if (term.blocks[i].tangentSize() == 0) continue;
+    wanted.push_back(term.blocks[i].x);
+    n += term.blocks[i].tangentSize();
+  }
+  MatX J(r_post.size(), n);
+  for (int i = 0, col = 0; i < static_cast<int>(J_blocks.size()); col += static_cast<int>(J_blocks[i].cols()), ++i)
+    J.middleCols(col, J_blocks[i].cols()) = J_blocks[i];
+  // The factor is whitened (R = I) and weighted by its loss (w = rho'). It
+  // touches only `wanted`, so their information without it is the marginal
+  // information with it minus w J^T J; the residual it would have had
+  // without it is (I + w J C J^T) r_post, C that covariance (linear case).
+  double rho[3] = {r_post.squaredNorm(), 1.0, 0.0};
+  if (odometry_loss_) odometry_loss_->Evaluate(r_post.squaredNorm(), rho);
+  const double w = rho[1];
+  const MatX C_post = marginalCovariance(terms(), wanted);
+  const Eigen::LDLT<MatX> post(C_post);
+  const MatX info_without = post.solve(MatX::Identity(n, n)) - w * J.transpose() * J;
+  const Eigen::LDLT<MatX> without(0.5 * (info_without + info_without.transpose()));
+  if (post.info() != Eigen::Success || without.info() != Eigen::Success || !without.isPositive())
+    return r_post.squaredNorm();
+  const MatX JCJt = J * without.solve(J.transpose());
+  const VecX r_pre = r_post + w * JCJt * r_post;
+  const MatX S = MatX::Identity(r_post.size(), r_post.size()) + JCJt;
+  const double d2 = r_pre.dot(S.ldlt().solve(r_pre));
+  return std::isfinite(d2) ? d2 : r_post.squaredNorm();
 }
 
 bool SlidingWindow::releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma) {

@@ -124,8 +124,12 @@ class SlidingWindow {
   void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations);
   /// Re-preintegrates what drifted from its linearization point, solves, removes outliers.
   SolveReport solve();
-  /// Mahalanobis distance^2 of the newest interval's odometry factor at the
-  /// current estimates (no robust loss); nullopt without one.
+  /// Mahalanobis distance^2 of the newest interval's odometry residual as the
+  /// filter's gate sees it before its update (S = R + H P H^T, P without this
+  /// measurement), from the solved residual and the window's covariance;
+  /// nullopt without an odometry factor. The solved residual alone (against
+  /// R) was too small to see a terrain step: the solve had bent the poses
+  /// to it.
   std::optional<double> newestOdometryMahalanobis() const;
   /// A terrain change (the filter's xi release, odometry_updater.h): the xi
   /// walk into keyframe size() - 1 - intervals_back gets release_sigma added
