@@ -254,17 +254,17 @@ TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config]
   for (double rho : lossesOf<BearingReprojectionFactor>(*bearing.window, s)) CHECK(rho == Approx(huber(1.0, s)));
   REQUIRE(!lossesOf<XiRandomWalkFactor>(*base.window, s).empty());
   for (double rho : lossesOf<ReprojectionFactor>(*base.window, s)) CHECK(rho == Approx(huber(1.0, s)));  // 1 px at 1 px noise
-  for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
+  for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == -1.0);  // none: the gate rejects slips
   for (double rho : lossesOf<XiRandomWalkFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
   REQUIRE(!lossesOf<OdometryFactor>(*base.window, s).empty());
   const CircleWindow other = circleWindow(baWith({"ba.landmark_bearing=false", "ba.reprojection_loss=cauchy", "ba.reprojection_loss_px=2",
-                                                  "ba.odometry_loss=none", "ba.xi_walk_loss=cauchy",
+                                                  "ba.odometry_loss=huber", "ba.odometry_loss_sigma=4", "ba.xi_walk_loss=cauchy",
                                                   "ba.xi_walk_loss_sigma=5"}),
                                           1.8);
   const std::vector<double> reprojection = lossesOf<ReprojectionFactor>(*other.window, s);
   REQUIRE(!reprojection.empty());
   for (double rho : reprojection) CHECK(rho == Approx(cauchy(2.0, s)));
-  for (double rho : lossesOf<OdometryFactor>(*other.window, s)) CHECK(rho == -1.0);
+  for (double rho : lossesOf<OdometryFactor>(*other.window, s)) CHECK(rho == Approx(huber(4.0, s)));
   for (double rho : lossesOf<XiRandomWalkFactor>(*other.window, s)) CHECK(rho == Approx(cauchy(5.0, s)));
   const CircleWindow odometry = circleWindow(baWith({"ba.odometry_loss=cauchy", "ba.odometry_loss_sigma=2"}), 1.8);
   for (double rho : lossesOf<OdometryFactor>(*odometry.window, s)) CHECK(rho == Approx(cauchy(2.0, s)));
@@ -400,7 +400,7 @@ TEST_CASE("ba window: the factors on the prior's keyframe take its pose and spee
   CHECK((J_after - J_before).norm() < 1e-12);  // the Jacobians at the first estimates
 }
 
-TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factors out, and the trajectory stays closer",
+TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factor out and undoes its solve",
           "[ba][estimator][gate]") {
   const test::CircleDrive drive;
   const EstimatorOptions options = circleOptions(drive);
@@ -425,13 +425,14 @@ TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factors out, a
                  << " applied, " << c.odometry_gated_out << " beyond the gate, " << c.xi_releases << " xi releases, "
                  << estimates.size() << " keyframes");
     CHECK(c.odometry_gated_out > 0);
-    return std::make_pair(worst, c.odometry_applied);
+    // Every keyframe after the first has its interval's factor, but the slip's with the gate.
+    CHECK(c.odometry_applied == static_cast<long>(estimates.size()) - (gate ? 2 : 1));
+    return worst;
   };
-  const auto [worst_off, applied_off] = run(false);
-  const auto [worst_on, applied_on] = run(true);
+  const double worst_off = run(false);
+  const double worst_on = run(true);
   INFO("worst position error: " << worst_off << " m without the gate, " << worst_on << " m with it");
-  CHECK(applied_on < applied_off);
-  CHECK(worst_on < 0.5 * worst_off);
+  CHECK(worst_on < 0.1 * worst_off);
 }
 
 TEST_CASE("ba window: the newest odometry interval's gate statistic is the one before it was added (S = I + J C J^T)",

@@ -253,8 +253,11 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   timing.propagation_ms = msSince(t_start);
 
   Clock::time_point t_stage = Clock::now();
-  SolveReport solve = window_->solve();
-  if (gateNewestOdometry(p.t_ns)) solve = window_->solve();
+  // Outliers are removed after the gate: the solve with a slip in it is redone.
+  SolveReport solve = window_->solve(/*remove_outliers=*/false);
+  if (gateNewestOdometry(p.t_ns)) solve = window_->solve(/*remove_outliers=*/false);
+  solve.outliers_removed = window_->removeOutliers();
+  solve.landmarks = static_cast<int>(window_->landmarkCount());
   timing.msckf_ms = msSince(t_stage);
   counters_.msckf_features_used += solve.landmarks;
 

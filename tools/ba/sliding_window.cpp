@@ -311,8 +311,31 @@ int SlidingWindow::relinearize() {
   return count;
 }
 
-SolveReport SlidingWindow::solve() {
+void SlidingWindow::copyValues(std::vector<double>& values, bool save) {
+  if (save) values.clear();
+  std::size_t i = 0;
+  auto copy = [&](double* x, int n) {
+    for (int k = 0; k < n; ++k, ++i) {
+      if (save) {
+        values.push_back(x[k]);
+      } else {
+        x[k] = values.at(i);
+      }
+    }
+  };
+  for (auto& kf : keyframes_) {
+    copy(kf->pose, kPoseParamSize);
+    copy(kf->speed_bias, SpeedBias::kSize);
+    copy(kf->xi, kXiSize);
+    copy(kf->m, kManifoldSize);
+  }
+  for (auto& [id, lm] : landmarks_) copy(lm->abr, 3);
+  copy(shared_xi_, kXiSize);
+}
+
+SolveReport SlidingWindow::solve(bool remove_outliers) {
   SolveReport report;
+  copyValues(values_before_solve_, true);
   report.relinearized = relinearize();
   fej_terms_.clear();
   ceres::Problem::Options problem_options;
@@ -367,7 +390,7 @@ SolveReport SlidingWindow::solve() {
     // Keep the stored quaternions unit length.
     Eigen::Map<Eigen::Quaterniond>(kf->pose + kPoseQuatOffset).normalize();
   }
-  report.outliers_removed = removeOutliers();
+  if (remove_outliers) report.outliers_removed = removeOutliers();
   report.landmarks = static_cast<int>(landmarks_.size());
   for (const auto& [id, lm] : landmarks_) report.reprojections += static_cast<int>(lm->observations.size());
   return report;
@@ -402,7 +425,8 @@ std::optional<double> SlidingWindow::newestOdometryMahalanobis() const {
   WindowKeyframe& prev = *keyframes_[keyframes_.size() - 2];
   WindowKeyframe& kf = *keyframes_.back();
   fej_terms_.clear();
-  // The Jacobians the solve used (first estimates where it did).
+  // The Jacobians the solve used (first estimates where it did); fej_terms_
+  // keeps the wrapper alive.
   const ResidualTerm term = withFirstEstimates({kf.odometry.get(), nullptr, {poseBlock(prev), xiBlock(prev), poseBlock(kf)}});
   std::vector<MatX> J_blocks;
   const VecX r_post = evaluateTangent(term, &J_blocks);
@@ -416,20 +440,17 @@ std::optional<double> SlidingWindow::newestOdometryMahalanobis() const {
   MatX J(r_post.size(), n);
   for (int i = 0, col = 0; i < static_cast<int>(J_blocks.size()); col += static_cast<int>(J_blocks[i].cols()), ++i)
     J.middleCols(col, J_blocks[i].cols()) = J_blocks[i];
-  // The factor is whitened (R = I) and weighted by its loss (w = rho'). It
-  // touches only `wanted`, so their information without it is the marginal
-  // information with it minus w J^T J; the residual it would have had
-  // without it is (I + w J C J^T) r_post, C that covariance (linear case).
+  // The factor is whitened (R = I) and weighted by its loss (w = rho'). C:
+  // the covariance of its blocks in the window without it; the residual it
+  // would have had there is (I + w J C J^T) r_post (linear case).
   double rho[3] = {r_post.squaredNorm(), 1.0, 0.0};
   if (odometry_loss_) odometry_loss_->Evaluate(r_post.squaredNorm(), rho);
   const double w = rho[1];
-  const MatX C_post = marginalCovariance(terms(), wanted);
-  const Eigen::LDLT<MatX> post(C_post);
-  const MatX info_without = post.solve(MatX::Identity(n, n)) - w * J.transpose() * J;
-  const Eigen::LDLT<MatX> without(0.5 * (info_without + info_without.transpose()));
-  if (post.info() != Eigen::Success || without.info() != Eigen::Success || !without.isPositive())
-    return r_post.squaredNorm();
-  const MatX JCJt = J * without.solve(J.transpose());
+  std::unique_ptr<OdometryFactor> factor = std::move(kf.odometry);
+  const std::vector<ResidualTerm> without = terms();
+  kf.odometry = std::move(factor);
+  const MatX C = marginalCovariance(without, wanted);
+  const MatX JCJt = J * C * J.transpose();
   const VecX r_pre = r_post + w * JCJt * r_post;
   const MatX S = MatX::Identity(r_post.size(), r_post.size()) + JCJt;
   const double d2 = r_pre.dot(S.ldlt().solve(r_pre));
@@ -452,6 +473,7 @@ void SlidingWindow::rejectNewestOdometry() {
   kf.odometry.reset();
   kf.odometry_compensation.reset();
   kf.odometry_rejected = true;
+  copyValues(values_before_solve_, false);
 }
 
 int SlidingWindow::restoreRejectedOdometry(std::size_t intervals) {

@@ -122,8 +122,15 @@ class SlidingWindow {
   void addZeroVelocity(const Vec3& mean_w_m);
   /// Undistorted normalized observations of the newest keyframe.
   void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations);
-  /// Re-preintegrates what drifted from its linearization point, solves, removes outliers.
-  SolveReport solve();
+  /// Re-preintegrates what drifted from its linearization point, solves, and
+  /// removes the outlying observations unless told not to (a solve that may
+  /// be redone: the gate can take a factor out, and a slip's solve would
+  /// have removed the observations that disagree with it).
+  SolveReport solve(bool remove_outliers = true);
+  /// Removes the observations reprojecting worse than
+  /// ba.max_reprojection_error_px or behind a camera, and the landmarks left
+  /// without any; returns how many observations.
+  int removeOutliers();
   /// Mahalanobis distance^2 of the newest interval's odometry residual as the
   /// filter's gate sees it before its update (S = R + H P H^T, P without this
   /// measurement), from the solved residual and the window's covariance;
@@ -136,7 +143,9 @@ class SlidingWindow {
   /// in quadrature, so the intervals since can take a new xi. False if there
   /// is no such walk factor.
   bool releaseXiWalk(std::size_t intervals_back, const Vec5& release_sigma);
-  /// Takes the newest interval's odometry factor out (a gated slip).
+  /// Takes the newest interval's odometry factor out (a gated slip) and puts
+  /// the variables back where the last solve started (a rejected slip moves
+  /// nothing, as in the filter).
   void rejectNewestOdometry();
   /// Puts the rejected odometry factors of the newest `intervals` intervals
   /// back (a terrain change after all: the xi walk was released); returns how many.
@@ -179,7 +188,6 @@ class SlidingWindow {
   std::unique_ptr<ImuFactor> makeImuFactor(const WindowKeyframe& from, const WindowKeyframe& to) const;
   int relinearize();
   void triangulateTracks();
-  int removeOutliers();
 
   WindowOptions options_;
   const ImuPropagator& propagator_;
@@ -194,6 +202,10 @@ class SlidingWindow {
   /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
   std::unordered_map<std::int64_t, std::vector<WindowKeyframe*>> tracks_;
   std::unique_ptr<LinearPrior> prior_;
+  /// Every variable's values when the last solve started (rejectNewestOdometry).
+  std::vector<double> values_before_solve_;
+  /// Copies every variable into `values` (save) or back from it.
+  void copyValues(std::vector<double>& values, bool save);
   /// The FEJ wrappers of the terms handed out since the last solve,
   /// marginalization or covariance (each of those starts by clearing them).
   mutable std::vector<std::unique_ptr<ceres::CostFunction>> fej_terms_;
