@@ -446,9 +446,14 @@ std::optional<double> SlidingWindow::newestOdometryMahalanobis() const {
   double rho[3] = {r_post.squaredNorm(), 1.0, 0.0};
   if (odometry_loss_) odometry_loss_->Evaluate(r_post.squaredNorm(), rho);
   const double w = rho[1];
-  std::unique_ptr<OdometryFactor> factor = std::move(kf.odometry);
-  const std::vector<ResidualTerm> without = terms();
-  kf.odometry = std::move(factor);
+  std::vector<ResidualTerm> without = terms();
+  // The only term on exactly (previous pose, its xi, newest pose).
+  without.erase(std::remove_if(without.begin(), without.end(),
+                               [&](const ResidualTerm& t) {
+                                 return t.blocks.size() == 3 && t.blocks[0].x == prev.pose &&
+                                        t.blocks[2].x == kf.pose;
+                               }),
+                without.end());
   const MatX C = marginalCovariance(without, wanted);
   const MatX JCJt = J * C * J.transpose();
   const VecX r_pre = r_post + w * JCJt * r_post;
