@@ -427,6 +427,9 @@ TEST_CASE("BA estimator: ba.odometry_gate takes a slip's odometry factor out and
     CHECK(c.odometry_gated_out > 0);
     // Every keyframe after the first has its interval's factor, but the slip's with the gate.
     CHECK(c.odometry_applied == static_cast<long>(estimates.size()) - (gate ? 2 : 1));
+    int rejection_events = 0;
+    for (const HealthEvent& e : estimator.events()) rejection_events += e.what.find("rejected by the gate") != std::string::npos;
+    CHECK(rejection_events == (gate ? 1 : 0));
     return worst;
   };
   const double worst_off = run(false);

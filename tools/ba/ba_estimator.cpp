@@ -298,6 +298,7 @@ bool BaEstimator::gateNewestOdometry(TimeNs t_ns) {
     if (!ba_.odometry_gate) return false;
     window_->rejectNewestOdometry();
     --counters_.odometry_applied;
+    event(t_ns, "odometry constraint rejected by the gate (slip?)");
     return true;
   }
   // The first of those intervals used the xi of the keyframe that starts it:
