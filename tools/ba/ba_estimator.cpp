@@ -293,19 +293,20 @@ bool BaEstimator::gateNewestOdometry(TimeNs t_ns) {
   }
   ++counters_.odometry_gated_out;
   ++consecutive_odometry_outliers_;
+  const auto streak = static_cast<std::size_t>(o.release_xi_after_rejections);
   const bool may_release = options_.kinematics.mode == KinematicsMode::kXi && o.release_xi_after_rejections > 0;
-  if (!may_release || consecutive_odometry_outliers_ < o.release_xi_after_rejections) {
+  // The first of the streak's intervals used the xi of the keyframe that
+  // starts it: the walk into that keyframe takes the step (if the window
+  // still holds it).
+  if (!may_release || consecutive_odometry_outliers_ < o.release_xi_after_rejections ||
+      !window_->releaseXiWalk(streak, o.xi_release_sigma)) {
     if (!ba_.odometry_gate) return false;
     window_->rejectNewestOdometry();
     --counters_.odometry_applied;
     event(t_ns, "odometry constraint rejected by the gate (slip?)");
     return true;
   }
-  // The first of those intervals used the xi of the keyframe that starts it:
-  // the walk into that keyframe takes the step.
-  const auto streak = static_cast<std::size_t>(o.release_xi_after_rejections);
   consecutive_odometry_outliers_ = 0;
-  if (!window_->releaseXiWalk(streak, o.xi_release_sigma)) return false;
   // A terrain change, not slips: the intervals the gate took out count again.
   if (ba_.odometry_gate) counters_.odometry_applied += window_->restoreRejectedOdometry(streak);
   ++counters_.xi_releases;
