@@ -258,6 +258,7 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   if (gateNewestOdometry(p.t_ns)) solve = window_->solve(/*remove_outliers=*/false);
   solve.outliers_removed = window_->removeOutliers();
   solve.landmarks = static_cast<int>(window_->landmarkCount());
+  solve.reprojections = window_->reprojectionCount();
   timing.msckf_ms = msSince(t_stage);
   counters_.msckf_features_used += solve.landmarks;
 

@@ -66,7 +66,7 @@ VecX evaluateTangent(const ResidualTerm& t, std::vector<MatX>* J) {
   }
   VecX r(m);
   if (!t.cost->Evaluate(params.data(), r.data(), J_ptrs.data()))
-    throw std::runtime_error("linearize: a factor failed to evaluate");
+    throw std::runtime_error("evaluateTangent: a factor failed to evaluate");
   J->resize(nb);
   for (std::size_t i = 0; i < nb; ++i) {
     const ParameterBlock& b = t.blocks[i];

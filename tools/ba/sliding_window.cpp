@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "filter/manifold_anchor.h"
 #include "filter/triangulation.h"
@@ -313,13 +314,16 @@ int SlidingWindow::relinearize() {
 
 void SlidingWindow::copyValues(std::vector<double>& values, bool save) {
   if (save) values.clear();
+  if (!save && values.size() != keyframes_.size() * (kPoseParamSize + SpeedBias::kSize + kXiSize + kManifoldSize) +
+                                    landmarks_.size() * 3 + kXiSize)
+    throw std::logic_error("SlidingWindow: the window changed since the solve that would be undone");
   std::size_t i = 0;
   auto copy = [&](double* x, int n) {
     for (int k = 0; k < n; ++k, ++i) {
       if (save) {
         values.push_back(x[k]);
       } else {
-        x[k] = values.at(i);
+        x[k] = values[i];
       }
     }
   };
@@ -392,8 +396,14 @@ SolveReport SlidingWindow::solve(bool remove_outliers) {
   }
   if (remove_outliers) report.outliers_removed = removeOutliers();
   report.landmarks = static_cast<int>(landmarks_.size());
-  for (const auto& [id, lm] : landmarks_) report.reprojections += static_cast<int>(lm->observations.size());
+  report.reprojections = reprojectionCount();
   return report;
+}
+
+int SlidingWindow::reprojectionCount() const {
+  int count = 0;
+  for (const auto& [id, lm] : landmarks_) count += static_cast<int>(lm->observations.size());
+  return count;
 }
 
 int SlidingWindow::removeOutliers() {

@@ -131,6 +131,8 @@ class SlidingWindow {
   /// ba.max_reprojection_error_px or behind a camera, and the landmarks left
   /// without any; returns how many observations.
   int removeOutliers();
+  /// The landmarks' reprojection factors in the window (their host bearings not counted).
+  int reprojectionCount() const;
   /// Mahalanobis distance^2 of the newest interval's odometry residual as the
   /// filter's gate sees it before its update (S = R + H P H^T, P without this
   /// measurement), from the solved residual and the window's covariance;
