@@ -542,9 +542,10 @@ void Estimator::processStill(TimeNs t_ns) {
   propagateTo(t_ns);
   stillWindow(t_ns);
   const StillStats still = detectStill(still_imu_, still_wheels_, still_);
-  if (!zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt).ok()) {
+  const UpdateResult zupt = zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt);
+  if (!zupt.ok()) {
     ++counters_.update_failures;
-    event(t_ns, "zero-velocity update failed");
+    event(t_ns, "zero-velocity update failed: " + zupt.describe());
   }
   ++counters_.zero_velocity_updates;
   last_still_update_ns_ = t_ns;
@@ -590,7 +591,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
         break;
       case OdometryUpdateOutcome::kUpdateFailed:
         ++counters_.update_failures;
-        event(t, "odometry update failed");
+        event(t, "odometry update failed: " + odo.state_update.describe());
         break;
       case OdometryUpdateOutcome::kNoSamples: break;
     }
@@ -613,7 +614,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
     if (manifold.outcome == ManifoldUpdateOutcome::kGatedOut) ++counters_.manifold_gated_out;
     if (manifold.outcome == ManifoldUpdateOutcome::kUpdateFailed) {
       ++counters_.update_failures;
-      event(t, "manifold update failed");
+      event(t, "manifold update failed: " + manifold.state_update.describe());
     }
     if (manifold_.maybeReanchor(*state_, (state_->clone(t).T_G_I * calib_.T_I_O).p)) ++counters_.manifold_reanchors;
   }
@@ -644,7 +645,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
     counters_.msckf_triangulation_failed += msckf.triangulation_failed;
     if (!msckf.update_ok) {
       ++counters_.update_failures;
-      event(t, "MSCKF update failed");
+      event(t, "MSCKF update failed: " + msckf.state_update.describe());
     }
   }
   tracks.clear();

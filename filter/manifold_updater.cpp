@@ -169,8 +169,8 @@ ManifoldUpdateStats ManifoldUpdater::update(State& state, TimeNs clone_time, con
     return stats;
   }
   consecutive_gated_ = 0;
-  stats.outcome = state.update(H, blocks, r, R).ok() ? ManifoldUpdateOutcome::kApplied
-                                                     : ManifoldUpdateOutcome::kUpdateFailed;
+  stats.state_update = state.update(H, blocks, r, R);
+  stats.outcome = stats.state_update.ok() ? ManifoldUpdateOutcome::kApplied : ManifoldUpdateOutcome::kUpdateFailed;
   return stats;
 }
 

@@ -135,6 +135,7 @@ struct ManifoldUpdateStats {
   double walk_statistic = 0.0;
   /// The constraint values before the update, [height (m); tilt (2, rad)].
   Vec3 residual = Vec3::Zero();
+  UpdateResult state_update;  ///< what State::update did (kUpdateFailed: describe() for the event)
 };
 
 class ManifoldUpdater {

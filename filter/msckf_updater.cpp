@@ -154,7 +154,8 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     auto R = work_.R.view(total_rows, total_rows);
     R.setZero();
     R.diagonal().setConstant(var);
-    stats.update_ok = state.update(H_stack.topRows(total_rows), runs, r_stack.head(total_rows), R).ok();
+    stats.state_update = state.update(H_stack.topRows(total_rows), runs, r_stack.head(total_rows), R);
+    stats.update_ok = stats.state_update.ok();
     return stats;
   }
   // The noise is sigma^2 I for every projected row, so the information is
@@ -163,7 +164,9 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   Lambda.triangularView<Eigen::StrictlyUpper>() = Lambda.transpose();
   Lambda /= var;
   g /= var;
-  stats.update_ok = state.updateInformation(Lambda, g, runs, &work_.update).ok();
+  stats.state_update = state.updateInformation(Lambda, g, runs, &work_.update);
+  stats.state_update.dof = total_rows;
+  stats.update_ok = stats.state_update.ok();
   return stats;
 }
 

@@ -62,6 +62,7 @@ struct MsckfStats {
   int used = 0;                   ///< features in the update
   int rows = 0;                   ///< projected rows of the used features (sum of 2n - 3)
   bool update_ok = true;          ///< false when the state rejected the update
+  UpdateResult state_update;      ///< what State::update(Information) did (describe() for the event)
 };
 
 class MsckfUpdater {

@@ -142,7 +142,8 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
     commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim), S,
                              *common_mode, work_.bias_correction, &work_.ldlt);
   }
-  const bool updated = state.update(H, blocks, r, R).ok();
+  stats.state_update = state.update(H, blocks, r, R);
+  const bool updated = stats.state_update.ok();
   if (updated && common_mode) state.boxplusInPlace(work_.bias_correction);
   stats.outcome = !updated                            ? OdometryUpdateOutcome::kUpdateFailed
                   : released                          ? OdometryUpdateOutcome::kAppliedAfterXiRelease

@@ -67,6 +67,7 @@ struct OdometryUpdateStats {
   /// The step detector found a persistent xi shift and inflated xi before the gate.
   bool xi_step = false;
   XiStepDecision xi_step_decision;  ///< the detector's statistics (evaluated = false when off)
+  UpdateResult state_update;        ///< what State::update did (kUpdateFailed: describe() for the event)
 };
 
 class OdometryUpdater {

@@ -61,6 +61,18 @@ std::string CovarianceHealth::describe() const {
   return s.str();
 }
 
+std::string UpdateResult::describe() const {
+  std::ostringstream s;
+  switch (status) {
+    case UpdateStatus::kOk: s << "applied"; break;
+    case UpdateStatus::kNonFiniteInput: s << "non-finite Jacobian, residual or noise"; break;
+    case UpdateStatus::kInnovationNotPositiveDefinite: s << "innovation covariance not positive definite"; break;
+    case UpdateStatus::kCovarianceUnhealthy: s << "it would leave the " << health.describe(); break;
+  }
+  s << " (" << dof << " rows)";
+  return s.str();
+}
+
 State::State(const StateInit& init)
     : t_ns_(init.t_ns),
       imu_(init.imu),

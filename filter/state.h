@@ -139,6 +139,9 @@ struct UpdateResult {
   int dof = 0;                  ///< number of residual rows
   CovarianceHealth health;      ///< diagonal check after the update (of the rejected P if kCovarianceUnhealthy)
   bool ok() const { return status == UpdateStatus::kOk; }
+  /// Which check refused the update, for the caller's event ("innovation
+  /// covariance not positive definite (12 rows)").
+  std::string describe() const;
 };
 
 class State {
