@@ -1,13 +1,15 @@
 #include "filter/state.h"
 
 #include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "core/pivoted_cholesky.h"
 
 namespace skidvio {
 namespace {
@@ -406,6 +408,8 @@ UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const s
     throw std::invalid_argument("State::updateInformation: Lambda is " + std::to_string(Lambda.rows()) + "x" +
                                 std::to_string(d) + ", g " + std::to_string(g.size()));
   }
+  if (d > InformationUpdateScratch::kMaxSize)
+    throw std::invalid_argument("State::updateInformation: more than kMaxSize columns");
   UpdateResult result;
   if (d == 0) return result;
   if (!Lambda.allFinite() || !g.allFinite()) {
@@ -420,56 +424,64 @@ UpdateResult State::updateInformation(const MatX& Lambda, const VecX& g, const s
   InformationUpdateScratch& w = *scratch;
   auto P = this->P();
   const int n = dim();
-  // P_xc = P(:, blocks): only the involved columns (a copy: P is overwritten below).
-  auto P_xc = w.P_xc.view(n, d);
+
+  // Lambda = F F^T, F = Pi^T L with k = rank(Lambda) columns. (The earlier form,
+  // an LU of I + Lambda P_cc and P -= P_xc (A^-1 Lambda) P_xc^T, is the same
+  // in exact arithmetic but not symmetric in rounding: over a run it left P
+  // indefinite, by -1e-5 after a stop on rendered images, and the updates then
+  // failed; docs/filter_state.md "Update from the normal equations".)
+  auto L = w.L.view(d, d);
+  L.triangularView<Eigen::Lower>() = Lambda;
+  const double max_diagonal = Lambda.diagonal().maxCoeff();
+  const int k = PivotedCholesky::factorizeInPlace(L, w.pivot.data());
+  if (k < d && L.diagonal().tail(d - k).minCoeff() < -std::sqrt(std::numeric_limits<double>::epsilon()) * max_diagonal) {
+    result.status = UpdateStatus::kInnovationNotPositiveDefinite;  // Lambda not positive semidefinite
+    return result;
+  }
+  if (k == 0) return result;  // no information
+  auto F = w.F.view(d, k);
+  for (int i = 0; i < d; ++i) {  // row i of L (lower trapezoidal) is row pivot[i] of F
+    const int filled = std::min<int>(i + 1, k);
+    F.row(w.pivot[i]).head(filled) = L.row(i).head(filled);
+    F.row(w.pivot[i]).tail(k - filled).setZero();
+  }
+  // F y = g: the leading k x k block of L is triangular (g is in the range of Lambda).
+  auto y = w.y.view<VecX>(k);
+  for (int i = 0; i < k; ++i) y(i) = g(w.pivot[i]);
+  L.topLeftCorner(k, k).triangularView<Eigen::Lower>().solveInPlace(y);
+
+  // T = P(:, blocks) F, touching only the columns of P the blocks involve.
+  auto T = w.T.view(n, k);
+  T.setZero();
   int col = 0;
   for (const StateBlock& b : blocks) {
-    P_xc.middleCols(col, b.size) = P.middleCols(b.offset, b.size);
+    T.noalias() += P.middleCols(b.offset, b.size) * F.middleRows(col, b.size);
     col += b.size;
   }
-  // K H = P_xc A^-1 Lambda and K r = P_xc A^-1 g with A = I + Lambda P_cc,
-  // P_cc = P(blocks, blocks) read from the rows of P_xc. A is similar to
-  // I + P_cc^1/2 Lambda P_cc^1/2, so its eigenvalues are >= 1: it is invertible
-  // whatever the rank of Lambda or P_cc (no Cholesky of P_cc needed).
-  auto A = w.A.view(d, d);
-  A.setIdentity();
+  // M = I + F^T P_cc F, with P_cc F the rows of T at the blocks (the LLT reads its lower triangle).
+  auto M = w.M.view(k, k);
+  M.setIdentity();
   col = 0;
   for (const StateBlock& b : blocks) {
-    A.noalias() += Lambda.middleCols(col, b.size) * P_xc.middleRows(b.offset, b.size);
+    M.noalias() += F.middleRows(col, b.size).transpose() * T.middleRows(b.offset, b.size);
     col += b.size;
   }
-  // PartialPivLU's own steps (Eigen's partial_lu_inplace and _solve_impl) on
-  // kept storage: a PartialPivLU object allocates its permutation every time.
-  if (d > InformationUpdateScratch::kMaxSize)
-    throw std::invalid_argument("State::updateInformation: more than kMaxSize columns");
-  w.transpositions.resize(d);
-  int nb_transpositions = 0;
-  Eigen::internal::partial_lu_inplace(A, w.transpositions, nb_transpositions);
-  // A^-1 B = U^-1 L^-1 (P B).
-  const auto solve = [&](auto& x) {
-    x = w.transpositions * x;
-    A.triangularView<Eigen::UnitLower>().solveInPlace(x);
-    A.triangularView<Eigen::Upper>().solveInPlace(x);
-  };
-  auto G = w.G.view(d, d);
-  G = Lambda;
-  solve(G);
-  auto v = w.v.view<VecX>(d);
-  v = g;
-  solve(v);
-  if (!G.allFinite() || !v.allFinite()) {
+  const Eigen::LLT<Eigen::Ref<MatX>> llt(M);
+  if (llt.info() != Eigen::Success) {
     result.status = UpdateStatus::kInnovationNotPositiveDefinite;
     return result;
   }
+  // As in update: W^T = L_M^-1 T^T, dx = W L_M^-1 y, P -= W W^T.
+  auto Wt = w.Wt.view(k, n);
+  Wt = T.transpose();
+  llt.matrixL().solveInPlace(Wt);
+  llt.matrixL().solveInPlace(y);
   auto dx = w.dx.view<VecX>(n);
-  dx.noalias() = P_xc * v;
-  auto X = w.X.view(n, d);
-  X.noalias() = P_xc * G;
-  // P_xc A^-1 Lambda P_xc^T is symmetric in exact arithmetic: one triangle, mirrored.
-  P.triangularView<Eigen::Lower>() -= X * P_xc.transpose();
+  dx.noalias() = Wt.transpose() * y;
+  P.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), -1.0);
   result.health = checkDiagonal(P);
   if (!result.health.ok()) {
-    P.triangularView<Eigen::Lower>() += X * P_xc.transpose();  // undo, as in update
+    P.selfadjointView<Eigen::Lower>().rankUpdate(Wt.transpose(), 1.0);  // undo, as in update
     mirrorLowerToUpper(P);
     result.status = UpdateStatus::kCovarianceUnhealthy;
     return result;

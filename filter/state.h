@@ -22,6 +22,7 @@
 /// The state never prints or exits; covariance trouble is returned as a
 /// status (CovarianceHealth, UpdateResult) for the caller to report.
 /// Programmer errors (wrong sizes, unknown clone) throw std::invalid_argument.
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -122,14 +123,14 @@ enum class UpdateStatus {
 /// Work matrices of State::updateInformation (their values mean nothing to the
 /// caller); reused when the sizes repeat, as they do once the window is full.
 struct InformationUpdateScratch {
-  MatrixBuffer P_xc;  ///< P(:, blocks)
-  MatrixBuffer A;     ///< I + Lambda P_cc, then its LU factors
-  MatrixBuffer G;     ///< A^-1 Lambda
-  MatrixBuffer X;     ///< P_xc A^-1 Lambda
-  MatrixBuffer v, dx; ///< A^-1 g, P_xc v
-  /// The LU's row transpositions; d <= kMaxSize columns need no heap.
-  static constexpr int kMaxSize = 1024;
-  Eigen::Transpositions<Eigen::Dynamic, kMaxSize, int> transpositions;
+  static constexpr int kMaxSize = 1024;  ///< columns d of Lambda
+  MatrixBuffer L;      ///< Lambda, then its pivoted Cholesky factor (d x d)
+  MatrixBuffer F;      ///< F = Pi^T L, Lambda = F F^T (d x k)
+  MatrixBuffer T;      ///< P(:, blocks) F (n x k)
+  MatrixBuffer M;      ///< I + F^T P_cc F, then its Cholesky factor (k x k)
+  MatrixBuffer Wt, y;  ///< L_M^-1 T^T (k x n); the whitened residual (k)
+  MatrixBuffer dx;
+  std::array<int, kMaxSize> pivot{};
 };
 
 /// What State::update did.
@@ -247,18 +248,20 @@ class State {
   UpdateResult update(const MatX& H_full, const VecX& r, const MatX& R);
 
   /// The same EKF update from the measurement's normal equations over
-  /// `blocks` (compact, as in update): Lambda = H^T R^-1 H (symmetric, d x d),
-  /// g = H^T R^-1 r. With P_xc = P(:, blocks) and P_cc its rows of the blocks,
-  /// by the push-through identity H^T S^-1 = (I + Lambda P_cc)^-1 H^T R^-1
+  /// `blocks` (compact, as in update): Lambda = H^T R^-1 H (symmetric positive
+  /// semidefinite, d x d), g = H^T R^-1 r. Lambda = F F^T by a pivoted
+  /// Cholesky (k = rank columns), F y = g; then it is the Kalman update with
+  /// the k whitened rows F^T, unit noise and residual y
   /// (docs/filter_state.md "Update from the normal equations"):
-  ///   A = I + Lambda P_cc  (eigenvalues >= 1: invertible even for a singular P_cc),
-  ///   dx = P_xc A^-1 g,   P <- P - P_xc (A^-1 Lambda) P_xc^T  (lower half, mirrored);
+  ///   M = I + F^T P_cc F  (eigenvalues >= 1),  W = P_xc F L_M^-T,
+  ///   dx = W L_M^-1 y,   P <- P - W W^T;
   /// undone, as in update, when it would leave a bad diagonal.
   /// For a tall H (many more rows than d, e.g. the stacked MSCKF features) it
   /// skips forming or compressing H. The result has dof = 0 and
   /// mahalanobis_sq = 0: r itself is not known here. kInnovationNotPositiveDefinite
-  /// when A is numerically singular (Lambda not positive semidefinite); nothing
-  /// changed then. `scratch` (optional): the intermediate matrices, kept by a
+  /// when Lambda has a negative pivot beyond rounding (not positive
+  /// semidefinite) or M fails Cholesky; nothing changed then. `scratch`
+  /// (optional): the intermediate matrices, kept by a
   /// caller that updates every keyframe so that a steady run neither allocates
   /// nor page-faults them (about 0.2 MB for 11 clones). Throws
   /// std::invalid_argument on inconsistent sizes.

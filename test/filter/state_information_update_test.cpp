@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -142,4 +144,54 @@ TEST_CASE("a failed update from the normal equations reports and changes nothing
   CHECK_THROWS_AS(state.updateInformation(MatX::Identity(4, 4), VecX::Ones(4), blocks), std::invalid_argument);
   CHECK_THROWS_AS(state.updateInformation(MatX::Identity(3, 3), VecX::Ones(3), {{state.dim() - 2, 3}}),
                   std::invalid_argument);
+}
+
+TEST_CASE("updates from the normal equations keep a badly scaled covariance positive semidefinite", "[state]") {
+  // A sliding window as the MSCKF keeps it: clones added and marginalized,
+  // precise feature information (pixel-level noise) on the relative poses
+  // only, so the absolute position walks to metres while the relative poses
+  // stay at millimetres: P's eigenvalues span 1e10. The earlier form of
+  // updateInformation (an LU of I + Lambda P_cc, not symmetric in rounding)
+  // drifted to negative eigenvalues here.
+  std::mt19937 rng(84);
+  StateInit init;
+  init.t_ns = 1'000;
+  init.P_imu = Mat15::Identity() * 1e-4;
+  init.P_xi = Mat5::Identity() * 1e-4;
+  State state(init);
+  constexpr int kWindow = 11;
+  double worst = 0.0;
+  for (int step = 0; step < 150; ++step) {
+    Mat15 Phi = Mat15::Identity();
+    Phi.block<3, 3>(ImuErr::kPos, ImuErr::kVel) = Mat3::Identity() * 0.1;
+    Phi.block<3, 3>(ImuErr::kVel, ImuErr::kTheta) = 0.1 * Mat3(randomMatrix(3, 3, rng));
+    Mat15 Qd = Mat15::Identity() * 1e-8;
+    Qd.block<3, 3>(ImuErr::kPos, ImuErr::kPos) = Mat3::Identity() * 2e-2;  // the walk nothing observes
+    Qd.block<3, 3>(ImuErr::kVel, ImuErr::kVel) = Mat3::Identity() * 1e-5;
+    state.applyImuPropagation(state.timeNs() + 100'000'000, state.imu(), Phi, Qd, Vec5::Constant(1e-8));
+    state.augmentClone();
+    if (static_cast<int>(state.clones().size()) > kWindow) state.marginalizeClone(state.clones().begin()->first);
+    std::vector<StateBlock> blocks;
+    for (const auto& kv : state.clones()) blocks.push_back(kv.second.block());
+    const int d = totalSize(blocks);
+    if (d < 12) continue;
+    // Rows on the differences of consecutive clones: blind to a common shift.
+    const int m = 3 * d;
+    MatX H = MatX::Zero(m, d);
+    for (int i = 0; i < m; ++i) {
+      const int c = 6 * (i % (d / 6 - 1));
+      const MatX row = randomMatrix(1, 6, rng);
+      H.block(i, c, 1, 6) = row;
+      H.block(i, c + 6, 1, 6) = -row;
+    }
+    const double sigma = 1e-3;
+    const MatX Lambda = H.transpose() * H / (sigma * sigma);
+    const VecX g = H.transpose() * (sigma * randomMatrix(m, 1, rng)) / (sigma * sigma);
+    REQUIRE(state.updateInformation(Lambda, g, blocks).ok());
+    const MatX P = state.covariance();
+    const Eigen::SelfAdjointEigenSolver<MatX> eig(P, Eigen::EigenvaluesOnly);
+    worst = std::min(worst, eig.eigenvalues()(0) / eig.eigenvalues()(P.rows() - 1));
+  }
+  INFO("most negative eigenvalue of P relative to its largest: " << worst);
+  CHECK(worst > -1e-14);
 }
