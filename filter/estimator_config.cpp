@@ -49,6 +49,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     w.readNonNegative("xi_release_sigma", o.odometry.xi_release_sigma);
     w.read("denoised_xi_jacobian", o.odometry.denoised_xi_jacobian);
     w.read("common_mode_bias_compensation", o.odometry.common_mode_bias_compensation);
+    w.read("yaw_target_bias_compensation", o.odometry.yaw_target_bias_compensation);
     ConfigReader st = w.child("xi_step");
     XiStepDetectorOptions& x = o.odometry.xi_step;
     st.readNonNegative("window_s", x.window_s);
@@ -192,6 +193,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
             "d/dxi at constant speeds turning by the clones' yaw, not at the noisy ones");
   out.write("common_mode_bias_compensation", o.odometry.common_mode_bias_compensation,
             "remove the update's first-order bias from the mean-speed noise in d/dxi");
+  out.write("yaw_target_bias_compensation", o.odometry.yaw_target_bias_compensation,
+            "remove the update's first-order bias from the clones' yaw error in d/dxi");
   out.beginSection("xi_step");
   const XiStepDetectorOptions& x = o.odometry.xi_step;
   out.write("window_s", x.window_s, "s, window of the terrain-step detector on the planar rows; 0 = off");

@@ -9,6 +9,7 @@
 #include "filter/camera_time_offset.h"
 #include "filter/common_mode_speed_bias.h"
 #include "filter/odometry_residual.h"
+#include "filter/yaw_target_bias.h"
 
 namespace skidvio {
 
@@ -30,13 +31,17 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   const Clone& c0 = state.clone(t0);
   const Clone& c1 = state.clone(t1);
   std::optional<CommonModeSpeedNoise> common_mode;
+  std::optional<Mat65> d_H_xi_d_yaw;  // G of the yaw target's error
   if (options_.denoised_xi_jacobian) {
     // The clones' yaw (gyro-integrated, far less noisy than the wheel yaw)
     // replaces the wheel yaw in d/dxi (docs/odometry_constraint.md).
     const Mat3 R_O0_O1 = (c0.T_G_I.R * T_I_O_.R).transpose() * (c1.T_G_I.R * T_I_O_.R);
     if (inc.t_end_ns > inc.t_begin_ns) {
       // The denoised speeds once, for the Jacobian and its common-mode noise.
-      const Vec2 o = denoisedSpeeds(wheels, inc, Log(R_O0_O1)(2));
+      const double target_yaw = Log(R_O0_O1)(2);
+      const Vec2 o = denoisedSpeeds(wheels, inc, target_yaw);
+      if (options_.yaw_target_bias_compensation)
+        d_H_xi_d_yaw = yawTargetJacobianDerivative(wheels, inc, target_yaw);
       inc.d_pose_d_xi = constantSpeedIncrement(inc, o).d_pose_d_xi;
       if (options_.common_mode_bias_compensation)
         common_mode = commonModeSpeedNoise(inc, o, std::min(noise.speed_density, measured_speed_density_));
@@ -134,17 +139,27 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
   VecX& r = work_.r;
   r = -res.r;
   // Taken from P and S before the update (S again: a xi release above changed P), applied after it.
-  if (common_mode) {
+  const bool compensate = common_mode || d_H_xi_d_yaw;
+  if (compensate) {
     if (released) {
       state.projectCovariance(H, blocks, work_.HPHt);
       S = work_.HPHt + R;
     }
-    commonModeBiasCorrection(state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim), S,
-                             *common_mode, work_.bias_correction, &work_.ldlt);
+    const auto P_x_xi = state.covariance().middleCols(State::xiBlock().offset, StateLayout::kXiDim);
+    work_.bias_correction.setZero(state.dim());
+    if (common_mode) {
+      commonModeBiasCorrection(P_x_xi, S, *common_mode, work_.term_correction, &work_.ldlt);
+      work_.bias_correction += work_.term_correction;
+    }
+    if (d_H_xi_d_yaw) {
+      const CommonModeSpeedNoise yaw = yawTargetNoise(state, H, blocks, c0, c1, T_I_O_.R, *d_H_xi_d_yaw);
+      commonModeBiasCorrection(P_x_xi, S, yaw, work_.term_correction, &work_.ldlt);
+      work_.bias_correction += work_.term_correction;
+    }
   }
   stats.state_update = state.update(H, blocks, r, R);
   const bool updated = stats.state_update.ok();
-  if (updated && common_mode) state.boxplusInPlace(work_.bias_correction);
+  if (updated && compensate) state.boxplusInPlace(work_.bias_correction);
   stats.outcome = !updated                            ? OdometryUpdateOutcome::kUpdateFailed
                   : released                          ? OdometryUpdateOutcome::kAppliedAfterXiRelease
                                                       : OdometryUpdateOutcome::kApplied;

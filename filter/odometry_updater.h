@@ -44,6 +44,12 @@ struct OdometryUpdateOptions {
   /// to first order (common_mode_speed_bias.h): without it the track scales
   /// alpha shrink wherever little else pins them.
   bool common_mode_bias_compensation = true;
+  /// Remove the update's first-order bias from the error of the clones' yaw,
+  /// which the denoised d/dxi turns its speeds by (yaw_target_bias.h): with a
+  /// noisy gyroscope and precise wheels it shrinks the ICR positions |Y_l|,
+  /// |Y_r|. Off by default: on 50 drawn robots with a camera it made the
+  /// drift worse (0.915 -> 0.998 %, docs/robots.md "Session 15").
+  bool yaw_target_bias_compensation = false;
   /// Windowed terrain-step detector on the planar rows (xi_step_detector.h):
   /// a shift of xi that persists over the window, not a slip burst, inflates
   /// xi's covariance before the interval that completes the window is gated.
@@ -106,7 +112,7 @@ class OdometryUpdater {
   /// allocates nothing once warm: the sizes are the same every time.
   struct Work {
     MatX H, R, HPHt, S, S_released;
-    VecX r, bias_correction;
+    VecX r, bias_correction, term_correction;
     std::vector<StateBlock> blocks;
     ChiSquareWork chi2;
     Eigen::LDLT<MatX> ldlt;

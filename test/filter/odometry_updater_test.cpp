@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <random>
+#include <string>
+#include <utility>
 
 #include "core/icr_model.h"
 #include "core/so3.h"
@@ -254,7 +256,7 @@ namespace {
 // The alphas after 60 intervals (12 s) straight at 1 m/s with wheels 4x
 // noisier than the simulated robot's, the odometry options from the config
 // with `overrides`.
-Vec2 alphasAfterNoisyStraight(std::vector<std::string> overrides) {
+Xi xiAfterNoisyStraight(std::vector<std::string> overrides) {
   overrides.push_back("filter.odometry.release_xi_after_rejections=0");
   overrides.push_back("wheels.speed_noise_density=0.02");
   const OdometryUpdateOptions o = test::filterConfigWith(overrides).filter.odometry;
@@ -270,7 +272,11 @@ Vec2 alphasAfterNoisyStraight(std::vector<std::string> overrides) {
   }
   OdometryUpdater updater(o, kT_I_O);
   for (int k = 1; k <= n; ++k) updater.update(s, wheels, fromSeconds(0.2 * (k - 1)), fromSeconds(0.2 * k));
-  return s.xi().segment<2>(XiIndex::alpha_l);
+  return s.xi();
+}
+
+Vec2 alphasAfterNoisyStraight(std::vector<std::string> overrides) {
+  return xiAfterNoisyStraight(std::move(overrides)).segment<2>(XiIndex::alpha_l);
 }
 
 }  // namespace
@@ -284,4 +290,19 @@ TEST_CASE("filter.odometry.common_mode_bias_compensation keeps the alphas from s
   // Without the denoised Jacobian the compensation does nothing.
   const std::string noisy = "filter.odometry.denoised_xi_jacobian=false";
   CHECK(alphasAfterNoisyStraight({noisy}) == alphasAfterNoisyStraight({noisy, "filter.odometry.common_mode_bias_compensation=false"}));
+}
+
+TEST_CASE("filter.odometry.yaw_target_bias_compensation moves the ICR positions, with the denoised Jacobian only",
+          "[odometry][config][keys]") {
+  // The clones' yaw is uncertain (their rotation variance 1e-4 rad^2), so the
+  // yaw target of the denoised Jacobian has an error the residual shares: the
+  // correction acts on Y_l, Y_r (yaw_target_bias_test.cpp measures its size).
+  const Xi compensated = xiAfterNoisyStraight({"filter.odometry.yaw_target_bias_compensation=true"});
+  const Xi plain = xiAfterNoisyStraight({});  // off by default
+  INFO("compensated " << compensated.transpose() << ", not " << plain.transpose());
+  // Against the shrinking of |Y_l|, |Y_r| that the target's noise gives.
+  CHECK(compensated(XiIndex::Y_l) - plain(XiIndex::Y_l) > 1e-6);
+  CHECK(compensated(XiIndex::Y_r) - plain(XiIndex::Y_r) < -1e-6);
+  const std::string noisy = "filter.odometry.denoised_xi_jacobian=false";
+  CHECK(xiAfterNoisyStraight({noisy}) == xiAfterNoisyStraight({noisy, "filter.odometry.yaw_target_bias_compensation=true"}));
 }
