@@ -136,6 +136,16 @@ TEST_CASE("a failed update from the normal equations reports and changes nothing
   CHECK(state.updateInformation(Lambda, VecX::Ones(3), blocks).status == UpdateStatus::kNonFiniteInput);
   CHECK(state.covariance() == before.covariance());
   CHECK(boxminus(state, before).norm() == 0.0);
+  // An indefinite Lambda (no measurement has one) is refused the same way.
+  MatX indefinite = MatX::Identity(3, 3);
+  indefinite(1, 1) = -4.0;
+  CHECK(state.updateInformation(indefinite, VecX::Ones(3), blocks).status ==
+        UpdateStatus::kInnovationNotPositiveDefinite);
+  CHECK(state.covariance() == before.covariance());
+  CHECK(boxminus(state, before).norm() == 0.0);
+  // A zero Lambda carries no information: applied, nothing changes.
+  CHECK(state.updateInformation(MatX::Zero(3, 3), VecX::Zero(3), blocks).ok());
+  CHECK(state.covariance() == before.covariance());
   // Nothing to update with is a no-op.
   CHECK(state.updateInformation(MatX(0, 0), VecX(0), {}).ok());
   CHECK(state.covariance() == before.covariance());
