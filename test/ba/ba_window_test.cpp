@@ -254,7 +254,7 @@ TEST_CASE("ba loss keys: each factor's robust loss and its scale", "[ba][config]
   for (double rho : lossesOf<BearingReprojectionFactor>(*bearing.window, s)) CHECK(rho == Approx(huber(1.0, s)));
   REQUIRE(!lossesOf<XiRandomWalkFactor>(*base.window, s).empty());
   for (double rho : lossesOf<ReprojectionFactor>(*base.window, s)) CHECK(rho == Approx(huber(1.0, s)));  // 1 px at 1 px noise
-  for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == -1.0);  // none: the gate rejects slips
+  for (double rho : lossesOf<OdometryFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));  // beside the gate
   for (double rho : lossesOf<XiRandomWalkFactor>(*base.window, s)) CHECK(rho == Approx(huber(3.0, s)));
   REQUIRE(!lossesOf<OdometryFactor>(*base.window, s).empty());
   const CircleWindow other = circleWindow(baWith({"ba.landmark_bearing=false", "ba.reprojection_loss=cauchy", "ba.reprojection_loss_px=2",

@@ -25,11 +25,12 @@ struct BaOptions {
   RobustLoss reprojection_loss = RobustLoss::kHuber;
   double reprojection_loss_px = 1.0;
   /// Robust loss of the odometry factors, scale in sigmas of the whitened
-  /// 6-dof residual. None: the gate below rejects the slips, as the filter's,
-  /// and what passes it counts fully, as in the filter's update (Huber at 3
-  /// sigmas beside the gate: tuning seeds 50-53, ATE terrain-tour 0.894 m
-  /// against 0.741, hills 0.615 against 0.598, short 0.052 against 0.062).
-  RobustLoss odometry_loss = RobustLoss::kNone;
+  /// 6-dof residual, beside the gate below (which rejects the slips). Huber
+  /// at 3 sigmas (session 15, docs/ba.md "The odometry loss again"): on seeds
+  /// never tuned on, against none, ATE terrain-tour 0.679 m against 0.754,
+  /// paper-loop 1.260 against 1.436, the Husky bag 4.865 against 5.240 m.
+  /// (Session 14 had chosen none on its tuning seeds 50-53.)
+  RobustLoss odometry_loss = RobustLoss::kHuber;
   double odometry_loss_sigma = 3.0;
   /// The filter's gate on the odometry (filter.odometry.chi2_multiplier x the
   /// 95 % chi-square of 6 dof): the newest interval's factor, beyond it after
