@@ -27,8 +27,9 @@ struct BaOptions {
   /// Robust loss of the odometry factors, scale in sigmas of the whitened
   /// 6-dof residual, beside the gate below (which rejects the slips). Huber
   /// at 3 sigmas (session 15, docs/ba.md "The odometry loss again"): on seeds
-  /// never tuned on, against none, ATE terrain-tour 0.679 m against 0.754,
-  /// paper-loop 1.260 against 1.436, the Husky bag 4.865 against 5.240 m.
+  /// never tuned on, against none, ATE paper-loop 1.260 m against 1.436,
+  /// drawn robots 0.454 against 0.489, the Husky bag 4.865 against 5.240 m,
+  /// terrain-tour about level (0.672 against 0.691 over seeds 1-20).
   /// (Session 14 had chosen none on its tuning seeds 50-53.)
   RobustLoss odometry_loss = RobustLoss::kHuber;
   double odometry_loss_sigma = 3.0;
