@@ -6,18 +6,13 @@
 #include <vector>
 
 #include "core/pivoted_cholesky.h"
+#include "support/random_matrix.h"
 
 using namespace skidvio;
 
 namespace {
 
-MatX randomMatrix(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  MatX A(rows, cols);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) A(i, j) = g(rng);
-  return A;
-}
+MatX randomMatrix(int rows, int cols, std::mt19937& rng) { return test::randomNormalMatrix(rows, cols, rng); }
 
 // F = Pi^T L from a factorized matrix (the first `rank` columns of its lower triangle).
 MatX factorOf(const MatX& factorized, const std::vector<int>& pivot, int rank) {

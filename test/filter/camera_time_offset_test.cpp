@@ -13,6 +13,7 @@
 #include "filter/msckf_feature_jacobian.h"
 #include "filter/state.h"
 #include "support/numerical_jacobian.h"
+#include "support/random_matrix.h"
 
 using namespace skidvio;
 
@@ -44,10 +45,7 @@ StateInit initWithTimeOffset(bool use_manifold) {
 
 // Dense cross terms between the IMU pose and t_d, as after a few updates.
 void correlate(State& state, std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  MatX H(4, state.dim());
-  for (int i = 0; i < H.rows(); ++i)
-    for (int j = 0; j < H.cols(); ++j) H(i, j) = g(rng);
+  const MatX H = test::randomNormalMatrix(4, state.dim(), rng);
   REQUIRE(state.update(H, VecX::Zero(4), MatX::Identity(4, 4) * 0.1).ok());
 }
 

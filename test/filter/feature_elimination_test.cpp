@@ -7,6 +7,7 @@
 #include "filter/feature_elimination.h"
 #include "filter/msckf_feature_jacobian.h"
 #include "support/nullspace_projection.h"
+#include "support/random_matrix.h"
 #include "msckf_test_scene.h"
 
 using namespace skidvio;
@@ -44,10 +45,7 @@ std::vector<int> shuffledSlots(std::mt19937& rng, int clones) {
 }
 
 MatX randomSpd(std::mt19937& rng, int n, double scale) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  MatX A(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) A(i, j) = g(rng);
+  const MatX A = test::randomNormalMatrix(n, n, rng);
   return scale * (A * A.transpose() / n + 0.1 * MatX::Identity(n, n));
 }
 

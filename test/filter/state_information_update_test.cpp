@@ -8,18 +8,13 @@
 
 #include "core/so3.h"
 #include "filter/state.h"
+#include "support/random_matrix.h"
 
 using namespace skidvio;
 
 namespace {
 
-MatX randomMatrix(int rows, int cols, std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  MatX A(rows, cols);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) A(i, j) = g(rng);
-  return A;
-}
+MatX randomMatrix(int rows, int cols, std::mt19937& rng) { return test::randomNormalMatrix(rows, cols, rng); }
 
 /// A state with the manifold and `clones` clones, dense cross covariances
 /// (random transitions between the clones and after the last one). With
