@@ -40,8 +40,7 @@ OdometryUpdateStats OdometryUpdater::update(State& state, const std::vector<Whee
       // The denoised speeds once, for the Jacobian and its common-mode noise.
       const double target_yaw = Log(R_O0_O1)(2);
       const Vec2 o = denoisedSpeeds(wheels, inc, target_yaw);
-      if (options_.yaw_target_bias_compensation)
-        d_H_xi_d_yaw = yawTargetJacobianDerivative(wheels, inc, target_yaw);
+      if (options_.yaw_target_bias_compensation) d_H_xi_d_yaw = yawTargetJacobianDerivative(inc, o, target_yaw);
       inc.d_pose_d_xi = constantSpeedIncrement(inc, o).d_pose_d_xi;
       if (options_.common_mode_bias_compensation)
         common_mode = commonModeSpeedNoise(inc, o, std::min(noise.speed_density, measured_speed_density_));

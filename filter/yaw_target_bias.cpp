@@ -4,14 +4,17 @@
 
 namespace skidvio {
 
-Mat65 yawTargetJacobianDerivative(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
-                                  double target_yaw_rad) {
+Mat65 yawTargetJacobianDerivative(const OdometryIncrement& increment, const Vec2& o, double target_yaw_rad) {
   if (!(increment.t_end_ns > increment.t_begin_ns)) return Mat65::Zero();
   // Small against any interval's yaw noise, large against rounding (the
-  // Jacobian is smooth in the yaw: arcs at constant speeds).
+  // Jacobian is smooth in the yaw: arcs at constant speeds). The yaw-matching
+  // offset is linear in the target, so the speeds at target +- kStep are o
+  // +- one shift (no second pass over the samples).
   constexpr double kStep = 1e-4;  // rad
-  return -(denoisedXiJacobian(samples, increment, target_yaw_rad + kStep) -
-           denoisedXiJacobian(samples, increment, target_yaw_rad - kStep)) /
+  const Vec2 shift = yawMatchingSpeedOffset(increment, target_yaw_rad + kStep) -
+                     yawMatchingSpeedOffset(increment, target_yaw_rad);
+  return -(constantSpeedIncrement(increment, o + shift).d_pose_d_xi -
+           constantSpeedIncrement(increment, o - shift).d_pose_d_xi) /
          (2.0 * kStep);
 }
 

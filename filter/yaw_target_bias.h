@@ -20,18 +20,17 @@
 /// "Session 15").
 #include <vector>
 
-#include "core/sensor_data.h"
 #include "filter/common_mode_speed_bias.h"
 #include "filter/odometry_preintegrator.h"
 #include "filter/state.h"
 
 namespace skidvio {
 
-/// d H_xi / d(target yaw) of the denoised Jacobian at `target_yaw_rad`
-/// (central differences; H_xi = -d_pose_d_xi, as in odometry_residual.h).
-/// Zero for an empty interval.
-Mat65 yawTargetJacobianDerivative(const std::vector<WheelSample>& samples, const OdometryIncrement& increment,
-                                  double target_yaw_rad);
+/// d H_xi / d(target yaw) of the denoised Jacobian at `target_yaw_rad`,
+/// whose denoised speeds are `o` (denoisedSpeeds at that target), by central
+/// differences; H_xi = -d_pose_d_xi, as in odometry_residual.h. Zero for an
+/// empty interval.
+Mat65 yawTargetJacobianDerivative(const OdometryIncrement& increment, const Vec2& o, double target_yaw_rad);
 
 /// e: the derivative of the yaw of R_O0_O1 = (R_G_I0 R_I_O)^T R_G_I1 R_I_O
 /// with respect to the clones' rotation errors (right perturbations in I),

@@ -66,7 +66,7 @@ TEST_CASE("yaw target: the correction cancels the update's Monte-Carlo bias on x
   // g = d r / d eps by central differences (the residual's yaw row, mostly).
   const Vec6 g = (residual_at(1e-6, inc.yaw_rad).r - residual_at(-1e-6, inc.yaw_rad).r) / 2e-6;
   CommonModeSpeedNoise yaw_noise;
-  yaw_noise.d_H_xi_d_c = yawTargetJacobianDerivative(samples, inc, inc.yaw_rad);
+  yaw_noise.d_H_xi_d_c = yawTargetJacobianDerivative(inc, denoisedSpeeds(samples, inc, inc.yaw_rad), inc.yaw_rad);
   yaw_noise.d_r_d_c = g;
   yaw_noise.variance = sigma * sigma;
   const Vec5 correction = commonModeBiasCorrection(P, S, yaw_noise);
