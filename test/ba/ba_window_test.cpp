@@ -1,5 +1,8 @@
 #include "ba_test.h"
 
+#include <cstdlib>
+#include <random>
+
 #include "circle_drive.h"
 #include "support/key_effect_run.h"
 #include "tools/ba/ba_estimator.h"
@@ -197,6 +200,64 @@ TEST_CASE("BA estimator on noiseless data: the estimates stay within the initial
   INFO("worst keyframe position error " << worst << " m over " << estimates.size() << " keyframes");
   CHECK(worst < 1e-4);
   CHECK(estimator.counters().frames_skipped > 0);
+}
+
+TEST_CASE("BA estimator: the same data give the same estimates to the bit, wherever the heap puts the window",
+          "[ba][estimator][determinism]") {
+  // Ceres orders the blocks of an elimination group by address. The window
+  // once handed it its blocks as the heap placed them, and the same run gave
+  // ATE 3.5 m, 5.4 m or 12.5 m as the output path's length or a thread next
+  // to it moved the heap (a drawn paper-loop robot, seed 405).
+  const test::CircleDrive drive;
+  const EstimatorOptions options = circleOptions(drive);
+  const double duration = 6.0;
+  const std::vector<ImuSample> imu = drive.imu(duration);
+  std::vector<WheelSample> wheels = drive.wheels(duration);
+  // Some wheel noise, so that no solve lands exactly on the truth.
+  std::mt19937 noise_rng(7);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (WheelSample& w : wheels) {
+    w.v_left += noise(noise_rng);
+    w.v_right += noise(noise_rng);
+  }
+  // Allocations through volatile pointers, so that the compiler keeps them.
+  void* (*volatile allocate)(std::size_t) = std::malloc;
+  void (*volatile release)(void*) = std::free;
+  auto run = [&](int holes) {
+    // Holes of many sizes in the heap, every other block kept: the window's
+    // objects land elsewhere, and in another order of addresses.
+    std::vector<void*> kept;
+    std::mt19937 rng(static_cast<unsigned>(holes));
+    for (int i = 0; i < holes; ++i) {
+      void* p = allocate(16 + rng() % 4096);
+      if (i % 2 == 0) {
+        kept.push_back(p);
+      } else {
+        release(p);
+      }
+    }
+    BaEstimator estimator(options, BaOptions{}, circleCalibration(drive));
+    feed(estimator, drive, imu, wheels, duration);
+    std::vector<KeyframeEstimate> estimates = estimator.takeEstimates();
+    for (void* p : kept) release(p);
+    return estimates;
+  };
+  const std::vector<KeyframeEstimate> reference = run(0);
+  REQUIRE(reference.size() > 15);
+  for (int holes : {301, 2001, 8001}) {
+    const std::vector<KeyframeEstimate> other = run(holes);
+    REQUIRE(other.size() == reference.size());
+    int differing = 0;
+    double largest_m = 0.0;
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      const bool same = other[i].T_G_O.p == reference[i].T_G_O.p && other[i].xi == reference[i].xi;
+      differing += same ? 0 : 1;
+      largest_m = std::max(largest_m, (other[i].T_G_O.p - reference[i].T_G_O.p).norm());
+    }
+    INFO(holes << " holes: " << differing << " of " << other.size() << " keyframes differ, by up to " << largest_m
+               << " m");
+    CHECK(differing == 0);
+  }
 }
 
 TEST_CASE("BA estimator on a parked robot: no drift, a keyframe per still_keyframe_interval_s", "[ba][estimator][parked]") {

@@ -220,6 +220,7 @@ void SlidingWindow::triangulateTracks() {
       continue;
     }
     auto lm = std::make_unique<WindowLandmark>();
+    assignLandmarkSlot(*lm);
     lm->id = it->first;
     lm->host = track.front();
     const Vec2& xy_host = lm->host->observations.at(lm->id);
@@ -373,12 +374,17 @@ SolveReport SlidingWindow::solve(bool remove_outliers) {
   solver.gradient_tolerance = 1e-14;
   solver.parameter_tolerance = 1e-12;
   if (!landmarks_.empty()) {
-    // Landmarks first: the Schur complement eliminates them.
+    // Landmarks first: the Schur complement eliminates them. Ceres orders
+    // the blocks of a group by address, so the landmarks come in their pool
+    // slots' order and every other block is a group of its own, in the
+    // order of the terms: the solve does not depend on where the heap put
+    // things (it did: the same run gave ATE 3.5 and 5.4 m).
     auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
     for (const auto& [id, lm] : landmarks_) ordering->AddElementToGroup(landmarkBlock(*lm).x, 0);
+    int group = 1;
     for (const ResidualTerm& t : all)
       for (const ParameterBlock& b : t.blocks)
-        if (!ordering->IsMember(b.x)) ordering->AddElementToGroup(b.x, 1);
+        if (!ordering->IsMember(b.x)) ordering->AddElementToGroup(b.x, group++);
     solver.linear_solver_ordering = ordering;
     solver.linear_solver_type = options_.ba.sparse_schur ? ceres::SPARSE_SCHUR : ceres::DENSE_SCHUR;
   } else {
@@ -398,6 +404,30 @@ SolveReport SlidingWindow::solve(bool remove_outliers) {
   report.landmarks = static_cast<int>(landmarks_.size());
   report.reprojections = reprojectionCount();
   return report;
+}
+
+void SlidingWindow::assignLandmarkSlot(WindowLandmark& lm) {
+  if (free_landmark_slots_.empty()) {
+    const int slots = static_cast<int>(landmark_values_.size() / 3);
+    const int grown = std::max(256, 2 * slots);
+    landmark_values_.resize(3 * static_cast<std::size_t>(grown));
+    for (auto& [id, other] : landmarks_) other->abr = &landmark_values_[3 * static_cast<std::size_t>(other->slot)];
+    // Highest first, so that the lowest slot is taken next.
+    for (int i = grown - 1; i >= slots; --i) free_landmark_slots_.push_back(i);
+  }
+  lm.slot = free_landmark_slots_.back();
+  free_landmark_slots_.pop_back();
+  lm.abr = &landmark_values_[3 * static_cast<std::size_t>(lm.slot)];
+  lm.abr[0] = 0.0;
+  lm.abr[1] = 0.0;
+  lm.abr[2] = 1.0;
+}
+
+void SlidingWindow::eraseLandmark(std::int64_t id) {
+  const auto it = landmarks_.find(id);
+  if (it == landmarks_.end()) return;
+  free_landmark_slots_.push_back(it->second->slot);
+  landmarks_.erase(it);
 }
 
 int SlidingWindow::reprojectionCount() const {
@@ -422,6 +452,7 @@ int SlidingWindow::removeOutliers() {
     removed += static_cast<int>(obs.end() - bad);
     obs.erase(bad, obs.end());
     if (obs.empty() || lm.rho() <= 0.0) {
+      free_landmark_slots_.push_back(lm.slot);
       it = landmarks_.erase(it);
     } else {
       ++it;
@@ -545,7 +576,7 @@ void SlidingWindow::marginalizeOldest() {
 
   // A hosted landmark goes with its host; the feature's later observations
   // (after the newest keyframe) start a new track.
-  for (std::int64_t id : hosted) landmarks_.erase(id);
+  for (std::int64_t id : hosted) eraseLandmark(id);
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     std::vector<WindowKeyframe*>& track = it->second;
     track.erase(std::remove(track.begin(), track.end(), &old), track.end());

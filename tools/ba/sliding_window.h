@@ -87,8 +87,12 @@ struct WindowLandmark {
   WindowKeyframe* host = nullptr;
   /// [alpha, beta, rho]: the bearing [alpha, beta, 1] and inverse depth (1/m)
   /// in the host camera. Only rho is estimated (the bearing is the host's
-  /// observation) unless ba.landmark_bearing.
-  double abr[3] = {0.0, 0.0, 1.0};
+  /// observation) unless ba.landmark_bearing. Three doubles of the window's
+  /// landmark pool (SlidingWindow::landmark_values_), not of this object:
+  /// Ceres orders the landmarks it eliminates by address, and the pool's
+  /// addresses follow the window's own history, not the heap's.
+  double* abr = nullptr;
+  int slot = -1;  ///< abr = &landmark_values_[3 * slot]
   double& rho() { return abr[2]; }
   struct Observation {
     WindowKeyframe* keyframe = nullptr;
@@ -201,6 +205,15 @@ class SlidingWindow {
   double measured_speed_density_ = std::numeric_limits<double>::infinity();
   std::deque<std::unique_ptr<WindowKeyframe>> keyframes_;
   std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>> landmarks_;
+  /// The landmarks' [alpha, beta, rho], three doubles per slot; a freed slot
+  /// is reused last-in first-out. Grows by doubling (re-pointing every
+  /// landmark: no Ceres problem or prior keeps a landmark block between calls).
+  std::vector<double> landmark_values_;
+  std::vector<int> free_landmark_slots_;
+  /// Gives lm its slot in the pool, [0, 0, 1].
+  void assignLandmarkSlot(WindowLandmark& lm);
+  /// Erases the landmark and frees its slot.
+  void eraseLandmark(std::int64_t id);
   /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
   std::unordered_map<std::int64_t, std::vector<WindowKeyframe*>> tracks_;
   std::unique_ptr<LinearPrior> prior_;
