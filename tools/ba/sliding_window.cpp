@@ -418,16 +418,11 @@ void SlidingWindow::assignLandmarkSlot(WindowLandmark& lm) {
   lm.slot = free_landmark_slots_.back();
   free_landmark_slots_.pop_back();
   lm.abr = &landmark_values_[3 * static_cast<std::size_t>(lm.slot)];
-  lm.abr[0] = 0.0;
-  lm.abr[1] = 0.0;
-  lm.abr[2] = 1.0;
 }
 
-void SlidingWindow::eraseLandmark(std::int64_t id) {
-  const auto it = landmarks_.find(id);
-  if (it == landmarks_.end()) return;
+SlidingWindow::LandmarkIterator SlidingWindow::eraseLandmark(LandmarkIterator it) {
   free_landmark_slots_.push_back(it->second->slot);
-  landmarks_.erase(it);
+  return landmarks_.erase(it);
 }
 
 int SlidingWindow::reprojectionCount() const {
@@ -452,8 +447,7 @@ int SlidingWindow::removeOutliers() {
     removed += static_cast<int>(obs.end() - bad);
     obs.erase(bad, obs.end());
     if (obs.empty() || lm.rho() <= 0.0) {
-      free_landmark_slots_.push_back(lm.slot);
-      it = landmarks_.erase(it);
+      it = eraseLandmark(it);
     } else {
       ++it;
     }
@@ -576,7 +570,7 @@ void SlidingWindow::marginalizeOldest() {
 
   // A hosted landmark goes with its host; the feature's later observations
   // (after the newest keyframe) start a new track.
-  for (std::int64_t id : hosted) eraseLandmark(id);
+  for (std::int64_t id : hosted) eraseLandmark(landmarks_.find(id));
   for (auto it = tracks_.begin(); it != tracks_.end();) {
     std::vector<WindowKeyframe*>& track = it->second;
     track.erase(std::remove(track.begin(), track.end(), &old), track.end());

@@ -210,10 +210,11 @@ class SlidingWindow {
   /// landmark: no Ceres problem or prior keeps a landmark block between calls).
   std::vector<double> landmark_values_;
   std::vector<int> free_landmark_slots_;
-  /// Gives lm its slot in the pool, [0, 0, 1].
+  /// Gives lm its slot in the pool (the caller sets its three values).
   void assignLandmarkSlot(WindowLandmark& lm);
-  /// Erases the landmark and frees its slot.
-  void eraseLandmark(std::int64_t id);
+  using LandmarkIterator = std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>>::iterator;
+  /// Erases the landmark, frees its slot, returns the next one.
+  LandmarkIterator eraseLandmark(LandmarkIterator it);
   /// Tracks not yet landmarks: the keyframes that saw them, oldest first.
   std::unordered_map<std::int64_t, std::vector<WindowKeyframe*>> tracks_;
   std::unique_ptr<LinearPrior> prior_;
