@@ -88,5 +88,6 @@ variant imu25 told_accel_noise_2x --set imu.accelerometer_noise_density=0.08826
 variant imu25 told_wheel_noise_2x --set wheels.speed_noise_density=0.01
 variant imu25_exact_wheels default
 variant imu25_exact_wheels no_camera --set filter.use_camera=false
+# Without wheels xi is not estimated: the vio_only lines show its prior; their path scale is what counts.
 variant imu1 vio_only --set filter.use_wheels=false
 variant imu25 vio_only --set filter.use_wheels=false
