@@ -1,11 +1,13 @@
 #include "ba_test.h"
 
+#include <memory>
 #include <random>
 
 #include "filter/odometry_preintegrator.h"
 #include "support/numerical_jacobian.h"
 #include "factor_check.h"
 #include "tools/ba/ba_parameters.h"
+#include "tools/ba/capture_time_reprojection.h"
 #include "tools/ba/first_estimate_jacobians.h"
 #include "tools/ba/imu_factor.h"
 #include "tools/ba/linear_prior.h"
@@ -301,6 +303,44 @@ TEST_CASE("bearing reprojection and host factors: zero at the truth, Jacobians m
     const VecX off = abr + Vec3(0.01, -0.02, 0.03);
     checkFactorJacobians(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(off)}, 1e-4, 1e-5, "bearing reprojection");
     checkFactorJacobians(host, {vectorValue(off)}, 1e-6, 1e-6, "host bearing");
+  }
+}
+
+TEST_CASE("capture-time reprojection: zero at the true t_d, Jacobians match numerical differentiation",
+          "[ba][reprojection][camera_time_offset]") {
+  std::mt19937 rng(41);
+  const Pose T_I_C(Exp(Vec3(-1.2, 0.05, -1.5)), Vec3(0.1, 0.02, 0.05));
+  const double t_d = 0.035;
+  for (int trial = 0; trial < 3; ++trial) {
+    // Key poses at the stamps; the capture poses t_d later at constant w_I, v_G_I.
+    const Pose T_G_Ih = randomPose(rng);
+    const Pose T_G_Ij = boxplus(T_G_Ih, (Vec6() << randomVec(rng, 0.05), randomVec(rng, 0.3)).finished());
+    const Vec6 J_h = (Vec6() << randomVec(rng, 0.5), randomVec(rng, 1.0)).finished();
+    const Vec6 J_j = (Vec6() << randomVec(rng, 0.5), randomVec(rng, 1.0)).finished();
+    auto capture = [t_d](const Pose& T, const Vec6& J) {
+      return Pose(T.R * Exp(Vec3(J.head<3>() * t_d)), T.p + J.tail<3>() * t_d);
+    };
+    const Pose C_h = capture(T_G_Ih, J_h), C_j = capture(T_G_Ij, J_j);
+    const Vec3 p_Ch(0.3, -0.2, 4.0 + trial);
+    const Vec3 p_Cj = (C_j * T_I_C).inverse() * ((C_h * T_I_C) * p_Ch);
+    const Vec2 xy_h = p_Ch.head<2>() / p_Ch.z(), xy_j = p_Cj.head<2>() / p_Cj.z();
+    const VecX abr = (VecX(3) << xy_h, 1.0 / p_Ch.z()).finished();
+    const CaptureTimeReprojection factor(std::make_unique<BearingReprojectionFactor>(xy_j, T_I_C, 1.0 / 450.0), J_h, J_j);
+    const BlockValue at_truth = vectorValue(VecX::Constant(1, t_d));
+    CHECK(evaluateResidual(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(abr), at_truth}).norm() < 1e-9);
+    // At t_d = 0 it is the plain factor on the key poses, which sees the motion as an error.
+    const BearingReprojectionFactor plain(xy_j, T_I_C, 1.0 / 450.0);
+    const VecX r0 = evaluateResidual(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(abr), vectorValue(VecX::Zero(1))});
+    CHECK((r0 - evaluateResidual(plain, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(abr)})).norm() < 1e-12);
+    CHECK(r0.norm() > 1.0);
+    const VecX off = abr + Vec3(0.01, -0.02, 0.03);
+    checkFactorJacobians(factor, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(off), vectorValue(VecX::Constant(1, 0.02))},
+                         1e-4, 1e-5, "capture-time reprojection");
+    // The inverse-depth factor (rho alone) inside, too.
+    const CaptureTimeReprojection rho_only(std::make_unique<ReprojectionFactor>(xy_h, xy_j, T_I_C, 1.0 / 450.0), J_h, J_j);
+    checkFactorJacobians(rho_only, {poseValue(T_G_Ih), poseValue(T_G_Ij), vectorValue(VecX::Constant(1, 0.9 / p_Ch.z())),
+                                    vectorValue(VecX::Constant(1, -0.03))},
+                         1e-4, 1e-5, "capture-time inverse-depth reprojection");
   }
 }
 

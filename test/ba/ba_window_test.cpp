@@ -11,6 +11,7 @@
 #include "tools/ba/pose_manifold.h"
 #include "tools/ba/random_walk_factors.h"
 #include "tools/ba/reprojection_factor.h"
+#include "tools/ba/capture_time_reprojection.h"
 #include "tools/ba/sliding_window.h"
 
 using namespace skidvio;
@@ -114,7 +115,9 @@ template <class Factor>
 std::vector<double> lossesOf(const SlidingWindow& window, double s) {
   std::vector<double> out;
   for (const ResidualTerm& t : window.terms()) {
-    if (!dynamic_cast<const Factor*>(t.cost)) continue;
+    // A reprojection between capture poses (t_d estimated) wraps the factor.
+    const auto* capture = dynamic_cast<const CaptureTimeReprojection*>(t.cost);
+    if (!dynamic_cast<const Factor*>(capture ? &capture->inner() : t.cost)) continue;
     double rho[3];
     if (t.loss) t.loss->Evaluate(s, rho);
     out.push_back(t.loss ? rho[0] : -1.0);

@@ -62,6 +62,23 @@ TEST_CASE("a camera clock offset the config does not know is estimated online", 
   }
 }
 
+#ifdef SKIDVIO_HAVE_CERES
+TEST_CASE("the BA estimates a camera clock offset the config does not know", "[ba][camera_time_offset]") {
+  // The same 30 s run with the BA (t_d a variable of its window,
+  // tools/ba/capture_time_reprojection.h); and without the estimate, the
+  // 25 ms lag stays unseen (t_d and its sigma 0).
+  const OffsetRun r = runWithClockOffset(0.025, 62, {"estimator=ba"});
+  WARN("BA: estimated " << r.t_d_s << " +- " << r.sigma_s << " s");
+  CHECK(r.sigma_s > 0.0);
+  CHECK(r.sigma_s < 0.002);
+  CHECK(std::abs(r.t_d_s - 0.025) < 0.003);
+  CHECK(std::abs(r.t_d_s - 0.025) < 3.0 * r.sigma_s);
+  const OffsetRun off = runWithClockOffset(0.025, 62, {"estimator=ba", "filter.camera_time_offset.estimate=false"});
+  CHECK(off.t_d_s == 0.0);
+  CHECK(off.sigma_s == 0.0);
+}
+#endif
+
 TEST_CASE("a camera time offset beyond max_abs_s is reset, counted and reported", "[estimator][camera_time_offset]") {
   // A 25 ms lag with a 10 ms bound: the estimate crosses it and is put back
   // to 0 (more than once: the lag is real), never left beyond the bound.

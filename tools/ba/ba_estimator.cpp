@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/sample_window.h"
+#include "filter/camera_time_offset.h"
 #include "tools/ba/sliding_window.h"
 
 namespace skidvio::ba {
@@ -38,6 +39,8 @@ WindowOptions windowOptions(const EstimatorOptions& o, const BaOptions& ba, cons
   w.pixel_sigma = o.msckf.pixel_sigma;
   w.focal_px = calib.camera ? calib.camera->intrinsics().fx : 1.0;
   w.triangulation = o.msckf.triangulation;
+  w.camera_time_offset = o.camera_time_offset;
+  w.camera_time_offset.estimate = o.camera_time_offset.estimate && o.use_camera;
   return w;
 }
 
@@ -248,7 +251,9 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
       }
       observations.emplace_back(f.feature_id, *xy);
     }
-    window_->addObservations(observations);
+    // d(capture pose)/d(t_d) at the stamp, as the filter's clone (captureJacobianNow).
+    const ImuState x = window_->newest().imuState();
+    window_->addObservations(observations, captureTimeJacobian(imuSampleAt(imu_, p.t_ns).w_m - x.b_g, x.v_G_I));
   }
   timing.propagation_ms = msSince(t_start);
 
@@ -325,10 +330,13 @@ KeyframeEstimate BaEstimator::makeEstimate(const PendingKeyframe& p) const {
   e.b_g = x.b_g;
   e.b_a = x.b_a;
   e.xi = window_->xiOf(kf);
+  e.camera_time_offset_s = window_->cameraTimeOffset();
   if (ba_.covariance) {
     Mat6 P_I;
     Mat5 P_xi;
-    window_->newestCovariance(&P_I, &P_xi);
+    double var_t_d = 0.0;
+    window_->newestCovariance(&P_I, &P_xi, &var_t_d);
+    if (window_->estimatesCameraTimeOffset()) e.camera_time_offset_sigma_s = std::sqrt(std::max(0.0, var_t_d));
     // [dtheta_O; dp_G_O] = J [dtheta_I; dp_G_I] (as the filter's estimate).
     Mat6 J = Mat6::Zero();
     J.block<3, 3>(kPoseRotOffset, kPoseRotOffset) = calib_.T_I_O.R.transpose();

@@ -12,6 +12,7 @@
 
 #include "filter/manifold_anchor.h"
 #include "filter/triangulation.h"
+#include "tools/ba/capture_time_reprojection.h"
 #include "tools/ba/marginalization.h"
 
 namespace skidvio::ba {
@@ -62,11 +63,28 @@ ParameterBlock SlidingWindow::landmarkBlock(WindowLandmark& lm) const {
                                       : ParameterBlock{&lm.abr[2], 1, nullptr, false, true};
 }
 
+ParameterBlock SlidingWindow::timeOffsetBlock() const { return {const_cast<double*>(time_offset_), 1}; }
+
 std::unique_ptr<ceres::CostFunction> SlidingWindow::makeReprojection(const WindowLandmark& lm,
+                                                                     const WindowKeyframe& target,
                                                                      const Vec2& xy_target) const {
   const double sigma = options_.pixel_sigma / options_.focal_px;
-  if (options_.ba.landmark_bearing) return std::make_unique<BearingReprojectionFactor>(xy_target, T_I_C_, sigma);
-  return std::make_unique<ReprojectionFactor>(Vec2(lm.abr[0], lm.abr[1]), xy_target, T_I_C_, sigma);
+  std::unique_ptr<ceres::CostFunction> f;
+  if (options_.ba.landmark_bearing) {
+    f = std::make_unique<BearingReprojectionFactor>(xy_target, T_I_C_, sigma);
+  } else {
+    f = std::make_unique<ReprojectionFactor>(Vec2(lm.abr[0], lm.abr[1]), xy_target, T_I_C_, sigma);
+  }
+  if (!options_.camera_time_offset.estimate) return f;
+  return std::make_unique<CaptureTimeReprojection>(std::move(f), lm.host->d_capture_d_time_offset,
+                                                   target.d_capture_d_time_offset);
+}
+
+std::vector<ParameterBlock> SlidingWindow::observationBlocks(WindowLandmark& lm,
+                                                             const WindowLandmark::Observation& o) const {
+  std::vector<ParameterBlock> blocks = {poseBlock(*lm.host), poseBlock(*o.keyframe), landmarkBlock(lm)};
+  if (options_.camera_time_offset.estimate) blocks.push_back(timeOffsetBlock());
+  return blocks;
 }
 
 double SlidingWindow::landmarkDepth(const WindowLandmark& lm, const WindowKeyframe& kf) const {
@@ -97,6 +115,12 @@ void SlidingWindow::start(TimeNs t_ns, const ImuState& x, const Mat15& P, const 
   if (xi_block.tangentSize() > 0) {
     blocks.push_back(xi_block);
     covariances.push_back(P_xi);
+  }
+  if (options_.camera_time_offset.estimate) {
+    time_offset_[0] = 0.0;
+    blocks.push_back(timeOffsetBlock());
+    const double sigma = options_.camera_time_offset.sigma_s;
+    covariances.push_back(MatX::Constant(1, 1, sigma * sigma));
   }
   if (options_.manifold.enabled && manifold_prior) {
     kf->anchor = manifold_prior->anchor;
@@ -190,14 +214,16 @@ void SlidingWindow::addZeroVelocity(const Vec3& mean_w_m) {
       mean_w_m, options_.zero_velocity.sigma_velocity, options_.zero_velocity.sigma_gyro);
 }
 
-void SlidingWindow::addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations) {
+void SlidingWindow::addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations,
+                                    const Vec6& d_capture_d_time_offset) {
   WindowKeyframe& kf = *keyframes_.back();
+  kf.d_capture_d_time_offset = d_capture_d_time_offset;
   for (const auto& [id, xy] : observations) {
     kf.observations[id] = xy;
     const auto lm = landmarks_.find(id);
     if (lm != landmarks_.end()) {
       WindowLandmark& l = *lm->second;
-      l.observations.push_back({&kf, makeReprojection(l, xy)});
+      l.observations.push_back({&kf, makeReprojection(l, kf, xy)});
       continue;
     }
     tracks_[id].push_back(&kf);
@@ -230,7 +256,7 @@ void SlidingWindow::triangulateTracks() {
     if (options_.ba.landmark_bearing)
       lm->host_factor = std::make_unique<HostBearingFactor>(xy_host, options_.pixel_sigma / options_.focal_px);
     for (std::size_t i = 1; i < track.size(); ++i)
-      lm->observations.push_back({track[i], makeReprojection(*lm, track[i]->observations.at(lm->id))});
+      lm->observations.push_back({track[i], makeReprojection(*lm, *track[i], track[i]->observations.at(lm->id))});
     landmarks_[lm->id] = std::move(lm);
     it = tracks_.erase(it);
   }
@@ -278,8 +304,7 @@ void SlidingWindow::appendKeyframeTerms(std::size_t k, std::vector<ResidualTerm>
 void SlidingWindow::appendLandmarkTerms(WindowLandmark& lm, std::vector<ResidualTerm>& out) const {
   if (lm.host_factor) out.push_back({lm.host_factor.get(), reprojection_loss_.get(), {landmarkBlock(lm)}});
   for (const WindowLandmark::Observation& o : lm.observations)
-    out.push_back(withFirstEstimates(
-        {o.factor.get(), reprojection_loss_.get(), {poseBlock(*lm.host), poseBlock(*o.keyframe), landmarkBlock(lm)}}));
+    out.push_back(withFirstEstimates({o.factor.get(), reprojection_loss_.get(), observationBlocks(lm, o)}));
 }
 
 std::vector<ResidualTerm> SlidingWindow::terms() const {
@@ -316,7 +341,7 @@ int SlidingWindow::relinearize() {
 void SlidingWindow::copyValues(std::vector<double>& values, bool save) {
   if (save) values.clear();
   if (!save && values.size() != keyframes_.size() * (kPoseParamSize + SpeedBias::kSize + kXiSize + kManifoldSize) +
-                                    landmarks_.size() * 3 + kXiSize)
+                                    landmarks_.size() * 3 + kXiSize + 1)
     throw std::logic_error("SlidingWindow: the window changed since the solve that would be undone");
   std::size_t i = 0;
   auto copy = [&](double* x, int n) {
@@ -336,6 +361,7 @@ void SlidingWindow::copyValues(std::vector<double>& values, bool save) {
   }
   for (auto& [id, lm] : landmarks_) copy(lm->abr, 3);
   copy(shared_xi_, kXiSize);
+  copy(time_offset_, 1);
 }
 
 SolveReport SlidingWindow::solve(bool remove_outliers) {
@@ -363,6 +389,12 @@ SolveReport SlidingWindow::solve(bool remove_outliers) {
         problem.SetManifold(b.x, const_cast<ceres::Manifold*>(b.manifold));
       }
     }
+  if (options_.camera_time_offset.estimate && problem.HasParameterBlock(time_offset_)) {
+    // The model is first order in t_d: keep it where it holds (the filter
+    // resets an estimate beyond max_abs_s instead; a bound is the BA's way).
+    problem.SetParameterLowerBound(time_offset_, 0, -options_.camera_time_offset.max_abs_s);
+    problem.SetParameterUpperBound(time_offset_, 0, options_.camera_time_offset.max_abs_s);
+  }
 
   ceres::Solver::Options solver;
   solver.max_num_iterations = options_.ba.max_iterations;
@@ -437,11 +469,11 @@ int SlidingWindow::removeOutliers() {
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     WindowLandmark& lm = *it->second;
     auto& obs = lm.observations;
-    const double* block = landmarkBlock(lm).x;
     const auto bad = std::remove_if(obs.begin(), obs.end(), [&](const WindowLandmark::Observation& o) {
-      const double* params[3] = {lm.host->pose, o.keyframe->pose, block};
+      std::vector<const double*> params;
+      for (const ParameterBlock& b : observationBlocks(lm, o)) params.push_back(b.x);
       Vec2 r;
-      o.factor->Evaluate(params, r.data(), nullptr);
+      o.factor->Evaluate(params.data(), r.data(), nullptr);
       return lm.rho() <= 0.0 || landmarkDepth(lm, *o.keyframe) <= 0.0 || !r.allFinite() || r.norm() > limit;
     });
     removed += static_cast<int>(obs.end() - bad);
@@ -585,13 +617,16 @@ void SlidingWindow::marginalizeOldest() {
   keyframes_.pop_front();
 }
 
-void SlidingWindow::newestCovariance(Mat6* P_pose, Mat5* P_xi) const {
+void SlidingWindow::newestCovariance(Mat6* P_pose, Mat5* P_xi, double* var_time_offset) const {
   fej_terms_.clear();
   WindowKeyframe& kf = *keyframes_.back();
   const ParameterBlock xi = xiBlock(kf);
   std::vector<double*> wanted = {kf.pose};
   if (xi.tangentSize() > 0) wanted.push_back(xi.x);
+  const bool with_time_offset = var_time_offset && options_.camera_time_offset.estimate;
+  if (with_time_offset) wanted.push_back(const_cast<double*>(time_offset_));
   const MatX C = marginalCovariance(terms(), wanted);
+  if (var_time_offset) *var_time_offset = with_time_offset ? C(C.rows() - 1, C.cols() - 1) : 0.0;
   *P_pose = C.topLeftCorner<6, 6>();
   P_xi->setZero();
   if (options_.mode == KinematicsMode::kXi) {

@@ -55,6 +55,11 @@ struct WindowOptions {
   double pixel_sigma = 1.0;                 ///< px
   double focal_px = 1.0;                    ///< converts px to normalized units
   TriangulationOptions triangulation;
+  /// t_d, the camera time offset beyond camera.time_offset_s, as a variable
+  /// (estimate: filter.camera_time_offset.estimate with the camera on;
+  /// capture_time_reprojection.h), its prior sigma and its bound |t_d| <= max_abs_s.
+  /// Off unless windowOptions() turns it on.
+  CameraTimeOffsetOptions camera_time_offset{/*estimate=*/false};
 };
 
 /// The variables and the factors to the previous keyframe of one keyframe.
@@ -78,6 +83,8 @@ struct WindowKeyframe {
   std::unique_ptr<ManifoldFactor> manifold;
   std::unique_ptr<ZeroVelocityFactor> zero_velocity;
   std::unordered_map<std::int64_t, Vec2> observations;  ///< undistorted normalized xy by feature id
+  /// d(capture pose)/d(t_d) = [w_I; v_G_I] when the observations arrived (zero without a frame).
+  Vec6 d_capture_d_time_offset = Vec6::Zero();
 
   ImuState imuState() const { return imuStateFromParams(pose, speed_bias); }
 };
@@ -124,8 +131,11 @@ class SlidingWindow {
   void addKeyframe(TimeNs t_ns, const std::vector<ImuSample>& imu, const std::vector<WheelSample>& wheels);
   /// A zero-velocity factor on the newest keyframe (mean gyro reading over the still window).
   void addZeroVelocity(const Vec3& mean_w_m);
-  /// Undistorted normalized observations of the newest keyframe.
-  void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations);
+  /// Undistorted normalized observations of the newest keyframe, with
+  /// d(capture pose)/d(t_d) = [w_I; v_G_I] at its stamp (captureTimeJacobian;
+  /// used when t_d is estimated).
+  void addObservations(const std::vector<std::pair<std::int64_t, Vec2>>& observations,
+                       const Vec6& d_capture_d_time_offset = Vec6::Zero());
   /// Re-preintegrates what drifted from its linearization point, solves, and
   /// removes the outlying observations unless told not to (a solve that may
   /// be redone: the gate can take a factor out, and a slip's solve would
@@ -168,8 +178,12 @@ class SlidingWindow {
   WindowKeyframe& newest() { return *keyframes_.back(); }
   const WindowKeyframe& keyframe(std::size_t i) const { return *keyframes_[i]; }
   Xi xiOf(const WindowKeyframe& kf) const;
-  /// Covariance of the newest keyframe's [dtheta; dp] (6x6) and xi (5x5).
-  void newestCovariance(Mat6* P_pose, Mat5* P_xi) const;
+  /// Covariance of the newest keyframe's [dtheta; dp] (6x6) and xi (5x5),
+  /// and t_d's variance (s^2; 0 when it is not estimated) if var_time_offset is given.
+  void newestCovariance(Mat6* P_pose, Mat5* P_xi, double* var_time_offset = nullptr) const;
+  /// t_d, s (0 when it is not estimated).
+  double cameraTimeOffset() const { return time_offset_[0]; }
+  bool estimatesCameraTimeOffset() const { return options_.camera_time_offset.estimate; }
   const LinearPrior* prior() const { return prior_.get(); }
   std::size_t landmarkCount() const { return landmarks_.size(); }
   /// Every residual term of the window (prior included), as the solver sees them.
@@ -181,7 +195,13 @@ class SlidingWindow {
   ParameterBlock xiBlock(WindowKeyframe& kf) const;
   ParameterBlock manifoldBlock(WindowKeyframe& kf) const;
   ParameterBlock landmarkBlock(WindowLandmark& lm) const;
-  std::unique_ptr<ceres::CostFunction> makeReprojection(const WindowLandmark& lm, const Vec2& xy_target) const;
+  ParameterBlock timeOffsetBlock() const;
+  /// The factor of lm's observation xy_target in `target`; with t_d
+  /// estimated, between the capture poses (CaptureTimeReprojection).
+  std::unique_ptr<ceres::CostFunction> makeReprojection(const WindowLandmark& lm, const WindowKeyframe& target,
+                                                        const Vec2& xy_target) const;
+  /// The parameter blocks of an observation's factor, in its order.
+  std::vector<ParameterBlock> observationBlocks(WindowLandmark& lm, const WindowLandmark::Observation& o) const;
   /// Depth of the landmark in the camera of kf (m; <= 0: behind it).
   double landmarkDepth(const WindowLandmark& lm, const WindowKeyframe& kf) const;
   /// The factors of keyframe k (k > 0) to k - 1 and its own.
@@ -202,6 +222,7 @@ class SlidingWindow {
   XiDirectionManifold xi_direction_manifold_;
   std::unique_ptr<ceres::LossFunction> reprojection_loss_, odometry_loss_, xi_walk_loss_;
   double shared_xi_[kXiSize] = {};  ///< the ordinary modes' xi
+  double time_offset_[1] = {0.0};   ///< t_d, s (WindowOptions::camera_time_offset)
   double measured_speed_density_ = std::numeric_limits<double>::infinity();
   std::deque<std::unique_ptr<WindowKeyframe>> keyframes_;
   std::unordered_map<std::int64_t, std::unique_ptr<WindowLandmark>> landmarks_;
