@@ -469,11 +469,12 @@ int SlidingWindow::removeOutliers() {
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     WindowLandmark& lm = *it->second;
     auto& obs = lm.observations;
+    const double* block = landmarkBlock(lm).x;
     const auto bad = std::remove_if(obs.begin(), obs.end(), [&](const WindowLandmark::Observation& o) {
-      std::vector<const double*> params;
-      for (const ParameterBlock& b : observationBlocks(lm, o)) params.push_back(b.x);
+      // observationBlocks' order; t_d is read only by a CaptureTimeReprojection.
+      const double* params[4] = {lm.host->pose, o.keyframe->pose, block, time_offset_};
       Vec2 r;
-      o.factor->Evaluate(params.data(), r.data(), nullptr);
+      o.factor->Evaluate(params, r.data(), nullptr);
       return lm.rho() <= 0.0 || landmarkDepth(lm, *o.keyframe) <= 0.0 || !r.allFinite() || r.norm() > limit;
     });
     removed += static_cast<int>(obs.end() - bad);
