@@ -2,8 +2,9 @@
 # The filter-and-BA study of docs/ba.md (issue 19): 20 seeds each of short,
 # hills, terrain-tour and paper-loop from the paper's bad xi offsets with the
 # simulator's tracks, then seed 1 of paper-loop from rendered images. Each
-# scenario's montecarlo.md ends with the filter-and-BA table. About 45 min on
-# two cores; not part of ctest.
+# scenario's montecarlo.md ends with the filter-and-BA table. About 1.5 h on
+# two cores (session 17: short 4 min, hills and terrain-tour 14 each, paper-loop
+# about 30, the render 18 and its two runs 8); not part of ctest.
 #
 #   benchmark/ba_study.sh OUT [SKIDVIO]     (SKIDVIO: default build/bin/skidvio)
 set -euo pipefail
