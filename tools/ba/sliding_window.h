@@ -1,7 +1,8 @@
 #pragma once
 /// The keyframe window of the BA and its optimization (docs/ba.md): the
 /// variables of every keyframe (pose, speed and biases, xi, manifold m),
-/// the landmarks in inverse depth, the factors between them, one
+/// the landmarks in inverse depth, the camera time offset t_d (one
+/// variable of the window when estimated), the factors between them, one
 /// Levenberg-Marquardt solve per keyframe (Ceres), and the marginalization of
 /// the oldest keyframe and its landmarks into a dense linear prior.
 ///
@@ -11,7 +12,8 @@
 ///   xi random walk (k-1, k)                  random_walk_factors.h (mode xi)
 ///   manifold factor on k, m random walk      manifold_factor.h, random_walk_factors.h
 ///   zero-velocity factor when parked         zero_velocity_factor.h
-///   reprojections of the landmarks seen      reprojection_factor.h
+///   reprojections of the landmarks seen      reprojection_factor.h (between the
+///                                            capture poses with t_d: capture_time_reprojection.h)
 /// In the ordinary modes xi is one block shared by the window: constant
 /// (ordinary) or moving along the track width (ordinary-b).
 #include <ceres/loss_function.h>
