@@ -20,6 +20,12 @@ class MatrixBuffer {
     return Eigen::Map<Plain, Eigen::Aligned16>(storage_.data(), rows, cols);
   }
 
+  /// Takes storage for `size` entries now (a path that must not allocate
+  /// later, when a largest size first comes).
+  void reserve(Eigen::Index size) {
+    if (storage_.size() < size) storage_.resize(size);
+  }
+
  private:
   VecX storage_;
 };

@@ -74,12 +74,14 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
     msckf.use_fej = options_.propagation.use_fej;  // linearize as the propagation does
-    msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx);
+    msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx, calib_.T_I_O);
   }
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");
   // A track spans at most the window and the new clone (feature_elimination.h).
   if (options_.max_clones + 1 > kMaxFeatureObservations)
     throw std::invalid_argument("estimator: max_clones must be at most " + std::to_string(kMaxFeatureObservations - 1));
+  // The window holds up to max_clones + 1 clones, and a track as many observations.
+  if (msckf_) msckf_->reserve(options_.max_clones + 1, options_.max_clones + 1);
   const XiOptions& k = options_.kinematics;
   validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
   updateSamplingLimits(0);
@@ -642,6 +644,8 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
     msckf = msckf_->update(*state_, tracks);
     counters_.msckf_features_used += msckf.used;
     counters_.msckf_gated_out += msckf.gated_out;
+    counters_.msckf_ground_rows += msckf.ground_rows;
+    counters_.msckf_ground_rejected += msckf.ground_rejected;
     counters_.msckf_triangulation_failed += msckf.triangulation_failed;
     if (!msckf.update_ok) {
       ++counters_.update_failures;

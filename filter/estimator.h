@@ -99,6 +99,7 @@ struct EstimatorCounters {
   long manifold_applied = 0, manifold_gated_out = 0, manifold_reanchors = 0;
   long xi_releases = 0;          ///< terrain changes: xi's covariance re-inflated
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
+  long msckf_ground_rows = 0, msckf_ground_rejected = 0;  ///< features with a ground row, rows the gate refused
   long undistort_failed = 0;
   long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
   long frozen_frames = 0;        ///< keyframe frames identical to the previous keyframe's while moving, used without features

@@ -37,6 +37,14 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     m.readPositive("max_reprojection_error", o.msckf.triangulation.max_reprojection_error);
     m.readNonNegative("fej_max_discrepancy_sigma", o.msckf.fej_max_discrepancy_sigma);
     m.read("fej_reset_correction_m", o.msckf.fej_reset_correction_m);
+    ConfigReader gf = m.child("ground_features");
+    GroundFeatureOptions& g = o.msckf.ground;
+    gf.read("enabled", g.enabled);
+    gf.readPositive("max_height_m", g.max_height_m);
+    gf.readPositive("max_distance_m", g.max_distance_m);
+    gf.readPositive("sigma_m", g.sigma_m);
+    gf.readNonNegative("sigma_slope", g.sigma_slope);
+    gf.readNonNegative("sigma_curvature", g.sigma_curvature);
   }
   {
     ConfigReader w = in.child("odometry");
@@ -179,6 +187,14 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
             "pixel sigmas between first-estimate and current projections above which a track drops FEJ, 0 = no check");
   out.write("fej_reset_correction_m", o.msckf.fej_reset_correction_m,
             "m: clones corrected more get their first estimate moved, nullspace kept; < 0 = never, 0 = always");
+  out.beginSection("ground_features");
+  out.write("enabled", o.msckf.ground.enabled, "a height row for ground points near the robot (metric scale)");
+  out.write("max_height_m", o.msckf.ground.max_height_m, "m, |height| in the nearest clone's odometer frame");
+  out.write("max_distance_m", o.msckf.ground.max_distance_m, "m, horizontal distance from that frame's origin");
+  out.write("sigma_m", o.msckf.ground.sigma_m, "m, ground roughness");
+  out.write("sigma_slope", o.msckf.ground.sigma_slope, "rad, the ground's tilt against the robot's");
+  out.write("sigma_curvature", o.msckf.ground.sigma_curvature, "1/m, the ground's curvature");
+  out.endSection();
   out.endSection();
   out.beginSection("odometry");
   out.write("z_per_sqrt_m", o.odometry.noise.z_per_sqrt_m, "m/sqrt(m), terrain roughness");

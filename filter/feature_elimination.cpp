@@ -12,24 +12,26 @@ namespace {
 constexpr int kC = kPoseDim;  // columns of one clone in H_x: [dtheta; dp]
 using Mat63 = Eigen::Matrix<double, kC, 3>;
 using MatX3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-// [H_f r] of one track, its rows bounded at compile time by the longest
+// [H_f r] of one track (the ground row included), its rows bounded at compile time by the longest
 // track (kMaxFeatureObservations): Eigen's Householder steps then keep their
 // temporaries on the stack, not the heap.
-using BoundedX4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::ColMajor, 2 * kMaxFeatureObservations, 4>;
+using BoundedX4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::ColMajor, kMaxFeatureRows, 4>;
 
-// Throws unless fj has n >= 2 observations with consistent sizes and every
-// clone column fits a dim x dim matrix.
+// Throws unless fj has n >= 2 observations with consistent sizes (2n rows,
+// or 2n + 1 with a ground row) and every clone column fits a dim x dim matrix.
 int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Index dim, const char* who) {
   const Eigen::Index rows = fj.r.size();
   const int n = static_cast<int>(columns.size());
-  if (rows != 2 * n || fj.H_x.rows() != rows || fj.H_f.rows() != rows ||
-      fj.H_f.cols() != 3) {
+  const Eigen::Index ground = fj.hasGroundRow() ? 1 : 0;
+  if (fj.H_x.rows() != 2 * n || rows != 2 * n + ground || fj.H_f.rows() != rows || fj.H_f.cols() != 3 ||
+      fj.ground_observation >= n) {
     throw std::invalid_argument(std::string(who) + ": r has " + std::to_string(rows) + " rows, H_x " +
                                 std::to_string(fj.H_x.rows()) + "x" + std::to_string(fj.H_x.cols()) + ", H_f " +
-                                std::to_string(fj.H_f.rows()) + "x" + std::to_string(fj.H_f.cols()) + ", for " +
-                                std::to_string(n) + " clone columns");
+                                std::to_string(fj.H_f.rows()) + "x" + std::to_string(fj.H_f.cols()) + ", ground row " +
+                                std::to_string(fj.ground_observation) + ", for " + std::to_string(n) +
+                                " clone columns");
   }
-  if (rows < 4) throw std::invalid_argument(std::string(who) + ": needs at least 2 observations (4 rows)");
+  if (n < 2) throw std::invalid_argument(std::string(who) + ": needs at least 2 observations (4 rows)");
   if (n > kMaxFeatureObservations)
     throw std::invalid_argument(std::string(who) + ": more than " + std::to_string(kMaxFeatureObservations) +
                                 " observations");
@@ -51,7 +53,7 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
                                 std::to_string(Lambda->cols()) + ", g " + std::to_string(g->size()));
   }
   const int n = checkFeature(fj, columns, Lambda->rows(), "addEliminatedFeature");
-  const Eigen::Index rows = 2 * n;
+  const Eigen::Index rows = fj.r.size();
   FeatureEliminationScratch local;
   FeatureEliminationScratch& w = scratch != nullptr ? *scratch : local;
   // One Householder QR of [H_f r]: Q^T [H_f r] = [R_f  Q1^T r; 0  *], so the
@@ -71,12 +73,19 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
   const auto Q1 = w.Q1.view<MatX3>(rows);  // the same storage
   const Vec3 Q1t_r = qr.matrixQR().col(3).head<3>();
 
-  // U = H_x^T Q1, block k = H_k^T Q1(2k:2k+1, :) (H_x is block diagonal).
+  // U = H_x^T Q1, block k = H_k^T Q1(2k:2k+1, :) (H_x is block diagonal),
+  // plus the ground row's part on its clone.
   auto& U = w.U;
   U.resize(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     const auto H_k = fj.H_x.middleRows<2>(2 * k);
     U[static_cast<std::size_t>(k)].noalias() = H_k.transpose() * Q1.middleRows<2>(2 * k);
+  }
+  if (fj.hasGroundRow()) {
+    const std::size_t k = static_cast<std::size_t>(fj.ground_observation);
+    U[k].noalias() += fj.ground_H_x.transpose() * Q1.row(2 * n);
+    g->segment<kC>(columns[k]).noalias() += fj.ground_H_x.transpose() * fj.r(2 * n);
+    Lambda->block<kC, kC>(columns[k], columns[k]).noalias() += fj.ground_H_x.transpose() * fj.ground_H_x;
   }
   for (int k = 0; k < n; ++k) {
     const std::size_t sk = static_cast<std::size_t>(k);
@@ -100,7 +109,7 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
 void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Ref<MatX> H_rows,
                        Eigen::Ref<VecX> r_rows, FeatureEliminationScratch* scratch) {
   const int n = checkFeature(fj, columns, H_rows.cols(), "projectedRowsInto");
-  const Eigen::Index rows = 2 * n;
+  const Eigen::Index rows = fj.r.size();
   if (H_rows.rows() != rows - 3 || r_rows.size() != rows - 3)
     throw std::invalid_argument("projectedRowsInto: H_rows has " + std::to_string(H_rows.rows()) + " rows, r_rows " +
                                 std::to_string(r_rows.size()) + ", for " + std::to_string(rows - 3) +
@@ -116,6 +125,7 @@ void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& column
   auto H = w.H_x.view<MatX>(rows, H_rows.cols());
   H.setZero();
   for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns[static_cast<std::size_t>(k)]) += fj.H_x.middleRows<2>(2 * k);
+  if (fj.hasGroundRow()) H.block<1, kC>(2 * n, columns[static_cast<std::size_t>(fj.ground_observation)]) = fj.ground_H_x;
   // At most kMaxFeatureObservations clones wide: the reflectors' work row on the stack.
   if (H.cols() > kC * kMaxFeatureObservations)
     throw std::invalid_argument("projectedRowsInto: more than " + std::to_string(kC * kMaxFeatureObservations) +
@@ -138,7 +148,9 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
                                    double variance, Eigen::Ref<MatX> C) {
   if (P_clones.rows() != P_clones.cols()) throw std::invalid_argument("featureResidualCovariance: P is not square");
   const int n = checkFeature(fj, columns, P_clones.rows(), "featureResidualCovariance");
-  if (C.rows() != 2 * n || C.cols() != 2 * n) throw std::invalid_argument("featureResidualCovariance: C is not 2n x 2n");
+  const Eigen::Index rows = fj.r.size();
+  if (C.rows() != rows || C.cols() != rows)
+    throw std::invalid_argument("featureResidualCovariance: C is not as large as the feature's rows");
   for (int k = 0; k < n; ++k) {
     const auto H_k = fj.H_x.middleRows<2>(2 * k);
     for (int l = 0; l <= k; ++l) {
@@ -149,6 +161,17 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
       C.block<2, 2>(2 * k, 2 * l) = C_kl;
       C.block<2, 2>(2 * l, 2 * k) = C_kl.transpose();
     }
+  }
+  if (fj.hasGroundRow()) {
+    // Row 2n: H_g P_(g,l) H_l^T for every observation l, and H_g P_gg H_g^T.
+    const int cg = columns[static_cast<std::size_t>(fj.ground_observation)];
+    for (int l = 0; l < n; ++l) {
+      const Eigen::Matrix<double, 1, kC> HP =
+          fj.ground_H_x * P_clones.block<kC, kC>(cg, columns[static_cast<std::size_t>(l)]);
+      C.block<1, 2>(2 * n, 2 * l) = HP * fj.H_x.middleRows<2>(2 * l).transpose();
+      C.block<2, 1>(2 * l, 2 * n) = C.block<1, 2>(2 * n, 2 * l).transpose();
+    }
+    C(2 * n, 2 * n) = (fj.ground_H_x * P_clones.block<kC, kC>(cg, cg) * fj.ground_H_x.transpose()).value();
   }
   // The diagonal blocks H_k P_kk H_k^T are symmetric up to rounding: make
   // them exact (0.5 (C + C^T) entry by entry, without a temporary).
@@ -173,8 +196,8 @@ bool projectedMahalanobisSquaredInPlace(Eigen::Ref<MatX> C, const Eigen::Ref<con
                                 std::to_string(H_f.cols()) + ", r " + std::to_string(rows));
   }
   if (rows < 4) throw std::invalid_argument("projectedMahalanobisSquared: needs at least 4 rows");
-  if (rows > 2 * kMaxFeatureObservations)
-    throw std::invalid_argument("projectedMahalanobisSquared: more than 2 kMaxFeatureObservations rows");
+  if (rows > kMaxFeatureRows)
+    throw std::invalid_argument("projectedMahalanobisSquared: more than kMaxFeatureRows rows");
   const Eigen::LLT<Eigen::Ref<MatX>> llt(C);  // in place
   if (llt.info() != Eigen::Success) return false;
   // Whitened [H_f r]; the least-squares residual of r on H_f in the C^-1 metric

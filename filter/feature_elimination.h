@@ -13,6 +13,9 @@
 ///
 /// where H_x^T H_x is block diagonal (one 2x6 block H_k per observation): a
 /// few 6x6 blocks and a rank-3 correction instead of rotating 2n x 6n rows.
+/// A ground row (FeatureJacobian::hasGroundRow, ground_feature.h) is one
+/// more row on one clone: it adds to that clone's block and to U; every
+/// count below of 2n rows is then 2n + 1.
 #include <vector>
 
 #include "core/matrix_buffer.h"

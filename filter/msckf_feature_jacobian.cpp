@@ -74,9 +74,34 @@ bool computeFeatureJacobian(const std::vector<CloneObservation>& observations, c
 
 MatX FeatureJacobian::denseHx() const {
   const Eigen::Index n = H_x.rows() / 2;
-  MatX H = MatX::Zero(H_x.rows(), kPoseDim * n);
+  MatX H = MatX::Zero(r.size(), kPoseDim * n);
   for (Eigen::Index k = 0; k < n; ++k) H.block<2, kPoseDim>(2 * k, kPoseDim * k) = H_x.middleRows<2>(2 * k);
+  if (hasGroundRow()) H.block<1, kPoseDim>(2 * n, kPoseDim * ground_observation) = ground_H_x;
   return H;
+}
+
+void appendGroundRow(const GroundRow& row, FeatureJacobian* fj) {
+  const int n = fj->observations();
+  if (fj->hasGroundRow() || fj->r.size() != 2 * n || fj->H_f.rows() != 2 * n)
+    throw std::invalid_argument("appendGroundRow: the feature has a ground row already or inconsistent rows");
+  if (row.observation < 0 || row.observation >= n)
+    throw std::invalid_argument("appendGroundRow: observation " + std::to_string(row.observation) + " of " +
+                                std::to_string(n));
+  fj->r.conservativeResize(2 * n + 1);
+  fj->r(2 * n) = row.r;
+  fj->H_f.conservativeResize(2 * n + 1, 3);
+  fj->H_f.row(2 * n) = row.H_f;
+  fj->ground_observation = row.observation;
+  fj->ground_H_x = row.H_x;
+}
+
+void removeGroundRow(FeatureJacobian* fj) {
+  if (!fj->hasGroundRow()) return;
+  const Eigen::Index rows = 2 * fj->observations();
+  fj->r.conservativeResize(rows);
+  fj->H_f.conservativeResize(rows, 3);
+  fj->ground_observation = -1;
+  fj->ground_H_x.setZero();
 }
 
 }  // namespace skidvio

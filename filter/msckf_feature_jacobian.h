@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/pose.h"
+#include "filter/ground_feature.h"
 #include "filter/triangulation.h"
 
 namespace skidvio {
@@ -31,22 +32,39 @@ Vec2 projectIntoClone(const Pose& T_G_I, const Pose& T_I_C, const Vec3& p_G_f, M
 /// 100) plus the new clone.
 constexpr int kMaxFeatureObservations = 101;
 
-/// 2n rows, n <= kMaxFeatureObservations: storage of a fixed largest size, so
+/// Most rows of one feature's measurement: two per observation and a ground row.
+constexpr int kMaxFeatureRows = 2 * kMaxFeatureObservations + 1;
+
+/// 2n (+ 1) rows, n <= kMaxFeatureObservations: storage of a fixed largest size, so
 /// that a track of any length needs no heap (issue 21).
 template <int Cols>
-using FeatureRows = Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::ColMajor, 2 * kMaxFeatureObservations, Cols>;
+using FeatureRows = Eigen::Matrix<double, Eigen::Dynamic, Cols, Eigen::ColMajor, kMaxFeatureRows, Cols>;
 
 /// Stacked residual and Jacobians of one feature (n observations, one per clone).
+/// With a ground row (ground_feature.h, appendGroundRow) r and H_f have one
+/// row more, row 2n, whose clone part is ground_H_x on the clone of
+/// observation ground_observation; the row is whitened to the bearings' noise.
 struct FeatureJacobian {
-  FeatureRows<1> r;    ///< 2n: r.segment<2>(2k) = z_k - h_k, normalized units.
+  FeatureRows<1> r;    ///< 2n (+ 1): r.segment<2>(2k) = z_k - h_k, normalized units.
   /// 2n x 6, compact: rows 2k, 2k+1 are H_k = d h_k / d [dtheta_k; dp_k]. The
   /// Jacobian w.r.t. all n clones is block diagonal with these blocks (denseHx).
   FeatureRows<kPoseDim> H_x;
-  FeatureRows<3> H_f;  ///< 2n x 3: d h / d p_G_f.
+  FeatureRows<3> H_f;  ///< 2n (+ 1) x 3: d h / d p_G_f.
+  int ground_observation = -1;  ///< the ground row's observation; -1: no ground row
+  Mat16 ground_H_x = Mat16::Zero();
 
-  /// The 2n x 6n block-diagonal Jacobian w.r.t. the n clones' errors.
+  int observations() const { return static_cast<int>(H_x.rows() / 2); }
+  bool hasGroundRow() const { return ground_observation >= 0; }
+  /// The (2n (+ 1)) x 6n Jacobian w.r.t. the n clones' errors: block
+  /// diagonal, and the ground row.
   MatX denseHx() const;
 };
+
+/// Appends `row` as the ground row of fj (2n rows before; throws
+/// std::invalid_argument if fj has one already or the observation is out of range).
+void appendGroundRow(const GroundRow& row, FeatureJacobian* fj);
+/// Removes fj's ground row, if any.
+void removeGroundRow(FeatureJacobian* fj);
 
 /// Fills `out` for the feature p_G_f observed in `observations` (clone order =
 /// column-block order of H_x). The residual uses the observations' clone poses;

@@ -9,8 +9,8 @@
 
 namespace skidvio {
 
-MsckfUpdater::MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, double focal_px)
-    : options_(options), T_I_C_(T_I_C), sigma_normalized_(options.pixel_sigma / focal_px) {}
+MsckfUpdater::MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, double focal_px, const Pose& T_I_O)
+    : options_(options), T_I_C_(T_I_C), T_I_O_(T_I_O), sigma_normalized_(options.pixel_sigma / focal_px) {}
 
 MsckfStats MsckfUpdater::update(State& state, std::vector<FeatureTrack> tracks) const {
   std::vector<const FeatureTrack*> pointers;
@@ -116,18 +116,25 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
       ++stats.triangulation_failed;
       continue;
     }
-    // Gate on the projected measurement, computed from the unprojected one:
-    // C = H_x P_f H_x^T + sigma^2 I is cheap while H_x is block diagonal, and
-    // r_o^T (N^T C N)^-1 r_o is a 4-column least squares in the C^-1 metric.
-    auto C = work_.C.view(2 * n, 2 * n);
-    featureResidualCovarianceInto(fj, P_clones, columns, var, C);
-    double d2 = 0.0;
-    const int rows_o = 2 * n - 3;
-    if (!projectedMahalanobisSquaredInPlace(C, fj.H_f, fj.r, &d2) ||
-        d2 > options_.chi2_multiplier * chi2_.threshold(rows_o)) {
+    // A ground point near the robot also gets its height row, linearized
+    // where the bearings are, and is gated with it. A point the row does not
+    // fit (not on the ground after all: a wall's foot, a stone) keeps its
+    // bearings: it is gated again without the row.
+    GroundRow ground;
+    const bool ground_point = options_.ground.enabled && groundRow(obs, fej_valid ? &fej : nullptr, T_I_O_, tri.p_G_f,
+                                                                   options_.ground, sigma_normalized_, &ground);
+    if (ground_point) appendGroundRow(ground, &fj);
+    bool passed = gate(fj, columns, P_clones);
+    if (!passed && ground_point) {
+      removeGroundRow(&fj);
+      ++stats.ground_rejected;
+      passed = gate(fj, columns, P_clones);
+    }
+    if (!passed) {
       ++stats.gated_out;
       continue;
     }
+    const int rows_o = static_cast<int>(fj.r.size()) - 3;
     if (stacked && total_rows + rows_o > max_stacked_rows) {
       // Too many rows for the Kalman form: what is stacked becomes normal equations.
       stacked = false;
@@ -146,6 +153,7 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     }
     total_rows += rows_o;
     ++stats.used;
+    if (fj.hasGroundRow()) ++stats.ground_rows;
   }
   stats.rows = total_rows;
   if (total_rows == 0) return stats;
@@ -168,6 +176,26 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   stats.state_update.dof = total_rows;
   stats.update_ok = stats.state_update.ok();
   return stats;
+}
+
+void MsckfUpdater::reserve(int max_observations, int max_clones) {
+  const Eigen::Index rows = 2 * max_observations + 1;
+  work_.C.reserve(rows * rows);
+  work_.elimination.Q1.reserve(rows * 3);
+  work_.elimination.H_x.reserve(rows * StateLayout::kCloneDim * max_clones);
+  work_.elimination.U.reserve(static_cast<std::size_t>(max_observations));
+}
+
+bool MsckfUpdater::gate(const FeatureJacobian& fj, const std::vector<int>& columns, const MatX& P_clones) const {
+  // Gate on the projected measurement, computed from the unprojected one:
+  // C = H_x P_f H_x^T + sigma^2 I is cheap while H_x is block diagonal, and
+  // r_o^T (N^T C N)^-1 r_o is a 4-column least squares in the C^-1 metric.
+  const int rows = static_cast<int>(fj.r.size());
+  auto C = work_.C.view(rows, rows);
+  featureResidualCovarianceInto(fj, P_clones, columns, sigma_normalized_ * sigma_normalized_, C);
+  double d2 = 0.0;
+  return projectedMahalanobisSquaredInPlace(C, fj.H_f, fj.r, &d2) &&
+         d2 <= options_.chi2_multiplier * chi2_.threshold(rows - 3);
 }
 
 int MsckfUpdater::relinearizeClones(State& state) const {

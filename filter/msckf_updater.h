@@ -12,6 +12,7 @@
 #include "filter/chi_square.h"
 #include "filter/feature_database.h"
 #include "filter/feature_elimination.h"
+#include "filter/ground_feature.h"
 #include "filter/state.h"
 #include "filter/triangulation.h"
 
@@ -50,6 +51,9 @@ struct MsckfOptions {
   /// crossover measured with bench_estimator. Not a config key.
   double stacked_rows_fraction = 1.0;
   TriangulationOptions triangulation;
+  /// Ground points near the robot get a height row (ground_feature.h); the
+  /// estimator sets T_I_O. Config keys `filter.msckf.ground_features.*`.
+  GroundFeatureOptions ground;
 };
 
 /// What one update did, for the per-keyframe report.
@@ -60,15 +64,18 @@ struct MsckfStats {
   int gated_out = 0;
   int fej_resets = 0;             ///< clones re-linearized before this update
   int used = 0;                   ///< features in the update
-  int rows = 0;                   ///< projected rows of the used features (sum of 2n - 3)
+  int ground_rows = 0;            ///< of them, features with a ground row (ground_feature.h)
+  int ground_rejected = 0;        ///< ground rows the gate refused (the features then went without)
+  int rows = 0;                   ///< projected rows of the used features (sum of 2n - 3, + 1 with a ground row)
   bool update_ok = true;          ///< false when the state rejected the update
   UpdateResult state_update;      ///< what State::update(Information) did (describe() for the event)
 };
 
 class MsckfUpdater {
  public:
-  /// focal_px converts the pixel noise into normalized coordinates.
-  MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, double focal_px);
+  /// focal_px converts the pixel noise into normalized coordinates; T_I_O
+  /// (odometer frame in I) places the ground under the clones (ground rows).
+  MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, double focal_px, const Pose& T_I_O = Pose());
 
   /// Updates `state` with `tracks` (consumed: each track is used once).
   MsckfStats update(State& state, std::vector<FeatureTrack> tracks) const;
@@ -77,6 +84,11 @@ class MsckfUpdater {
   /// has grown to the window, it does not allocate.
   MsckfStats update(State& state, std::vector<const FeatureTrack*>& tracks) const;
 
+  /// Takes the per-track work storage for tracks of up to max_observations
+  /// observations (and a ground row) in a window of max_clones clones, so
+  /// that the first such track, however late in a run, does not allocate.
+  void reserve(int max_observations, int max_clones);
+
   /// Re-linearizes the clones of `state` whose correction since their first
   /// estimate exceeds MsckfOptions::fej_reset_correction_m (all of them at 0,
   /// none when negative or without FEJ): State::resetCloneFirstEstimate with
@@ -84,8 +96,12 @@ class MsckfUpdater {
   int relinearizeClones(State& state) const;
 
  private:
+  /// The chi-square gate of one feature's projected measurement.
+  bool gate(const FeatureJacobian& fj, const std::vector<int>& columns, const MatX& P_clones) const;
+
   MsckfOptions options_;
   Pose T_I_C_;
+  Pose T_I_O_;
   double sigma_normalized_;
   ChiSquareTable chi2_;
   /// Work matrices of update(), not part of the updater's observable state

@@ -206,3 +206,68 @@ TEST_CASE("projected rows are an orthonormal nullspace projection with the norma
   VecX r(5);
   CHECK_THROWS_AS(projectedRowsInto(J, {0, 6, 12, 18}, wrong, r), std::invalid_argument);
 }
+
+TEST_CASE("feature elimination, covariance and gate with a ground row equal their dense forms", "[msckf][ground]") {
+  std::mt19937 rng(75);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const int n : {2, 3, 7}) {
+    FeatureJacobian J = randomFeature(rng, n, 1.0, 8.0);
+    // A ground row on a middle observation, of the size of a bearing row.
+    GroundRow row;
+    row.observation = n / 2;
+    for (int i = 0; i < 6; ++i) row.H_x(i) = normal(rng);
+    for (int i = 0; i < 3; ++i) row.H_f(i) = normal(rng);
+    row.r = 0.01 * normal(rng);
+    appendGroundRow(row, &J);
+    const int dim = 6 * (n + 3);
+    const std::vector<int> slots = shuffledSlots(rng, n + 3);
+    const std::vector<int> columns(slots.begin(), slots.begin() + n);
+    INFO("n = " << n);
+
+    const MatX H = scatter(J, columns, dim);
+    REQUIRE(H.rows() == 2 * n + 1);
+    MatX H_f = J.H_f, H_o = H;
+    VecX r_o = J.r;
+    nullspaceProjectInPlace(H_f, H_o, r_o);
+    const MatX Lambda_ref = H_o.transpose() * H_o;
+    const VecX g_ref = H_o.transpose() * r_o;
+
+    MatX Lambda = MatX::Zero(dim, dim);
+    VecX g = VecX::Zero(dim);
+    addEliminatedFeature(J, columns, &Lambda, &g);
+    const MatX Lambda_full = Lambda.selfadjointView<Eigen::Lower>();
+    const double scale = Lambda_ref.cwiseAbs().maxCoeff();
+    CHECK((Lambda_full - Lambda_ref).cwiseAbs().maxCoeff() < 1e-12 * scale);
+    CHECK((g - g_ref).cwiseAbs().maxCoeff() < 1e-12 * g_ref.cwiseAbs().maxCoeff() + 1e-15);
+    // The row adds information: without it the normal equations differ.
+    FeatureJacobian plain = J;
+    removeGroundRow(&plain);
+    MatX Lambda_plain = MatX::Zero(dim, dim);
+    VecX g_plain = VecX::Zero(dim);
+    addEliminatedFeature(plain, columns, &Lambda_plain, &g_plain);
+    CHECK((MatX(Lambda_plain.selfadjointView<Eigen::Lower>()) - Lambda_ref).cwiseAbs().maxCoeff() > 1e-3 * scale);
+
+    // Projected rows: 2n + 1 - 3 of them, with the same normal equations.
+    MatX rows(2 * n - 2, dim);
+    VecX r_rows(2 * n - 2);
+    projectedRowsInto(J, columns, rows, r_rows);
+    CHECK((rows.transpose() * rows - Lambda_ref).cwiseAbs().maxCoeff() < 1e-12 * scale);
+    CHECK((rows.transpose() * r_rows - g_ref).cwiseAbs().maxCoeff() < 1e-12 * g_ref.cwiseAbs().maxCoeff() + 1e-15);
+    CHECK(r_rows.norm() == Approx(r_o.norm()).epsilon(1e-10));
+
+    // Residual covariance and the gate statistic of 2n - 2 dof.
+    const MatX P = randomSpd(rng, dim, 1e-4);
+    const double var = 0.0025 * 0.0025;
+    const MatX C_ref = H * P * H.transpose() + var * MatX::Identity(2 * n + 1, 2 * n + 1);
+    const MatX C = featureResidualCovariance(J, P, columns, var);
+    CHECK((C - C_ref).cwiseAbs().maxCoeff() < 1e-13 * C_ref.cwiseAbs().maxCoeff());
+    CHECK(C == C.transpose());
+    MatX H_f2 = J.H_f, Nt = MatX::Identity(2 * n + 1, 2 * n + 1);
+    VecX r_o2 = J.r;
+    nullspaceProjectInPlace(H_f2, Nt, r_o2);
+    const double d2_ref = r_o2.dot((Nt * C_ref * Nt.transpose()).ldlt().solve(r_o2));
+    double d2 = -1.0;
+    REQUIRE(projectedMahalanobisSquared(C, J.H_f, J.r, &d2));
+    CHECK(d2 == Approx(d2_ref).epsilon(1e-9));
+  }
+}

@@ -36,6 +36,24 @@ inline std::vector<Pose> cloneWindow(std::mt19937& rng, int n, double spacing) {
   return T_G_I;
 }
 
+/// Whether every camera of the window sees p_G_f: in front, inside a +-40
+/// deg field of view.
+inline bool visibleInAll(const std::vector<Pose>& T_G_I, const Pose& T_I_C, const Vec3& p_G_f) {
+  for (const Pose& T : T_G_I) {
+    const Vec3 p_C_f = (T * T_I_C).inverse() * p_G_f;
+    if (!(p_C_f.z() > 0.5 && std::abs(p_C_f.x()) < 0.84 * p_C_f.z() && std::abs(p_C_f.y()) < 0.84 * p_C_f.z()))
+      return false;
+  }
+  return true;
+}
+
+/// The angle between the rays to p_G_f from the first and the last camera, rad.
+inline double parallax(const std::vector<Pose>& T_G_I, const Pose& T_I_C, const Vec3& p_G_f) {
+  const Vec3 ray_first = p_G_f - (T_G_I.front() * T_I_C).p;
+  const Vec3 ray_last = p_G_f - (T_G_I.back() * T_I_C).p;
+  return std::atan2(ray_first.cross(ray_last).norm(), ray_first.dot(ray_last));
+}
+
 /// A point seen by every clone of the window, depth in [min_depth, max_depth]
 /// from the first camera, inside a +-40 deg field of view of all cameras, and
 /// with at least min_parallax [rad] between the rays of the first and last
@@ -48,16 +66,7 @@ inline Vec3 visiblePoint(std::mt19937& rng, const std::vector<Pose>& T_G_I, cons
   for (;;) {
     const double z = depth(rng);
     const Vec3 p_G_f = T_G_C0 * Vec3(0.6 * z * u(rng), 0.4 * z * u(rng), z);
-    bool visible = true;
-    for (const Pose& T : T_G_I) {
-      const Vec3 p_C_f = (T * T_I_C).inverse() * p_G_f;
-      visible = visible && p_C_f.z() > 0.5 && std::abs(p_C_f.x()) < 0.84 * p_C_f.z() &&
-                std::abs(p_C_f.y()) < 0.84 * p_C_f.z();
-    }
-    const Vec3 ray_first = p_G_f - (T_G_I.front() * T_I_C).p;
-    const Vec3 ray_last = p_G_f - (T_G_I.back() * T_I_C).p;
-    const double parallax = std::atan2(ray_first.cross(ray_last).norm(), ray_first.dot(ray_last));
-    if (visible && parallax >= min_parallax) return p_G_f;
+    if (visibleInAll(T_G_I, T_I_C, p_G_f) && parallax(T_G_I, T_I_C, p_G_f) >= min_parallax) return p_G_f;
   }
 }
 

@@ -22,13 +22,30 @@ struct Scene {
   std::unique_ptr<State> state;
   std::vector<FeatureTrack> tracks;
   Pose T_I_C = test::forwardCameraExtrinsics();
+  /// The odometer frame 0.3 m under the IMU: the clones' ground is z ~ 0.
+  Pose T_I_O = Pose(Mat3::Identity(), Vec3(-0.05, 0.0, -0.3));
 };
+
+// A point on the ground plane of the last clone of `seen` (z = 0 in its O),
+// 2-8 m ahead, seen by every clone with some parallax.
+Vec3 groundPoint(std::mt19937& rng, const std::vector<Pose>& seen, const Pose& T_I_C, const Pose& T_I_O,
+                 double height_m = 0.0) {
+  std::uniform_real_distribution<double> ahead(2.0, 8.0), side(-0.6, 0.6);
+  for (;;) {
+    const double x = ahead(rng);
+    const Vec3 p_G_f = (seen.back() * T_I_O) * Vec3(x, side(rng) * x, height_m);
+    if (test::visibleInAll(seen, T_I_C, p_G_f) && test::parallax(seen, T_I_C, p_G_f) >= 0.03) return p_G_f;
+  }
+}
 
 // A state with `clones` clones on a robot-like path and `features` tracks
 // (1 px noise), each seen by a random contiguous run of at least 3 clones.
 // The clones are made at poses perturbed by `fej_offset` and then moved back
 // to the true path, so their first estimates differ from the current ones.
-Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) {
+// With `ground_features`, that many more tracks of points on the ground, every
+// second one raised by `raised_m`.
+Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset, int ground_features = 0,
+                double raised_m = 0.0) {
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.3);
   Scene scene;
@@ -46,12 +63,13 @@ Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) 
   }
   scene.state->boxplusInPlace(dx);
   std::uniform_int_distribution<int> first(0, clones - 3);
-  for (int i = 0; i < features; ++i) {
+  for (int i = 0; i < features + ground_features; ++i) {
     const int k0 = first(rng);
     std::uniform_int_distribution<int> last(k0 + 2, clones - 1);
     const int k1 = last(rng);
     const std::vector<Pose> seen(T_G_I.begin() + k0, T_G_I.begin() + k1 + 1);
-    const Vec3 p_G_f = test::visiblePoint(rng, seen, scene.T_I_C, 2.0, 15.0);
+    const Vec3 p_G_f = i < features ? test::visiblePoint(rng, seen, scene.T_I_C, 2.0, 15.0)
+                                    : groundPoint(rng, seen, scene.T_I_C, scene.T_I_O, (i - features) % 2 ? raised_m : 0.0);
     FeatureTrack track;
     track.id = i;
     for (const CloneObservation& o : test::observe(seen, scene.T_I_C, p_G_f, &rng, 1.0 / kFocalPx)) {
@@ -68,9 +86,12 @@ Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset) 
 // the count of those that fail goes to `gated`), its nullspace-projected rows
 // stacked over all clones, no compression, one dense-S EKF update.
 // Jacobians at the first estimates when use_fej, else at the current ones.
+// With options.ground.enabled, ground points get their ground row (groundRow)
+// before the projection, and lose it again when it fails the gate.
 // Returns the number of tracks used.
-int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const Pose& T_I_C,
-                    const MsckfOptions& options, bool use_fej, bool gate = false, int* gated = nullptr) {
+int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const Pose& T_I_C, const Pose& T_I_O,
+                    const MsckfOptions& options, bool use_fej, bool gate = false, int* gated = nullptr,
+                    int* ground_rows = nullptr) {
   const double sigma = options.pixel_sigma / kFocalPx;
   std::vector<StateBlock> blocks;
   std::map<TimeNs, int> column_of;
@@ -95,21 +116,37 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     if (!tri.ok()) continue;
     FeatureJacobian fj;
     REQUIRE(computeFeatureJacobian(obs, T_I_C, tri.p_G_f, &fj, use_fej ? &fej : nullptr));
-    MatX H_f = fj.H_f, H_x = fj.denseHx();
-    VecX r_o = fj.r;
-    nullspaceProjectInPlace(H_f, H_x, r_o);
-    MatX H = MatX::Zero(H_x.rows(), cols);
-    for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
-      H.middleCols(column_of[track.clone_times[k]], 6) = H_x.middleCols(6 * static_cast<long>(k), 6);
+    GroundRow ground;
+    if (options.ground.enabled &&
+        groundRow(obs, use_fej ? &fej : nullptr, T_I_O, tri.p_G_f, options.ground, sigma, &ground)) {
+      appendGroundRow(ground, &fj);
     }
-    if (gate) {
+    // The projected rows over all clones, and whether they pass the dense gate.
+    const auto project = [&](MatX& H, VecX& r_o) {
+      MatX H_f = fj.H_f, H_x = fj.denseHx();
+      r_o = fj.r;
+      nullspaceProjectInPlace(H_f, H_x, r_o);
+      H = MatX::Zero(H_x.rows(), cols);
+      for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
+        H.middleCols(column_of[track.clone_times[k]], 6) = H_x.middleCols(6 * static_cast<long>(k), 6);
+      }
+      if (!gate) return true;
       const MatX S = state.projectCovariance(H, blocks) + sigma * sigma * MatX::Identity(H.rows(), H.rows());
       const double d2 = r_o.dot(S.ldlt().solve(r_o));
-      if (d2 > options.chi2_multiplier * chiSquareQuantile(static_cast<int>(H.rows()), 0.95)) {
-        ++*gated;
-        continue;
-      }
+      return d2 <= options.chi2_multiplier * chiSquareQuantile(static_cast<int>(H.rows()), 0.95);
+    };
+    MatX H;
+    VecX r_o;
+    bool passed = project(H, r_o);
+    if (!passed && fj.hasGroundRow()) {
+      removeGroundRow(&fj);
+      passed = project(H, r_o);
     }
+    if (!passed) {
+      ++*gated;
+      continue;
+    }
+    if (fj.hasGroundRow() && ground_rows != nullptr) ++*ground_rows;
     rows += static_cast<int>(H.rows());
     H_rows.push_back(H);
     r_rows.push_back(r_o);
@@ -141,14 +178,14 @@ TEST_CASE("MSCKF update in either form equals the uncompressed update", "[msckf]
     options.stacked_rows_fraction = stacked_rows_fraction;
     options.max_features = 40;
     options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
-    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
     State fast = *scene.state;
     const MsckfStats stats = updater.update(fast, scene.tracks);
     REQUIRE(stats.update_ok);
     REQUIRE(stats.gated_out == 0);
     REQUIRE(stats.rows > 66);  // more rows than columns: the compression of either form ran
     State reference = *scene.state;
-    REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true) == stats.used);
+    REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true) == stats.used);
     REQUIRE(stats.used >= 25);
 
     const VecX moved = boxminus(reference, *scene.state);
@@ -169,16 +206,16 @@ TEST_CASE("MSCKF update honours use_fej: Jacobians at the first or at the curren
     options.use_fej = use_fej;
     options.fej_reset_correction_m = -1.0;  // plain FEJ: the first estimates as they are
     options.chi2_multiplier = 100.0;  // keep every track: the reference has no gate
-    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
     State fast = *scene.state;
     const MsckfStats stats = updater.update(fast, scene.tracks);
     REQUIRE(stats.update_ok);
     REQUIRE(stats.gated_out == 0);
     REQUIRE(stats.used >= 12);
     State same = *scene.state;
-    REQUIRE(referenceUpdate(same, scene.tracks, scene.T_I_C, options, use_fej) == stats.used);
+    REQUIRE(referenceUpdate(same, scene.tracks, scene.T_I_C, scene.T_I_O, options, use_fej) == stats.used);
     State other = *scene.state;
-    referenceUpdate(other, scene.tracks, scene.T_I_C, options, !use_fej);
+    referenceUpdate(other, scene.tracks, scene.T_I_C, scene.T_I_O, options, !use_fej);
     const double scale = maxAbs(scene.state->covariance());
     CHECK(boxminus(fast, same).cwiseAbs().maxCoeff() < 1e-9);
     CHECK(maxAbs(fast.covariance() - same.covariance()) < 1e-9 * scale);
@@ -203,19 +240,73 @@ TEST_CASE("MSCKF update gates the same tracks as the dense projected gate", "[ms
   }
   MsckfOptions options;
   options.max_features = 40;
-  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
   State fast = *scene.state;
   const MsckfStats stats = updater.update(fast, scene.tracks);
   REQUIRE(stats.update_ok);
   State reference = *scene.state;
   int gated = 0;
-  const int used = referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true, true, &gated);
+  const int used = referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true, true, &gated);
   CHECK(stats.gated_out == gated);
   CHECK(stats.used == used);
   CHECK(gated >= 3);  // the gate had something to do
   CHECK(used >= 15);
   CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
   CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+}
+
+TEST_CASE("MSCKF update with ground rows equals the dense update with them", "[msckf][ground]") {
+  std::mt19937 rng(66);
+  const Scene scene = makeScene(rng, 11, 10, 0.0, 20);
+  MsckfOptions options;
+  options.max_features = 40;
+  REQUIRE(options.ground.enabled);
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
+  State fast = *scene.state;
+  const MsckfStats stats = updater.update(fast, scene.tracks);
+  REQUIRE(stats.update_ok);
+  State reference = *scene.state;
+  int gated = 0, ground_rows = 0;
+  const int used =
+      referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true, true, &gated, &ground_rows);
+  CHECK(stats.used == used);
+  CHECK(stats.ground_rows == ground_rows);
+  CHECK(stats.ground_rows >= 15);
+  CHECK(stats.ground_rejected == 0);
+  CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+  // The rows add information: without them the update differs.
+  MsckfOptions plain_options = options;
+  plain_options.ground.enabled = false;
+  State plain = *scene.state;
+  MsckfUpdater(plain_options, scene.T_I_C, kFocalPx, scene.T_I_O).update(plain, scene.tracks);
+  CHECK(maxAbs(fast.covariance() - plain.covariance()) > 1e-6 * maxAbs(scene.state->covariance()));
+}
+
+TEST_CASE("a ground row the gate refuses leaves the feature its bearings", "[msckf][ground]") {
+  std::mt19937 rng(67);
+  // Every second ground point 0.3 m up: taken for ground (max_height_m 0.5
+  // here), but far off a ground 5 mm rough.
+  const Scene scene = makeScene(rng, 11, 0, 0.0, 20, 0.3);
+  MsckfOptions options;
+  options.max_features = 40;
+  options.ground.max_height_m = 0.5;
+  options.ground.sigma_m = 0.005;
+  options.ground.sigma_slope = 0.0;
+  options.ground.sigma_curvature = 0.0;
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
+  State fast = *scene.state;
+  const MsckfStats stats = updater.update(fast, scene.tracks);
+  REQUIRE(stats.update_ok);
+  CHECK(stats.ground_rejected >= 5);
+  CHECK(stats.ground_rows >= 5);
+  CHECK(stats.used >= 18);  // the refused ones are used without their row
+  State reference = *scene.state;
+  int gated = 0, ground_rows = 0;
+  CHECK(referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true, true, &gated,
+                        &ground_rows) == stats.used);
+  CHECK(ground_rows == stats.ground_rows);
+  CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 TEST_CASE("MSCKF update falls back to current-estimate Jacobians where the first estimates no longer fit", "[msckf][fej]") {
@@ -227,14 +318,14 @@ TEST_CASE("MSCKF update falls back to current-estimate Jacobians where the first
   options.fej_max_discrepancy_sigma = 1.0;
   options.fej_reset_correction_m = -1.0;  // the check only matters for stale first estimates
   REQUIRE(options.use_fej);
-  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx);
+  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
   State fast = *scene.state;
   const MsckfStats stats = updater.update(fast, scene.tracks);
   REQUIRE(stats.used >= 12);
   State current = *scene.state;
-  REQUIRE(referenceUpdate(current, scene.tracks, scene.T_I_C, options, false) == stats.used);
+  REQUIRE(referenceUpdate(current, scene.tracks, scene.T_I_C, scene.T_I_O, options, false) == stats.used);
   State first = *scene.state;
-  referenceUpdate(first, scene.tracks, scene.T_I_C, options, true);
+  referenceUpdate(first, scene.tracks, scene.T_I_C, scene.T_I_O, options, true);
   const double scale = maxAbs(scene.state->covariance());
   CHECK(maxAbs(fast.covariance() - current.covariance()) < 1e-9 * scale);
   CHECK(boxminus(fast, current).cwiseAbs().maxCoeff() < 1e-9);
@@ -288,14 +379,14 @@ TEST_CASE("MSCKF update re-linearizes the clones first when asked: equals resett
   SECTION("every clone (threshold 0)") {
     options.fej_reset_correction_m = 0.0;
     State fast = *scene.state;
-    const MsckfStats stats = MsckfUpdater(options, scene.T_I_C, kFocalPx).update(fast, scene.tracks);
+    const MsckfStats stats = MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(fast, scene.tracks);
     REQUIRE(stats.update_ok);
     CHECK(stats.fej_resets == 8);
     State reference = *scene.state;
     for (const auto& [t, c] : scene.state->clones()) {
       reference.resetCloneFirstEstimate(t, cloneRelinearizationJacobian(c.T_G_I_fej, c.T_G_I));
     }
-    REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, options, true) == stats.used);
+    REQUIRE(referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true) == stats.used);
     REQUIRE(stats.used >= 12);
     CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
     CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * scale);
@@ -311,13 +402,13 @@ TEST_CASE("MSCKF update re-linearizes the clones first when asked: equals resett
     }
     options.fej_reset_correction_m = 1.01 * largest;
     State none = *scene.state;
-    CHECK(MsckfUpdater(options, scene.T_I_C, kFocalPx).update(none, scene.tracks).fej_resets == 0);
+    CHECK(MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(none, scene.tracks).fej_resets == 0);
     State plain = *scene.state;
-    referenceUpdate(plain, scene.tracks, scene.T_I_C, options, true);
+    referenceUpdate(plain, scene.tracks, scene.T_I_C, scene.T_I_O, options, true);
     CHECK(maxAbs(none.covariance() - plain.covariance()) < 1e-9 * scale);
     options.fej_reset_correction_m = 0.99 * largest;
     State one = *scene.state;
-    CHECK(MsckfUpdater(options, scene.T_I_C, kFocalPx).update(one, scene.tracks).fej_resets == 1);
+    CHECK(MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(one, scene.tracks).fej_resets == 1);
   }
 }
 
@@ -329,19 +420,19 @@ TEST_CASE("Re-linearized clones gain no information along global yaw and transla
   options.fej_reset_correction_m = -1.0;
   // FEJ: the Jacobians' nullspace is the state's (at the first estimates).
   State fej = *scene.state;
-  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx).update(fej, scene.tracks).used >= 12);
+  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(fej, scene.tracks).used >= 12);
   const MatX N_fej = cloneNullspaceAtFirstEstimates(*scene.state);
   CHECK(relativeGainAlong(cloneInformationGain(*scene.state, fej), N_fej) < 1e-7);
   // Current-estimate Jacobians against a state linearized at the first estimates: spurious information.
   options.use_fej = false;
   State current = *scene.state;
-  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx).update(current, scene.tracks).used >= 12);
+  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(current, scene.tracks).used >= 12);
   CHECK(relativeGainAlong(cloneInformationGain(*scene.state, current), N_fej) > 1e-4);
   // Re-linearized: current-estimate Jacobians, and the nullspace moved with them.
   options.use_fej = true;
   options.fej_reset_correction_m = 0.0;
   State reset = *scene.state;
-  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx).update(reset, scene.tracks).used >= 12);
+  REQUIRE(MsckfUpdater(options, scene.T_I_C, kFocalPx, scene.T_I_O).update(reset, scene.tracks).used >= 12);
   State prior = *scene.state;
   for (const auto& [t, c] : scene.state->clones()) {
     prior.resetCloneFirstEstimate(t, cloneRelinearizationJacobian(c.T_G_I_fej, c.T_G_I));

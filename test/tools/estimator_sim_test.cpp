@@ -137,16 +137,23 @@ TEST_CASE("a 1 s IMU gap while turning makes no keyframe from held readings and 
   }
   CHECK(silent);
   CHECK(bridged);
-  // At most one keyframe from a frame inside the gap (the latest one the
-  // keyframe interval allows). By frame stamp, key - t_d to the nearest ms:
-  // with t_d estimated the key of the frame at 21 s, the first after the gap,
-  // lies just before it, between the held sample and the first new one.
-  int inside = 0;
+  // At most one keyframe from held readings: the newest deferred request
+  // when the keyframe interval (1 s) ran out, at the frame of 20.9 s. The
+  // request that frame makes waits for the IMU and is processed after the
+  // gap; it is the frame of 20.9 s or of 21 s, depending on whether the key
+  // interval is above 1 s by a few nanoseconds of t_d. So by frame stamp
+  // (key - t_d, to the nearest ms): one keyframe inside the gap before
+  // 20.9 s, and at most one more, the deferred one. (With t_d estimated the
+  // key of the frame at 21 s lies just before it, between the held sample and
+  // the first new one.)
+  int inside = 0, before_last = 0;
   for (const test::KeyframeRecord& k : r.records) {
     const TimeNs stamp_ms = std::llround(toSeconds(k.t_ns - fromSeconds(k.camera_time_offset_s)) * 1e3);
     inside += stamp_ms > 20'000 && stamp_ms < 21'000;
+    before_last += stamp_ms > 20'000 && stamp_ms < 20'900;
   }
-  CHECK(inside <= 1);
+  CHECK(before_last <= 1);
+  CHECK(inside <= 2);
 }
 
 TEST_CASE("a 3 s IMU gap that ends on a slope onset does not leave the tilt wrong and certain", "[estimator][imu_gap]") {

@@ -1,0 +1,89 @@
+#pragma once
+/// Ground features: a metric scale that needs no accelerometer
+/// (docs/msckf_update.md "Ground features").
+///
+/// A monocular camera sees the path up to scale, and a noisy accelerometer
+/// hardly sees the scale either (docs/robots.md, sessions 13-16); but the
+/// camera's height above the ground is known (T_I_O, T_I_C). A feature that
+/// lies on the ground near the robot is at height 0 in the odometer frame O
+/// of a nearby clone (O sits on the ground, its z axis along the ground
+/// normal; DESIGN.md section 1):
+///
+///   h = e3^T R_G_O^T (p_G_f - p_G_O),  R_G_O = R_G_I R_I_O,  p_G_O = p_G_I + R_G_I p_I_O,
+///
+/// a pseudo-measurement z = 0 with noise sigma_h(d) growing with the
+/// horizontal distance d from O (the ground between robot and feature is not
+/// the robot's plane: its tilt and curvature). The MSCKF stacks this row with
+/// the feature's bearings before it eliminates the feature, so the row adds
+/// one degree of freedom: how high the triangulated point sits, which is the
+/// path's scale times the camera's height.
+#include <vector>
+
+#include "core/pose.h"
+#include "core/types.h"
+#include "filter/triangulation.h"
+
+namespace skidvio {
+
+using Mat16 = Eigen::Matrix<double, 1, 6>;
+using Mat13 = Eigen::Matrix<double, 1, 3>;
+
+struct GroundFeatureOptions {
+  /// On by default: on 20 drawn robots (paper-loop seeds 601-620, used to
+  /// choose the values below) ATE 2.42 -> 0.98 m, final drift 0.63 -> 0.41 %
+  /// (docs/msckf_update.md "Ground features"). Config key
+  /// `filter.msckf.ground_features.enabled`.
+  bool enabled = true;
+  /// A triangulated feature is taken for a ground point when its height in
+  /// the nearest clone's O is within this (m). It must cover the height error
+  /// of a path whose scale is a few percent off (camera height x scale
+  /// error), and stay below the lowest object points (0.1-0.2 m).
+  double max_height_m = 0.06;
+  /// Only features this close to the nearest clone's O horizontally (m).
+  /// Farther ground points are well triangulated too, but the robot's plane
+  /// is a worse model of the ground there (sigma_h below).
+  double max_distance_m = 15.0;
+  /// sigma_h(d)^2 = sigma_m^2 + (sigma_slope d)^2 + (sigma_curvature d^2 / 2)^2:
+  /// ground roughness (m), the ground's tilt against the robot's (rad), its
+  /// curvature (1/m). A quarter of these (0.0005, 0.002) lowered the drawn
+  /// robots' drift a little further but put fewer alphas inside 3 sigma on
+  /// `hills`; 4x the curvature (0.01, 0.01, 4 m) gave less.
+  double sigma_m = 0.02;
+  double sigma_slope = 0.005;
+  double sigma_curvature = 0.002;
+};
+
+/// h = e3^T R_G_O^T (p_G_f - p_G_O) of the clone T_G_I (m), with optional
+/// Jacobians w.r.t. the clone error [dtheta; dp] (R = R_hat Exp(dtheta),
+/// p = p_hat + dp) and an additive error of p_G_f:
+///   d h / d clone = e3^T R_I_O^T [skew(p_I_f), -R_G_I^T],  d h / d p_G_f = e3^T R_I_O^T R_G_I^T,
+/// with p_I_f = R_G_I^T (p_G_f - p_G_I). horizontal_m (optional) receives the
+/// distance of the feature from O's origin within O's xy plane.
+double groundHeight(const Pose& T_G_I, const Pose& T_I_O, const Vec3& p_G_f, Mat16* d_h_d_clone = nullptr,
+                    Mat13* d_h_d_p_G_f = nullptr, double* horizontal_m = nullptr);
+
+/// sigma_h(d) of GroundFeatureOptions (m).
+double groundHeightSigma(const GroundFeatureOptions& options, double horizontal_m);
+
+/// One ground row, whitened: multiplied by `weight` = the bearings' sigma
+/// over sigma_h, so that it has the bearings' noise.
+struct GroundRow {
+  int observation = -1;  ///< index of the clone's observation the row belongs to
+  double r = 0.0;        ///< weight (0 - h), at the residual poses
+  Mat16 H_x = Mat16::Zero();  ///< weight d h / d clone, at the Jacobian poses
+  Mat13 H_f = Mat13::Zero();  ///< weight d h / d p_G_f
+  double height_m = 0.0;      ///< h, unweighted
+  double sigma_m = 0.0;       ///< sigma_h
+};
+
+/// The ground row of a triangulated feature, or false when it is not a
+/// ground point by GroundFeatureOptions (too high or too far at the
+/// observation nearest to it horizontally). `observations` hold the residual
+/// poses; `T_G_I_jacobian` (optional, same size) the poses the Jacobians are
+/// taken at (first estimates, as for the bearings). `sigma_bearing` is the
+/// bearings' noise in normalized units.
+bool groundRow(const std::vector<CloneObservation>& observations, const std::vector<Pose>* T_G_I_jacobian,
+               const Pose& T_I_O, const Vec3& p_G_f, const GroundFeatureOptions& options, double sigma_bearing,
+               GroundRow* out);
+
+}  // namespace skidvio

@@ -1,0 +1,83 @@
+// Ground features give a monocular VIO its scale (filter/ground_feature.h,
+// docs/msckf_update.md "Ground features"). With an accelerometer 25x noisier
+// than the built-in one and no wheels, the camera and the IMU alone get the
+// path's length wrong by tens of percent (docs/robots.md "Session 16": 1.55-2.01
+// on paper-loop); with the camera's known height over ground points, the
+// length comes within a few percent. The scale is measured as the sum of
+// |displacement| over 5 s windows, estimate over truth.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/config_file.h"
+#include "support/temp_dir.h"
+#include "tools/run/dataset_runner.h"
+#include "tools/sim/dataset_export.h"
+#include "tools/sim/simulator.h"
+
+using namespace skidvio;
+
+namespace {
+
+/// The position of the truth (T_G_O) nearest in time to t.
+Vec3 truthAt(const std::vector<StampedPose>& truth, TimeNs t) {
+  const auto it = std::lower_bound(truth.begin(), truth.end(), t,
+                                   [](const StampedPose& s, TimeNs value) { return s.t_ns < value; });
+  if (it == truth.end()) return truth.back().T.p;
+  if (it == truth.begin()) return it->T.p;
+  return (t - std::prev(it)->t_ns < it->t_ns - t) ? std::prev(it)->T.p : it->T.p;
+}
+
+struct ScaleRun {
+  double scale = 0.0;  ///< path length over 5 s windows, estimate / truth
+  long ground_rows = 0;
+};
+
+ScaleRun runVio(std::uint64_t seed, bool ground_features) {
+  SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  robot.robot.imu.accelerometer_noise_density *= 25.0;
+  robot.robot.imu.accelerometer_random_walk *= 25.0;
+  const sim::SimulatorOptions scenario = sim::builtinScenario("short");
+  const test::TempDir dir;
+  const std::filesystem::path dataset = dir.path() / "data";
+  const sim::SimulatedData data = sim::simulate(robot.robot, scenario, seed);
+  sim::writeSimulatedDataset(data, dataset);
+  sim::writeSimulationConfig(robot, scenario, seed, dataset);
+  const RunConfig config = loadRunConfig(
+      (dataset / "config.yaml").string(),
+      {"filter.use_wheels=false", std::string("filter.msckf.ground_features.enabled=") + (ground_features ? "true" : "false")});
+  std::vector<std::pair<TimeNs, Vec3>> path;
+  RunCallbacks callbacks;
+  callbacks.on_keyframe = [&](const KeyframeEstimate& e) { path.emplace_back(e.t_ns, e.T_G_O.p); };
+  ScaleRun out;
+  out.ground_rows = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks).counters.msckf_ground_rows;
+  double estimated = 0.0, truth = 0.0;
+  std::size_t start = 0;
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    if (path[k].first - path[start].first < fromSeconds(5.0)) continue;
+    estimated += (path[k].second - path[start].second).norm();
+    truth += (truthAt(data.groundtruth, path[k].first) - truthAt(data.groundtruth, path[start].first)).norm();
+    start = k;
+  }
+  REQUIRE(truth > 10.0);
+  out.scale = estimated / truth;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("ground features hold the scale of a monocular VIO with a noisy accelerometer", "[estimator][ground]") {
+  for (const std::uint64_t seed : {71u, 72u}) {
+    const ScaleRun without = runVio(seed, false);
+    const ScaleRun with = runVio(seed, true);
+    WARN("seed " << seed << ": path scale " << without.scale << " without ground rows, " << with.scale << " with "
+                 << with.ground_rows);
+    CHECK(without.ground_rows == 0);
+    CHECK(with.ground_rows > 100);
+    CHECK(std::abs(with.scale - 1.0) < 0.05);
+    CHECK(std::abs(with.scale - 1.0) < 0.5 * std::abs(without.scale - 1.0));
+  }
+}
