@@ -37,6 +37,8 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     m.readPositive("max_reprojection_error", o.msckf.triangulation.max_reprojection_error);
     m.readNonNegative("fej_max_discrepancy_sigma", o.msckf.fej_max_discrepancy_sigma);
     m.read("fej_reset_correction_m", o.msckf.fej_reset_correction_m);
+    m.readNonNegative("low_parallax_depth_m", o.msckf.low_parallax_depth_m);
+    m.readNonNegative("low_parallax_max_travel_m", o.msckf.low_parallax_max_travel_m);
     ConfigReader gf = m.child("ground_features");
     GroundFeatureOptions& g = o.msckf.ground;
     gf.read("enabled", g.enabled);
@@ -187,6 +189,10 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
             "pixel sigmas between first-estimate and current projections above which a track drops FEJ, 0 = no check");
   out.write("fej_reset_correction_m", o.msckf.fej_reset_correction_m,
             "m: clones corrected more get their first estimate moved, nullspace kept; < 0 = never, 0 = always");
+  out.write("low_parallax_depth_m", o.msckf.low_parallax_depth_m,
+            "m: tracks without parallax are used at this depth along their anchor bearing (rotation only); 0 = dropped");
+  out.write("low_parallax_max_travel_m", o.msckf.low_parallax_max_travel_m,
+            "m: only when the IMU moved at most this between the track's clones (turning in place, standing)");
   out.beginSection("ground_features");
   out.write("enabled", o.msckf.ground.enabled, "a height row for ground points near the robot (metric scale)");
   out.write("max_height_m", o.msckf.ground.max_height_m, "m, |height| in the nearest clone's odometer frame");

@@ -8,6 +8,22 @@
 #include "filter/msckf_feature_jacobian.h"
 
 namespace skidvio {
+namespace {
+
+// The point depth_m along the bearing of `anchor` (normalized xy in its camera).
+Vec3 farPointOnBearing(const CloneObservation& anchor, const Pose& T_I_C, double depth_m) {
+  const Vec3 bearing_C = Vec3(anchor.xy.x(), anchor.xy.y(), 1.0).normalized();
+  return (anchor.T_G_I * T_I_C) * (depth_m * bearing_C);
+}
+
+// The largest distance of a clone (IMU position) from the first of the track, m.
+double largestTravel(const std::vector<CloneObservation>& obs) {
+  double travel = 0.0;
+  for (const CloneObservation& o : obs) travel = std::max(travel, (o.T_G_I.p - obs.front().T_G_I.p).norm());
+  return travel;
+}
+
+}  // namespace
 
 MsckfUpdater::MsckfUpdater(const MsckfOptions& options, const Pose& T_I_C, double focal_px, const Pose& T_I_O)
     : options_(options), T_I_C_(T_I_C), T_I_O_(T_I_O), sigma_normalized_(options.pixel_sigma / focal_px) {}
@@ -102,17 +118,26 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
       continue;
     }
     const TriangulationResult tri = triangulateFeature(obs, T_I_C_, options_.triangulation, 0, &work_.triangulation);
-    if (!tri.ok()) {
+    // A track without parallax still tells the rotation between its clones.
+    const bool low_parallax = !tri.ok() && options_.low_parallax_depth_m > 0.0 &&
+                              (tri.status == TriangulationStatus::kIllConditioned ||
+                               tri.status == TriangulationStatus::kInsufficientBaseline ||
+                               tri.status == TriangulationStatus::kTooFar) &&
+                              largestTravel(obs) <= options_.low_parallax_max_travel_m;
+    if (!tri.ok() && !low_parallax) {
       ++stats.triangulation_failed;
       continue;
     }
+    const Vec3 p_G_f =
+        low_parallax ? farPointOnBearing(obs[static_cast<std::size_t>(tri.anchor_index)], T_I_C_, options_.low_parallax_depth_m)
+                     : tri.p_G_f;
     FeatureJacobian fj;
     // FEJ only where the first estimates still describe the track's geometry.
     const bool fej_valid =
         options_.use_fej && (options_.fej_max_discrepancy_sigma <= 0.0 ||
-                             fejProjectionDiscrepancy(obs, fej, T_I_C_, tri.p_G_f, tri.anchor_index) <=
+                             fejProjectionDiscrepancy(obs, fej, T_I_C_, p_G_f, tri.anchor_index) <=
                                  options_.fej_max_discrepancy_sigma * sigma_normalized_);
-    if (!computeFeatureJacobian(obs, T_I_C_, tri.p_G_f, &fj, fej_valid ? &fej : nullptr)) {
+    if (!computeFeatureJacobian(obs, T_I_C_, p_G_f, &fj, fej_valid ? &fej : nullptr)) {
       ++stats.triangulation_failed;
       continue;
     }
@@ -121,8 +146,9 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     // fit (not on the ground after all: a wall's foot, a stone) keeps its
     // bearings: it is gated again without the row.
     GroundRow ground;
-    const bool ground_point = options_.ground.enabled && groundRow(obs, fej_valid ? &fej : nullptr, T_I_O_, tri.p_G_f,
-                                                                   options_.ground, sigma_normalized_, &ground);
+    const bool ground_point = options_.ground.enabled && !low_parallax &&
+                              groundRow(obs, fej_valid ? &fej : nullptr, T_I_O_, p_G_f, options_.ground,
+                                        sigma_normalized_, &ground);
     if (ground_point) appendGroundRow(ground, &fj);
     bool passed = gate(fj, columns, P_clones);
     if (!passed && ground_point) {
@@ -154,6 +180,7 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     total_rows += rows_o;
     ++stats.used;
     if (fj.hasGroundRow()) ++stats.ground_rows;
+    if (low_parallax) ++stats.low_parallax;
   }
   stats.rows = total_rows;
   if (total_rows == 0) return stats;

@@ -51,6 +51,17 @@ struct MsckfOptions {
   /// crossover measured with bench_estimator. Not a config key.
   double stacked_rows_fraction = 1.0;
   TriangulationOptions triangulation;
+  /// Low-parallax tracks of a robot that turns in place or stands
+  /// (triangulation ill-conditioned, too far for its baseline or beyond
+  /// max_depth, and the IMU moved at most low_parallax_max_travel_m between
+  /// the track's clones) are used at low_parallax_depth_m along their anchor
+  /// bearing instead of dropped (m); 0 = dropped. The feature is eliminated
+  /// all the same: with the clones hardly moving, its depth error lies in the
+  /// span of H_f, and what the track adds is the rotation between its clones
+  /// (docs/msckf_update.md "Low-parallax tracks"). Config keys
+  /// `filter.msckf.low_parallax_depth_m`, `filter.msckf.low_parallax_max_travel_m`.
+  double low_parallax_depth_m = 0.0;
+  double low_parallax_max_travel_m = 0.1;
   /// Ground points near the robot get a height row (ground_feature.h); the
   /// estimator sets T_I_O. Config keys `filter.msckf.ground_features.*`.
   GroundFeatureOptions ground;
@@ -66,6 +77,7 @@ struct MsckfStats {
   int used = 0;                   ///< features in the update
   int ground_rows = 0;            ///< of them, features with a ground row (ground_feature.h)
   int ground_rejected = 0;        ///< ground rows the gate refused (the features then went without)
+  int low_parallax = 0;           ///< of the used, features placed at low_parallax_depth_m
   int rows = 0;                   ///< projected rows of the used features (sum of 2n - 3, + 1 with a ground row)
   bool update_ok = true;          ///< false when the state rejected the update
   UpdateResult state_update;      ///< what State::update(Information) did (describe() for the event)

@@ -439,3 +439,87 @@ TEST_CASE("Re-linearized clones gain no information along global yaw and transla
   }
   CHECK(relativeGainAlong(cloneInformationGain(prior, reset), cloneNullspaceAtFirstEstimates(prior)) < 1e-7);
 }
+
+TEST_CASE("low-parallax tracks of a turn in place correct the clones' rotations", "[msckf][low_parallax]") {
+  // Eight clones turning in place, 6 deg apart, the camera 0.12 m ahead of
+  // the IMU: 5-15 m away the baseline is far too short to triangulate. The
+  // filter's clones drift in rotation by 2 mrad per clone (a random walk, as
+  // the state's propagation noise between clones allows: 1 mrad); the
+  // observations are exact.
+  std::mt19937 rng(68);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Pose T_I_C = test::forwardCameraExtrinsics();
+  std::vector<Pose> truth, estimate;
+  Vec3 drift = Vec3::Zero();
+  for (int k = 0; k < 8; ++k) {
+    truth.emplace_back(Exp(Vec3(0.0, 0.0, 0.1 * k)), Vec3(1.0, 2.0, 0.3));
+    estimate.emplace_back(truth.back().R * Exp(drift), truth.back().p);
+    drift += 0.001 * Vec3(n(rng), n(rng), n(rng));
+  }
+  std::vector<TimeNs> times;
+  const State state = test::stateWithClones(estimate, &times);
+  std::vector<FeatureTrack> tracks;
+  std::uniform_real_distribution<double> u(-1.0, 1.0), depth(5.0, 15.0);
+  for (int i = 0; i < 30; ++i) {
+    // Seen by 4 consecutive clones, inside their field of view.
+    const int k0 = i % 5;
+    const std::vector<Pose> seen(truth.begin() + k0, truth.begin() + k0 + 4);
+    Vec3 p_G_f;
+    do {
+      const double z = depth(rng);
+      p_G_f = (seen[2] * T_I_C) * Vec3(0.3 * z * u(rng), 0.3 * z * u(rng), z);
+    } while (!test::visibleInAll(seen, T_I_C, p_G_f));
+    FeatureTrack track;
+    track.id = i;
+    for (const CloneObservation& o : test::observe(seen, T_I_C, p_G_f)) track.xy.push_back(o.xy);
+    track.clone_times.assign(times.begin() + k0, times.begin() + k0 + 4);
+    tracks.push_back(track);
+  }
+  // The relative rotation error of each clone against the first (global yaw is unobservable).
+  const auto relative_error = [&](const State& s) {
+    double worst = 0.0;
+    const Mat3 R0 = s.clone(times.front()).T_G_I.R;
+    for (std::size_t k = 1; k < times.size(); ++k) {
+      const Mat3 R_est = R0.transpose() * s.clone(times[k]).T_G_I.R;
+      const Mat3 R_true = truth.front().R.transpose() * truth[k].R;
+      worst = std::max(worst, Log(R_true.transpose() * R_est).norm());
+    }
+    return worst;
+  };
+  MsckfOptions options;
+  options.ground.enabled = false;
+  options.chi2_multiplier = 100.0;  // the clones start far off: keep every track
+  State dropped = state;
+  const MsckfStats none = MsckfUpdater(options, T_I_C, kFocalPx).update(dropped, tracks);
+  CHECK(none.used == 0);
+  CHECK(none.triangulation_failed == 30);
+
+  options.low_parallax_depth_m = 20.0;
+  State used = state;
+  const MsckfStats stats = MsckfUpdater(options, T_I_C, kFocalPx).update(used, tracks);
+  REQUIRE(stats.update_ok);
+  CHECK(stats.used == 30);
+  CHECK(stats.low_parallax == 30);
+  const double before = relative_error(state), after = relative_error(used);
+  WARN("relative rotation error " << before << " -> " << after << " rad");
+  CHECK(before > 0.003);
+  // One update halves it (1 px bearings against a 1 mrad-per-clone prior:
+  // measured 0.0036 -> 0.0018 rad).
+  CHECK(after < 0.6 * before);
+  // Only for clones that hardly move: the same tracks in a window whose
+  // clones are 5 cm apart (15 cm over a track, above low_parallax_max_travel_m)
+  // are dropped.
+  std::vector<Pose> moving = estimate;
+  for (std::size_t k = 0; k < moving.size(); ++k) moving[k].p += Vec3(0.05 * static_cast<double>(k), 0.0, 0.0);
+  std::vector<TimeNs> moving_times;
+  State moving_state = test::stateWithClones(moving, &moving_times);
+  REQUIRE(moving_times == times);
+  CHECK(MsckfUpdater(options, T_I_C, kFocalPx).update(moving_state, tracks).used == 0);
+  // The depth the tracks are placed at does not matter: it is eliminated.
+  for (const double depth_m : {8.0, 1000.0}) {
+    options.low_parallax_depth_m = depth_m;
+    State other = state;
+    REQUIRE(MsckfUpdater(options, T_I_C, kFocalPx).update(other, tracks).used == 30);
+    CHECK(boxminus(other, used).cwiseAbs().maxCoeff() < 0.02 * (after + before));
+  }
+}
