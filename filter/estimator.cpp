@@ -646,6 +646,7 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
     counters_.msckf_gated_out += msckf.gated_out;
     counters_.msckf_ground_rows += msckf.ground_rows;
     counters_.msckf_ground_rejected += msckf.ground_rejected;
+    counters_.msckf_low_parallax += msckf.low_parallax;
     counters_.msckf_triangulation_failed += msckf.triangulation_failed;
     if (!msckf.update_ok) {
       ++counters_.update_failures;

@@ -100,6 +100,7 @@ struct EstimatorCounters {
   long xi_releases = 0;          ///< terrain changes: xi's covariance re-inflated
   long msckf_features_used = 0, msckf_gated_out = 0, msckf_triangulation_failed = 0;
   long msckf_ground_rows = 0, msckf_ground_rejected = 0;  ///< features with a ground row, rows the gate refused
+  long msckf_low_parallax = 0;   ///< features used as low-parallax tracks (msckf.low_parallax_depth_m)
   long undistort_failed = 0;
   long camera_blackouts = 0;     ///< times the camera went silent longer than camera_timeout_s
   long frozen_frames = 0;        ///< keyframe frames identical to the previous keyframe's while moving, used without features

@@ -1,9 +1,10 @@
 #pragma once
 /// The MSCKF visual update of one keyframe (DESIGN.md section 8,
 /// docs/msckf_update.md): for each selected feature track, triangulate,
-/// build its residual and Jacobians, eliminate the feature (left-nullspace
-/// projection, in normal-equation form: feature_elimination.h), chi-square
-/// gate; apply one EKF update of the survivors: from their stacked rows
+/// build its residual and Jacobians (a ground point near the robot adds its
+/// height row, ground_feature.h), chi-square gate, eliminate the feature
+/// (left-nullspace projection, in normal-equation form:
+/// feature_elimination.h); apply one EKF update of the survivors: from their stacked rows
 /// (State::update) while these are fewer than the clone columns, else from
 /// their summed normal equations (State::updateInformation).
 #include <vector>

@@ -91,7 +91,8 @@ std::string runReportMarkdown(const RunSummary& s, const KeyframeCost& cost,
       << " rejected by the gate, " << c.manifold_reanchors << " re-anchorings |\n"
       << "| MSCKF features | " << c.msckf_features_used << " used, " << c.msckf_gated_out << " gated out, "
       << c.msckf_triangulation_failed << " not triangulated, " << c.msckf_ground_rows << " with a ground row ("
-      << c.msckf_ground_rejected << " ground rows refused by the gate) |\n"
+      << c.msckf_ground_rejected << " ground rows refused by the gate), " << c.msckf_low_parallax
+      << " low-parallax |\n"
       << "| faults | " << c.imu_gaps << " IMU gaps (" << c.keyframes_deferred << " keyframes deferred), "
       << c.camera_blackouts << " camera blackouts, " << c.frozen_frames << " frozen camera frames, "
       << c.update_failures << " failed updates, " << c.covariance_resets << " filter resets |\n"
