@@ -83,6 +83,8 @@ TEST_CASE("cli: simulate, run and eval a short run", "[cli]") {
   CHECK_THAT(json, Catch::Contains("\"rmse\""));
   const std::string report = dir.read("R/report.md");
   CHECK_THAT(report, Catch::Contains("ATE (pos-yaw aligned)"));
+  // The built-in robot's camera: 0.10 m over the IMU, the IMU 0.20 m over O.
+  CHECK_THAT(report, Catch::Contains("| ground rows | on: the camera is 0.300 m above the ground plane"));
   const std::size_t keyframes = readLines(dir.path() / "R" / "trajectory.tum").size();
   CHECK(keyframes > 50);
 

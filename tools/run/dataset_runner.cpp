@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <optional>
+#include <type_traits>
 
 #include "frontend/image_loader.h"
 #include "core/error.h"
@@ -85,6 +86,10 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
                    const RunCallbacks& callbacks) {
   RunSummary summary;
   summary.camera_used = resolveCameraSource(dataset, source, config);
+  summary.ground_rows = std::is_same_v<AnyEstimator, Estimator> && summary.camera_used != CameraSource::kNone &&
+                        config.filter.msckf.ground.enabled;
+  const RobotConfig& robot = config.base.robot;
+  summary.camera_over_ground_m = (robot.T_I_O.inverse() * robot.camera.T_I_C).p.z();
   SensorPipelineOf<AnyEstimator> pipeline(config, feedOf(summary.camera_used),
                                           {callbacks.on_keyframe, callbacks.on_imu_pose, {}});
   TimeOrderedQueue queue(queueOptionsFor(config));

@@ -32,6 +32,11 @@ struct RunProgress {
 
 struct RunSummary {
   CameraSource camera_used = CameraSource::kNone;
+  /// The filter used ground rows (filter.msckf.ground_features): then the
+  /// camera's height over the odometer frame's ground plane, from T_I_O and
+  /// T_I_C (m), which the rows take as exact (docs/msckf_update.md "Limits").
+  bool ground_rows = false;
+  double camera_over_ground_m = 0.0;
   /// RunCallbacks::should_stop ended the run early: the outputs cover the
   /// data up to data_duration_s only.
   bool interrupted = false;

@@ -50,7 +50,12 @@ std::string runReportMarkdown(const RunSummary& s, const KeyframeCost& cost,
   out << "## Data\n\n"
       << "| | |\n| --- | --- |\n"
       << "| duration | " << s.data_duration_s << " s |\n"
-      << "| camera input | " << camera << " |\n"
+      << "| camera input | " << camera << " |\n";
+  if (s.ground_rows)
+    out << "| ground rows | on: the camera is " << s.camera_over_ground_m
+        << " m above the ground plane of the odometer frame (T_I_O, T_I_C); the rows take this as exact, an error "
+           "of 1 cm is a scale error of 1 cm over this height |\n";
+  out
       << "| IMU / wheel / camera samples | " << c.imu_samples << " / " << c.wheel_samples << " / " << c.frames << " |\n"
       << "| dropped by the readers (dup./out of order/jumped ahead) | " << s.imu_stats.dropped() << " IMU, " << s.wheel_stats.dropped()
       << " wheel, " << s.camera_stats.dropped() << " camera |\n"
