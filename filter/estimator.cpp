@@ -9,6 +9,7 @@
 #include "core/sample_window.h"
 #include "filter/camera_time_offset.h"
 #include "filter/feature_elimination.h"
+#include "filter/ground_feature.h"
 
 namespace skidvio {
 namespace {
@@ -74,6 +75,15 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
     msckf.use_fej = options_.propagation.use_fej;  // linearize as the propagation does
+    const double camera_over_ground_m = cameraOverGround(calib_.T_I_O, calib_.T_I_C);
+    if (msckf.ground.enabled && camera_over_ground_m < kMinCameraOverGroundM) {
+      msckf.ground.enabled = false;
+      std::ostringstream msg;
+      msg << "ground rows off: the camera is " << camera_over_ground_m
+          << " m above the odometer frame's ground plane (T_I_O, T_I_C), less than " << kMinCameraOverGroundM
+          << " m; check T_I_O";
+      event(0, msg.str());
+    }
     msckf_ = std::make_unique<MsckfUpdater>(msckf, calib_.T_I_C, calib_.camera->intrinsics().fx, calib_.T_I_O);
   }
   if (options_.max_clones < 2) throw std::invalid_argument("estimator: max_clones must be at least 2");

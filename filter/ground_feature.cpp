@@ -23,6 +23,8 @@ double groundHeight(const Pose& T_G_I, const Pose& T_I_O, const Vec3& p_G_f, Mat
   return p_O_f.z();
 }
 
+double cameraOverGround(const Pose& T_I_O, const Pose& T_I_C) { return (T_I_O.inverse() * T_I_C).p.z(); }
+
 double groundHeightSigma(const GroundFeatureOptions& o, double horizontal_m) {
   const double d = horizontal_m;
   const double slope = o.sigma_slope * d;

@@ -53,6 +53,14 @@ struct GroundFeatureOptions {
   double sigma_curvature = 0.002;
 };
 
+/// The camera's height over the ground plane of the odometer frame O (the
+/// z of p_O_C, from T_I_O and T_I_C), m: the height the rows take as exact.
+double cameraOverGround(const Pose& T_I_O, const Pose& T_I_C);
+/// Below this the calibration cannot be a ground robot's camera (a T_I_O
+/// with O above the camera, a sign error): the estimator turns the rows off
+/// and says so.
+constexpr double kMinCameraOverGroundM = 0.05;
+
 /// h = e3^T R_G_O^T (p_G_f - p_G_O) of the clone T_G_I (m), with optional
 /// Jacobians w.r.t. the clone error [dtheta; dp] (R = R_hat Exp(dtheta),
 /// p = p_hat + dp) and an additive error of p_G_f:

@@ -81,3 +81,25 @@ TEST_CASE("ground features hold the scale of a monocular VIO with a noisy accele
     CHECK(std::abs(with.scale - 1.0) < 0.5 * std::abs(without.scale - 1.0));
   }
 }
+
+TEST_CASE("a calibration that puts the camera under the ground turns the ground rows off, and says so",
+          "[estimator][ground]") {
+  // T_I_O with the odometer frame 0.2 m above the IMU: the built-in camera
+  // (0.1 m above the IMU) is then 0.1 m under the ground plane.
+  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  sim::SimulatorOptions scenario = sim::builtinScenario("short");
+  scenario.max_duration_s = 20.0;
+  const test::TempDir dir;
+  const std::filesystem::path dataset = dir.path() / "data";
+  sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, 73), dataset);
+  sim::writeSimulationConfig(robot, scenario, 73, dataset);
+  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(),
+                                         {"T_I_O=[[1,0,0,-0.05],[0,1,0,0],[0,0,1,0.2],[0,0,0,1]]"});
+  const RunSummary summary = runDataset(dataset.string(), config, CameraSource::kAuto, {});
+  CHECK(summary.counters.msckf_ground_rows == 0);
+  CHECK_FALSE(summary.ground_rows);
+  CHECK(summary.camera_over_ground_m == Approx(-0.1).margin(1e-9));
+  bool said = false;
+  for (const HealthEvent& e : summary.events) said |= e.what.find("ground rows off") != std::string::npos;
+  CHECK(said);
+}

@@ -6,6 +6,7 @@
 
 #include "frontend/image_loader.h"
 #include "core/error.h"
+#include "filter/ground_feature.h"
 #include "tools/run/sensor_pipeline.h"
 #include "tools/run/thread_cpu_clock.h"
 #ifdef SKIDVIO_HAVE_CERES
@@ -86,10 +87,9 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
                    const RunCallbacks& callbacks) {
   RunSummary summary;
   summary.camera_used = resolveCameraSource(dataset, source, config);
+  summary.camera_over_ground_m = cameraOverGround(config.base.robot.T_I_O, config.base.robot.camera.T_I_C);
   summary.ground_rows = std::is_same_v<AnyEstimator, Estimator> && summary.camera_used != CameraSource::kNone &&
-                        config.filter.msckf.ground.enabled;
-  const RobotConfig& robot = config.base.robot;
-  summary.camera_over_ground_m = (robot.T_I_O.inverse() * robot.camera.T_I_C).p.z();
+                        config.filter.msckf.ground.enabled && summary.camera_over_ground_m >= kMinCameraOverGroundM;
   SensorPipelineOf<AnyEstimator> pipeline(config, feedOf(summary.camera_used),
                                           {callbacks.on_keyframe, callbacks.on_imu_pose, {}});
   TimeOrderedQueue queue(queueOptionsFor(config));
