@@ -75,11 +75,10 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
     if (!calib_.camera) throw std::invalid_argument("estimator: the camera is enabled but no camera model was given");
     MsckfOptions msckf = options_.msckf;
     msckf.use_fej = options_.propagation.use_fej;  // linearize as the propagation does
-    const double camera_over_ground_m = cameraOverGround(calib_.T_I_O, calib_.T_I_C);
-    if (msckf.ground.enabled && camera_over_ground_m < kMinCameraOverGroundM) {
+    if (msckf.ground.enabled && !groundRowsApply(msckf.ground, calib_.T_I_O, calib_.T_I_C)) {
       msckf.ground.enabled = false;
       std::ostringstream msg;
-      msg << "ground rows off: the camera is " << camera_over_ground_m
+      msg << "ground rows off: the camera is " << cameraOverGround(calib_.T_I_O, calib_.T_I_C)
           << " m above the odometer frame's ground plane (T_I_O, T_I_C), less than " << kMinCameraOverGroundM
           << " m; check T_I_O";
       event(0, msg.str());

@@ -25,6 +25,10 @@ double groundHeight(const Pose& T_G_I, const Pose& T_I_O, const Vec3& p_G_f, Mat
 
 double cameraOverGround(const Pose& T_I_O, const Pose& T_I_C) { return (T_I_O.inverse() * T_I_C).p.z(); }
 
+bool groundRowsApply(const GroundFeatureOptions& options, const Pose& T_I_O, const Pose& T_I_C) {
+  return options.enabled && cameraOverGround(T_I_O, T_I_C) >= kMinCameraOverGroundM;
+}
+
 double groundHeightSigma(const GroundFeatureOptions& o, double horizontal_m) {
   const double d = horizontal_m;
   const double slope = o.sigma_slope * d;

@@ -45,7 +45,7 @@ struct GroundFeatureOptions {
   double max_distance_m = 15.0;
   /// sigma_h(d)^2 = sigma_m^2 + (sigma_slope d)^2 + (sigma_curvature d^2 / 2)^2:
   /// ground roughness (m), the ground's tilt against the robot's (rad), its
-  /// curvature (1/m). A quarter of these (0.0005, 0.002) lowered the drawn
+  /// curvature (1/m). A tighter terrain (0.002, 0.0005) lowered the drawn
   /// robots' drift a little further but put fewer alphas inside 3 sigma on
   /// `hills`; 4x the curvature (0.01, 0.01, 4 m) gave less.
   double sigma_m = 0.02;
@@ -60,6 +60,10 @@ double cameraOverGround(const Pose& T_I_O, const Pose& T_I_C);
 /// with O above the camera, a sign error): the estimator turns the rows off
 /// and says so.
 constexpr double kMinCameraOverGroundM = 0.05;
+/// Whether the rows are used: enabled, and the camera at least
+/// kMinCameraOverGroundM over the ground plane (the estimator and the run
+/// report ask the same).
+bool groundRowsApply(const GroundFeatureOptions& options, const Pose& T_I_O, const Pose& T_I_C);
 
 /// h = e3^T R_G_O^T (p_G_f - p_G_O) of the clone T_G_I (m), with optional
 /// Jacobians w.r.t. the clone error [dtheta; dp] (R = R_hat Exp(dtheta),

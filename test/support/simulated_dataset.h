@@ -12,16 +12,22 @@
 
 namespace skidvio::test {
 
+/// Simulates `robot` on `options` with `seed` into `dataset` (the data and
+/// the config.yaml of that robot); returns the data (its truth).
+inline sim::SimulatedData writeDataset(const SkidvioConfig& robot, const sim::SimulatorOptions& options,
+                                       std::uint64_t seed, const std::filesystem::path& dataset) {
+  sim::SimulatedData data = sim::simulate(robot.robot, options, seed);
+  sim::writeSimulatedDataset(data, dataset);
+  sim::writeSimulationConfig(robot, options, seed, dataset);
+  return data;
+}
+
 /// Simulates `scenario` with `seed` into `dataset`; returns the data (its
 /// truth) for the test to compare with.
 inline sim::SimulatedData writeBuiltinDataset(const std::filesystem::path& dataset, const std::string& scenario,
                                               std::uint64_t seed) {
   const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  const sim::SimulatorOptions options = sim::builtinScenario(scenario);
-  sim::SimulatedData data = sim::simulate(robot.robot, options, seed);
-  sim::writeSimulatedDataset(data, dataset);
-  sim::writeSimulationConfig(robot, options, seed, dataset);
-  return data;
+  return writeDataset(robot, sim::builtinScenario(scenario), seed, dataset);
 }
 
 }  // namespace skidvio::test

@@ -13,10 +13,9 @@
 #include <vector>
 
 #include "core/config_file.h"
+#include "support/simulated_dataset.h"
 #include "support/temp_dir.h"
 #include "tools/run/dataset_runner.h"
-#include "tools/sim/dataset_export.h"
-#include "tools/sim/simulator.h"
 
 using namespace skidvio;
 
@@ -43,9 +42,7 @@ ScaleRun runVio(std::uint64_t seed, bool ground_features) {
   const sim::SimulatorOptions scenario = sim::builtinScenario("short");
   const test::TempDir dir;
   const std::filesystem::path dataset = dir.path() / "data";
-  const sim::SimulatedData data = sim::simulate(robot.robot, scenario, seed);
-  sim::writeSimulatedDataset(data, dataset);
-  sim::writeSimulationConfig(robot, scenario, seed, dataset);
+  const sim::SimulatedData data = test::writeDataset(robot, scenario, seed, dataset);
   const RunConfig config = loadRunConfig(
       (dataset / "config.yaml").string(),
       {"filter.use_wheels=false", std::string("filter.msckf.ground_features.enabled=") + (ground_features ? "true" : "false")});
@@ -91,8 +88,7 @@ TEST_CASE("a calibration that puts the camera under the ground turns the ground 
   scenario.max_duration_s = 20.0;
   const test::TempDir dir;
   const std::filesystem::path dataset = dir.path() / "data";
-  sim::writeSimulatedDataset(sim::simulate(robot.robot, scenario, 73), dataset);
-  sim::writeSimulationConfig(robot, scenario, 73, dataset);
+  test::writeDataset(robot, scenario, 73, dataset);
   const RunConfig config = loadRunConfig((dataset / "config.yaml").string(),
                                          {"T_I_O=[[1,0,0,-0.05],[0,1,0,0],[0,0,1,0.2],[0,0,0,1]]"});
   const RunSummary summary = runDataset(dataset.string(), config, CameraSource::kAuto, {});

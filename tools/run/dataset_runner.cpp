@@ -87,9 +87,10 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
                    const RunCallbacks& callbacks) {
   RunSummary summary;
   summary.camera_used = resolveCameraSource(dataset, source, config);
-  summary.camera_over_ground_m = cameraOverGround(config.base.robot.T_I_O, config.base.robot.camera.T_I_C);
+  const RobotConfig& robot = config.base.robot;
+  summary.camera_over_ground_m = cameraOverGround(robot.T_I_O, robot.camera.T_I_C);
   summary.ground_rows = std::is_same_v<AnyEstimator, Estimator> && summary.camera_used != CameraSource::kNone &&
-                        config.filter.msckf.ground.enabled && summary.camera_over_ground_m >= kMinCameraOverGroundM;
+                        groundRowsApply(config.filter.msckf.ground, robot.T_I_O, robot.camera.T_I_C);
   SensorPipelineOf<AnyEstimator> pipeline(config, feedOf(summary.camera_used),
                                           {callbacks.on_keyframe, callbacks.on_imu_pose, {}});
   TimeOrderedQueue queue(queueOptionsFor(config));
