@@ -438,6 +438,10 @@ StateInit Estimator::makeStateInit(const InitialState& init) {
   }
   s.use_camera_time_offset = options_.use_camera && options_.camera_time_offset.estimate;
   s.P_camera_time_offset = options_.camera_time_offset.sigma_s * options_.camera_time_offset.sigma_s;
+  const GroundFeatureOptions& ground = options_.msckf.ground;
+  s.use_ground_offset = options_.use_camera && ground.estimate_offset &&
+                        groundRowsApply(ground, calib_.T_I_O, calib_.T_I_C);
+  s.P_ground_offset = ground.offset_sigma_m * ground.offset_sigma_m;
   // The window holds max_clones + 1 clones between augmentation and
   // marginalization: its covariance storage once, not per keyframe.
   s.reserve_clones = options_.max_clones + 1;
@@ -649,6 +653,11 @@ void Estimator::processKeyframe(const PendingKeyframe& p) {
   const bool window_full = static_cast<int>(state_->clones().size()) > options_.max_clones;
   const TimeNs oldest = state_->clones().begin()->first;
   if (window_full) features_.takeObservedAt(oldest, &tracks);
+  if (state_->hasGroundOffset() && t > last_keyframe_ns_) {
+    // z_O_ground's random walk since the last keyframe (the ground changes: grass, load).
+    const double walk = options_.msckf.ground.offset_walk_m_per_sqrt_s;
+    state_->addProcessNoise(state_->groundOffsetBlock(), VecX::Constant(1, walk * walk * toSeconds(t - last_keyframe_ns_)));
+  }
   if (msckf_ && !tracks.empty()) {
     msckf = msckf_->update(*state_, tracks);
     counters_.msckf_features_used += msckf.used;
@@ -717,6 +726,11 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
     e.camera_time_offset_sigma_s =
         std::sqrt(std::max(0.0, P(state_->cameraTimeOffsetBlock().offset, state_->cameraTimeOffsetBlock().offset)));
   }
+  if (state_->hasGroundOffset()) {
+    const int i = state_->groundOffsetBlock().offset;
+    e.ground_offset_m = state_->groundOffset();
+    e.ground_offset_sigma_m = std::sqrt(std::max(0.0, P(i, i)));
+  }
   return e;
 }
 
@@ -734,6 +748,7 @@ void Estimator::checkHealthAndRecover(TimeNs t_ns) {
     s.imu = state_->imu();
     s.xi = state_->xi();
     if (std::isfinite(state_->cameraTimeOffset())) s.camera_time_offset_s = state_->cameraTimeOffset();
+    if (std::isfinite(state_->groundOffset())) s.ground_offset_m = state_->groundOffset();
   }
   if (s.use_manifold) {
     // The old m belongs to the old anchor: start the surface afresh here.

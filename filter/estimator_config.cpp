@@ -47,6 +47,9 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     gf.readPositive("sigma_m", g.sigma_m);
     gf.readNonNegative("sigma_slope", g.sigma_slope);
     gf.readNonNegative("sigma_curvature", g.sigma_curvature);
+    gf.read("estimate_offset", g.estimate_offset);
+    gf.readPositive("offset_sigma_m", g.offset_sigma_m);
+    gf.readNonNegative("offset_walk_m_per_sqrt_s", g.offset_walk_m_per_sqrt_s);
   }
   {
     ConfigReader w = in.child("odometry");
@@ -200,6 +203,10 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("sigma_m", o.msckf.ground.sigma_m, "m, ground roughness");
   out.write("sigma_slope", o.msckf.ground.sigma_slope, "rad, the ground's tilt against the robot's");
   out.write("sigma_curvature", o.msckf.ground.sigma_curvature, "1/m, the ground's curvature");
+  out.write("estimate_offset", o.msckf.ground.estimate_offset,
+            "estimate the ground's height in the odometer frame (z_O_ground) instead of taking T_I_O's as exact");
+  out.write("offset_sigma_m", o.msckf.ground.offset_sigma_m, "m, prior sigma of z_O_ground (from 0)");
+  out.write("offset_walk_m_per_sqrt_s", o.msckf.ground.offset_walk_m_per_sqrt_s, "m/sqrt(s), random walk of z_O_ground");
   out.endSection();
   out.endSection();
   out.beginSection("odometry");

@@ -19,9 +19,9 @@ using BoundedX4 = Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::ColMajor, kMax
 
 // Throws unless fj has n >= 2 observations with consistent sizes (2n rows,
 // or 2n + 1 with a ground row) and every clone column fits a dim x dim matrix.
-int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Index dim, const char* who) {
+int checkFeature(const FeatureJacobian& fj, const FeatureColumns& columns, Eigen::Index dim, const char* who) {
   const Eigen::Index rows = fj.r.size();
-  const int n = static_cast<int>(columns.size());
+  const int n = static_cast<int>(columns.clone.size());
   const Eigen::Index ground = fj.hasGroundRow() ? 1 : 0;
   if (fj.H_x.rows() != 2 * n || rows != 2 * n + ground || fj.H_f.rows() != rows || fj.H_f.cols() != 3 ||
       fj.ground_observation >= n) {
@@ -35,18 +35,27 @@ int checkFeature(const FeatureJacobian& fj, const std::vector<int>& columns, Eig
   if (n > kMaxFeatureObservations)
     throw std::invalid_argument(std::string(who) + ": more than " + std::to_string(kMaxFeatureObservations) +
                                 " observations");
-  for (const int c : columns) {
+  for (const int c : columns.clone) {
     if (c < 0 || c + kC > dim) {
       throw std::invalid_argument(std::string(who) + ": clone column " + std::to_string(c) +
                                   " outside the matrix of dimension " + std::to_string(dim));
     }
   }
+  if (columns.ground_offset >= dim) {
+    throw std::invalid_argument(std::string(who) + ": ground offset column " + std::to_string(columns.ground_offset) +
+                                " outside the matrix of dimension " + std::to_string(dim));
+  }
   return n;
+}
+
+// Whether the ground row has its entry in the ground offset's column.
+bool hasOffsetEntry(const FeatureJacobian& fj, const FeatureColumns& columns) {
+  return fj.hasGroundRow() && columns.ground_offset >= 0;
 }
 
 }  // namespace
 
-void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
+void addEliminatedFeature(const FeatureJacobian& fj, const FeatureColumns& columns, MatX* Lambda, VecX* g,
                           FeatureEliminationScratch* scratch) {
   if (Lambda->rows() != Lambda->cols() || g->size() != Lambda->rows()) {
     throw std::invalid_argument("addEliminatedFeature: Lambda is " + std::to_string(Lambda->rows()) + "x" +
@@ -84,12 +93,12 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
   if (fj.hasGroundRow()) {
     const std::size_t k = static_cast<std::size_t>(fj.ground_observation);
     U[k].noalias() += fj.ground_H_x.transpose() * Q1.row(2 * n);
-    g->segment<kC>(columns[k]).noalias() += fj.ground_H_x.transpose() * fj.r(2 * n);
-    Lambda->block<kC, kC>(columns[k], columns[k]).noalias() += fj.ground_H_x.transpose() * fj.ground_H_x;
+    g->segment<kC>(columns.clone[k]).noalias() += fj.ground_H_x.transpose() * fj.r(2 * n);
+    Lambda->block<kC, kC>(columns.clone[k], columns.clone[k]).noalias() += fj.ground_H_x.transpose() * fj.ground_H_x;
   }
   for (int k = 0; k < n; ++k) {
     const std::size_t sk = static_cast<std::size_t>(k);
-    const int ck = columns[sk];
+    const int ck = columns.clone[sk];
     const auto H_k = fj.H_x.middleRows<2>(2 * k);
     g->segment<kC>(ck).noalias() += H_k.transpose() * fj.r.segment<2>(2 * k) - U[sk] * Q1t_r;
     // Block (k, l) of H_x^T H_x - U U^T, for the pairs that land in the lower
@@ -97,16 +106,36 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
     // clone (equal columns) add both of their cross terms.
     for (int l = 0; l < n; ++l) {
       const std::size_t sl = static_cast<std::size_t>(l);
-      const int cl = columns[sl];
+      const int cl = columns.clone[sl];
       if (ck < cl) continue;
       auto block = Lambda->block<kC, kC>(ck, cl);
       block.noalias() -= U[sk] * U[sl].transpose();
       if (k == l) block.noalias() += H_k.transpose() * H_k;
     }
   }
+  if (hasOffsetEntry(fj, columns)) {
+    // The offset's row and column of H_x^T H_x - U U^T and of g: its H_x
+    // entry a is on the ground row only, so its row of U is a Q1(2n, :).
+    const int o = columns.ground_offset;
+    const double a = fj.ground_H_offset;
+    const Eigen::Matrix<double, 1, 3> U_o = a * Q1.row(2 * n);
+    (*g)(o) += a * fj.r(2 * n) - U_o.dot(Q1t_r);
+    (*Lambda)(o, o) += a * a - U_o.squaredNorm();
+    for (int l = 0; l < n; ++l) {
+      const std::size_t sl = static_cast<std::size_t>(l);
+      Eigen::Matrix<double, 1, kC> cross = -U_o * U[sl].transpose();
+      if (l == fj.ground_observation) cross += a * fj.ground_H_x;
+      const int cl = columns.clone[sl];
+      if (o > cl) {
+        Lambda->block<1, kC>(o, cl) += cross;
+      } else {
+        Lambda->block<kC, 1>(cl, o) += cross.transpose();
+      }
+    }
+  }
 }
 
-void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Ref<MatX> H_rows,
+void projectedRowsInto(const FeatureJacobian& fj, const FeatureColumns& columns, Eigen::Ref<MatX> H_rows,
                        Eigen::Ref<VecX> r_rows, FeatureEliminationScratch* scratch) {
   const int n = checkFeature(fj, columns, H_rows.cols(), "projectedRowsInto");
   const Eigen::Index rows = fj.r.size();
@@ -124,27 +153,28 @@ void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& column
   const Eigen::HouseholderQR<Eigen::Ref<BoundedX4>> qr(Hf_r);
   auto H = w.H_x.view<MatX>(rows, H_rows.cols());
   H.setZero();
-  for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns[static_cast<std::size_t>(k)]) += fj.H_x.middleRows<2>(2 * k);
-  if (fj.hasGroundRow()) H.block<1, kC>(2 * n, columns[static_cast<std::size_t>(fj.ground_observation)]) = fj.ground_H_x;
-  // At most kMaxFeatureObservations clones wide: the reflectors' work row on the stack.
-  if (H.cols() > kC * kMaxFeatureObservations)
-    throw std::invalid_argument("projectedRowsInto: more than " + std::to_string(kC * kMaxFeatureObservations) +
-                                " columns");
-  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kC * kMaxFeatureObservations> reflector_work(H.cols());
+  for (int k = 0; k < n; ++k) H.block<2, kC>(2 * k, columns.clone[static_cast<std::size_t>(k)]) += fj.H_x.middleRows<2>(2 * k);
+  if (fj.hasGroundRow()) H.block<1, kC>(2 * n, columns.clone[static_cast<std::size_t>(fj.ground_observation)]) = fj.ground_H_x;
+  if (hasOffsetEntry(fj, columns)) H(2 * n, columns.ground_offset) = fj.ground_H_offset;
+  // At most kMaxFeatureObservations clones and the offset wide: the reflectors' work row on the stack.
+  constexpr int kMaxCols = kC * kMaxFeatureObservations + 1;
+  if (H.cols() > kMaxCols)
+    throw std::invalid_argument("projectedRowsInto: more than " + std::to_string(kMaxCols) + " columns");
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxCols> reflector_work(H.cols());
   qr.householderQ().adjoint().applyThisOnTheLeft(H, reflector_work);
   H_rows = H.bottomRows(rows - 3);
   r_rows = qr.matrixQR().col(3).tail(rows - 3);
   r_rows.tail(rows - 4).setZero();  // below the diagonal: the reflectors' storage, not Q^T r
 }
 
-MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const FeatureColumns& columns,
                                double variance) {
   MatX C(fj.r.size(), fj.r.size());
   featureResidualCovarianceInto(fj, P_clones, columns, variance, C);
   return C;
 }
 
-void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const FeatureColumns& columns,
                                    double variance, Eigen::Ref<MatX> C) {
   if (P_clones.rows() != P_clones.cols()) throw std::invalid_argument("featureResidualCovariance: P is not square");
   const int n = checkFeature(fj, columns, P_clones.rows(), "featureResidualCovariance");
@@ -155,23 +185,31 @@ void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clon
     const auto H_k = fj.H_x.middleRows<2>(2 * k);
     for (int l = 0; l <= k; ++l) {
       const auto H_l = fj.H_x.middleRows<2>(2 * l);
-      const Eigen::Matrix<double, 2, kC> HP = H_k * P_clones.block<kC, kC>(columns[static_cast<std::size_t>(k)],
-                                                                         columns[static_cast<std::size_t>(l)]);
+      const Eigen::Matrix<double, 2, kC> HP = H_k * P_clones.block<kC, kC>(columns.clone[static_cast<std::size_t>(k)],
+                                                                         columns.clone[static_cast<std::size_t>(l)]);
       const Mat2 C_kl = HP * H_l.transpose();
       C.block<2, 2>(2 * k, 2 * l) = C_kl;
       C.block<2, 2>(2 * l, 2 * k) = C_kl.transpose();
     }
   }
   if (fj.hasGroundRow()) {
-    // Row 2n: H_g P_(g,l) H_l^T for every observation l, and H_g P_gg H_g^T.
-    const int cg = columns[static_cast<std::size_t>(fj.ground_observation)];
+    // Row 2n: H_g P_(g,l) H_l^T for every observation l, and H_g P_gg H_g^T,
+    // with H_g the ground row (its clone's part and, in the layout, a in the offset's column o).
+    const int cg = columns.clone[static_cast<std::size_t>(fj.ground_observation)];
+    const bool offset = hasOffsetEntry(fj, columns);
+    const int o = columns.ground_offset;
+    const double a = fj.ground_H_offset;
     for (int l = 0; l < n; ++l) {
-      const Eigen::Matrix<double, 1, kC> HP =
-          fj.ground_H_x * P_clones.block<kC, kC>(cg, columns[static_cast<std::size_t>(l)]);
+      const int cl = columns.clone[static_cast<std::size_t>(l)];
+      Eigen::Matrix<double, 1, kC> HP = fj.ground_H_x * P_clones.block<kC, kC>(cg, cl);
+      if (offset) HP += a * P_clones.block<1, kC>(o, cl);
       C.block<1, 2>(2 * n, 2 * l) = HP * fj.H_x.middleRows<2>(2 * l).transpose();
       C.block<2, 1>(2 * l, 2 * n) = C.block<1, 2>(2 * n, 2 * l).transpose();
     }
     C(2 * n, 2 * n) = (fj.ground_H_x * P_clones.block<kC, kC>(cg, cg) * fj.ground_H_x.transpose()).value();
+    if (offset) {
+      C(2 * n, 2 * n) += 2.0 * a * fj.ground_H_x.dot(P_clones.block<1, kC>(o, cg)) + a * a * P_clones(o, o);
+    }
   }
   // The diagonal blocks H_k P_kk H_k^T are symmetric up to rounding: make
   // them exact (0.5 (C + C^T) entry by entry, without a temporary).

@@ -15,7 +15,10 @@
 /// few 6x6 blocks and a rank-3 correction instead of rotating 2n x 6n rows.
 /// A ground row (FeatureJacobian::hasGroundRow, ground_feature.h) is one
 /// more row on one clone: it adds to that clone's block and to U; every
-/// count below of 2n rows is then 2n + 1.
+/// count below of 2n rows is then 2n + 1. With the ground offset z_O_ground
+/// in the layout (FeatureColumns::ground_offset) that row has one more
+/// entry, in the offset's column: one more row of U and of H_x^T H_x.
+#include <utility>
 #include <vector>
 
 #include "core/matrix_buffer.h"
@@ -32,16 +35,29 @@ struct FeatureEliminationScratch {
   std::vector<Eigen::Matrix<double, kPoseDim, 3>, Eigen::aligned_allocator<Eigen::Matrix<double, kPoseDim, 3>>> U;
 };
 
+/// Where one feature's unknowns sit in the matrices of its update: `clone[k]`
+/// is the first column of the clone of observation k (error [dtheta; dp]);
+/// `ground_offset` the column of z_O_ground, or -1 when the layout has none
+/// (a ground row's offset entry, fj.ground_H_offset, is then left out).
+/// Implicit from the clone columns alone, for layouts without the offset.
+struct FeatureColumns {
+  std::vector<int> clone;
+  int ground_offset = -1;
+  FeatureColumns() = default;
+  FeatureColumns(std::vector<int> clone_columns, int ground_offset_column = -1)  // NOLINT(runtime/explicit)
+      : clone(std::move(clone_columns)), ground_offset(ground_offset_column) {}
+};
+
 /// Adds one feature's H_o^T H_o to `Lambda` and H_o^T r_o to `g` (the normal
 /// equations of the stacked projected measurement, noise not applied: divide
-/// by sigma^2 for the information). `columns[k]` is where the clone of
+/// by sigma^2 for the information). `columns.clone[k]` is where the clone of
 /// observation k (its block H_k, rows 2k and 2k+1 of fj.H_x, error [dtheta; dp]) sits in
-/// Lambda and g. Only the 6x6 blocks with row offset >= column offset are
+/// Lambda and g. Only the blocks with row offset >= column offset are
 /// written (diagonal blocks in full): read Lambda as selfadjointView<Lower>().
 /// Throws std::invalid_argument on inconsistent sizes, a
 /// column outside Lambda, fewer than 4 rows (2 observations) or more than
 /// kMaxFeatureObservations observations.
-void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& columns, MatX* Lambda, VecX* g,
+void addEliminatedFeature(const FeatureJacobian& fj, const FeatureColumns& columns, MatX* Lambda, VecX* g,
                           FeatureEliminationScratch* scratch = nullptr);
 
 /// The projected rows themselves: H_o = N^T H_x (2n - 3 rows, laid out in the
@@ -52,7 +68,7 @@ void addEliminatedFeature(const FeatureJacobian& fj, const std::vector<int>& col
 /// overwritten. For the Kalman form of the MSCKF update when the stacked rows
 /// are fewer than the clone columns (docs/msckf_update.md "Two forms").
 /// Throws std::invalid_argument as addEliminatedFeature, or on a wrong shape.
-void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& columns, Eigen::Ref<MatX> H_rows,
+void projectedRowsInto(const FeatureJacobian& fj, const FeatureColumns& columns, Eigen::Ref<MatX> H_rows,
                        Eigen::Ref<VecX> r_rows, FeatureEliminationScratch* scratch = nullptr);
 
 /// The covariance of the feature's residual before elimination,
@@ -60,10 +76,10 @@ void projectedRowsInto(const FeatureJacobian& fj, const std::vector<int>& column
 /// clones read from `P_clones` at `columns` (as in addEliminatedFeature) and
 /// `variance` = sigma^2 [normalized units^2]. Uses that H_x is block diagonal:
 /// C_kl = H_k P_kl H_l^T, lower blocks computed, upper mirrored.
-MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+MatX featureResidualCovariance(const FeatureJacobian& fj, const MatX& P_clones, const FeatureColumns& columns,
                                double variance);
 /// The same into C, 2n x 2n already (e.g. a MatrixBuffer view).
-void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const std::vector<int>& columns,
+void featureResidualCovarianceInto(const FeatureJacobian& fj, const MatX& P_clones, const FeatureColumns& columns,
                                    double variance, Eigen::Ref<MatX> C);
 
 /// The chi-square gate statistic of the projected measurement,

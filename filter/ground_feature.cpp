@@ -37,7 +37,7 @@ double groundHeightSigma(const GroundFeatureOptions& o, double horizontal_m) {
 }
 
 bool groundRow(const std::vector<CloneObservation>& observations, const std::vector<Pose>* T_G_I_jacobian,
-               const Pose& T_I_O, const Vec3& p_G_f, const GroundFeatureOptions& options, double sigma_bearing,
+               const Pose& T_I_O, double z_O_ground, const Vec3& p_G_f, const GroundFeatureOptions& options, double sigma_bearing,
                GroundRow* out) {
   if (T_G_I_jacobian != nullptr && T_G_I_jacobian->size() != observations.size())
     throw std::invalid_argument("groundRow: Jacobian poses and observations differ in number");
@@ -55,7 +55,8 @@ bool groundRow(const std::vector<CloneObservation>& observations, const std::vec
       height = h;
     }
   }
-  if (nearest < 0 || nearest_m > options.max_distance_m || std::abs(height) > options.max_height_m) return false;
+  if (nearest < 0 || nearest_m > options.max_distance_m || std::abs(height - z_O_ground) > options.max_height_m)
+    return false;
   const double sigma = groundHeightSigma(options, nearest_m);
   const double weight = sigma_bearing / sigma;
   const std::size_t k = static_cast<std::size_t>(nearest);
@@ -64,9 +65,10 @@ bool groundRow(const std::vector<CloneObservation>& observations, const std::vec
   Mat13 H_f;
   groundHeight(T_jacobian, T_I_O, p_G_f, &H_x, &H_f);
   out->observation = nearest;
-  out->r = weight * (0.0 - height);
+  out->r = weight * (0.0 - (height - z_O_ground));
   out->H_x = weight * H_x;
   out->H_f = weight * H_f;
+  out->H_offset = -weight;
   out->height_m = height;
   out->sigma_m = sigma;
   return true;

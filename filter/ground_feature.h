@@ -17,6 +17,13 @@
 /// the feature's bearings before it eliminates the feature, so the row adds
 /// one degree of freedom: how high the triangulated point sits, which is the
 /// path's scale times the camera's height.
+///
+/// The ground the camera sees may lie off O's plane by a few centimetres (a
+/// T_I_O measured to the wheel axle, tyres that sink, grass). With the
+/// ground offset z_O_ground in the state (filter.msckf.ground_features.
+/// estimate_offset) the row is h - z_O_ground = 0: the rows then hold the
+/// scale constant along the run and share one unknown height, instead of
+/// taking the calibration as exact (docs/msckf_update.md "Ground offset").
 #include <vector>
 
 #include "core/pose.h"
@@ -51,6 +58,18 @@ struct GroundFeatureOptions {
   double sigma_m = 0.02;
   double sigma_slope = 0.005;
   double sigma_curvature = 0.002;
+  /// Estimate the ground's height in O, z_O_ground, as a state (a random
+  /// walk from 0 with sigma offset_sigma_m), instead of taking T_I_O's
+  /// ground as exact. Off by default: it repairs a T_I_O 2 cm off in height
+  /// on the built-in robot (ATE 1.48 -> 0.75 m), but with a noisy IMU the
+  /// rest of the filter's scale is biased and moves the offset instead of
+  /// being corrected by it (drawn robots, IMUs >= 10x: ATE 1.47 -> 3.4 m;
+  /// docs/msckf_update.md "Ground offset"). Config keys
+  /// `filter.msckf.ground_features.{estimate_offset, offset_sigma_m,
+  /// offset_walk_m_per_sqrt_s}`.
+  bool estimate_offset = false;
+  double offset_sigma_m = 0.005;
+  double offset_walk_m_per_sqrt_s = 2e-4;
 };
 
 /// The camera's height over the ground plane of the odometer frame O (the
@@ -81,21 +100,24 @@ double groundHeightSigma(const GroundFeatureOptions& options, double horizontal_
 /// over sigma_h, so that it has the bearings' noise.
 struct GroundRow {
   int observation = -1;  ///< index of the clone's observation the row belongs to
-  double r = 0.0;        ///< weight (0 - h), at the residual poses
+  double r = 0.0;        ///< weight (0 - (h - z_O_ground)), at the residual poses
   Mat16 H_x = Mat16::Zero();  ///< weight d h / d clone, at the Jacobian poses
   Mat13 H_f = Mat13::Zero();  ///< weight d h / d p_G_f
+  double H_offset = 0.0;      ///< weight d (h - z_O_ground) / d z_O_ground = -weight
   double height_m = 0.0;      ///< h, unweighted
   double sigma_m = 0.0;       ///< sigma_h
 };
 
 /// The ground row of a triangulated feature, or false when it is not a
-/// ground point by GroundFeatureOptions (too high or too far at the
-/// observation nearest to it horizontally). `observations` hold the residual
+/// ground point by GroundFeatureOptions (more than max_height_m from the
+/// ground at z_O_ground, or too far, at the observation nearest to it
+/// horizontally). z_O_ground: the ground's height in O (m), 0 when it is not
+/// estimated. `observations` hold the residual
 /// poses; `T_G_I_jacobian` (optional, same size) the poses the Jacobians are
 /// taken at (first estimates, as for the bearings). `sigma_bearing` is the
 /// bearings' noise in normalized units.
 bool groundRow(const std::vector<CloneObservation>& observations, const std::vector<Pose>* T_G_I_jacobian,
-               const Pose& T_I_O, const Vec3& p_G_f, const GroundFeatureOptions& options, double sigma_bearing,
+               const Pose& T_I_O, double z_O_ground, const Vec3& p_G_f, const GroundFeatureOptions& options, double sigma_bearing,
                GroundRow* out);
 
 }  // namespace skidvio

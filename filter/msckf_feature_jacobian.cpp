@@ -93,6 +93,7 @@ void appendGroundRow(const GroundRow& row, FeatureJacobian* fj) {
   fj->H_f.row(2 * n) = row.H_f;
   fj->ground_observation = row.observation;
   fj->ground_H_x = row.H_x;
+  fj->ground_H_offset = row.H_offset;
 }
 
 void removeGroundRow(FeatureJacobian* fj) {
@@ -102,6 +103,7 @@ void removeGroundRow(FeatureJacobian* fj) {
   fj->H_f.conservativeResize(rows, 3);
   fj->ground_observation = -1;
   fj->ground_H_x.setZero();
+  fj->ground_H_offset = 0.0;
 }
 
 }  // namespace skidvio

@@ -52,11 +52,14 @@ struct FeatureJacobian {
   FeatureRows<3> H_f;  ///< 2n (+ 1) x 3: d h / d p_G_f.
   int ground_observation = -1;  ///< the ground row's observation; -1: no ground row
   Mat16 ground_H_x = Mat16::Zero();
+  /// The ground row's Jacobian w.r.t. the ground offset z_O_ground (used
+  /// where the layout has its column: FeatureColumns::ground_offset).
+  double ground_H_offset = 0.0;
 
   int observations() const { return static_cast<int>(H_x.rows() / 2); }
   bool hasGroundRow() const { return ground_observation >= 0; }
   /// The (2n (+ 1)) x 6n Jacobian w.r.t. the n clones' errors: block
-  /// diagonal, and the ground row.
+  /// diagonal, and the ground row (without its ground offset column).
   MatX denseHx() const;
 };
 

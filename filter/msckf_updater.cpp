@@ -56,7 +56,13 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     blocks.push_back(clone.block());
     column_times.push_back(t);
   }
-  const int cols = kC * static_cast<int>(blocks.size());
+  const int clone_cols = kC * static_cast<int>(blocks.size());
+  // The ground offset z_O_ground, when estimated, is one column after the
+  // clones: only ground rows have an entry there (ground_feature.h).
+  const bool offset_column = options_.ground.enabled && state.hasGroundOffset();
+  if (offset_column) blocks.push_back(state.groundOffsetBlock());
+  const int cols = clone_cols + (offset_column ? 1 : 0);
+  const double z_O_ground = state.groundOffset();
   // The same columns as runs of adjacent clones (in the state the clones sit
   // one after another): the updates then multiply whole panels, not 6-wide strips.
   std::vector<StateBlock>& runs = work_.runs;
@@ -75,10 +81,16 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   // The clones' covariance, taken out of the state once per update.
   MatX& P_clones = work_.P_clones;
   P_clones.resize(cols, cols);
-  for (std::size_t i = 0; i < blocks.size(); ++i) {
-    for (std::size_t j = 0; j < blocks.size(); ++j) {
-      P_clones.block<kC, kC>(kC * static_cast<int>(i), kC * static_cast<int>(j)) =
-          state.covariance().block<kC, kC>(blocks[i].offset, blocks[j].offset);
+  {
+    const auto P = state.covariance();
+    int ci = 0;
+    for (const StateBlock& bi : blocks) {
+      int cj = 0;
+      for (const StateBlock& bj : blocks) {
+        P_clones.block(ci, cj, bi.size, bj.size) = P.block(bi.offset, bj.offset, bi.size, bj.size);
+        cj += bj.size;
+      }
+      ci += bi.size;
     }
   }
 
@@ -97,20 +109,21 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   int total_rows = 0;
   std::vector<CloneObservation>& obs = work_.obs;
   std::vector<Pose>& fej = work_.fej;
-  std::vector<int>& columns = work_.columns;
+  FeatureColumns& columns = work_.columns;
+  columns.ground_offset = offset_column ? clone_cols : -1;
   for (const FeatureTrack* track_ptr : tracks) {
     const FeatureTrack& track = *track_ptr;
     if (stats.used >= options_.max_features) break;
     // Observations whose clone is still in the window.
     obs.clear();
     fej.clear();
-    columns.clear();
+    columns.clone.clear();
     for (std::size_t i = 0; i < track.clone_times.size(); ++i) {
       if (!state.hasClone(track.clone_times[i])) continue;
       const Clone& c = state.clone(track.clone_times[i]);
       obs.push_back({c.T_G_I, track.xy[i]});
       fej.push_back(c.T_G_I_fej);
-      columns.push_back(column_of(track.clone_times[i]));
+      columns.clone.push_back(column_of(track.clone_times[i]));
     }
     const int n = static_cast<int>(obs.size());
     if (n < options_.min_observations) {
@@ -147,7 +160,7 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     // bearings: it is gated again without the row.
     GroundRow ground;
     const bool ground_point = options_.ground.enabled && !low_parallax &&
-                              groundRow(obs, fej_valid ? &fej : nullptr, T_I_O_, p_G_f, options_.ground,
+                              groundRow(obs, fej_valid ? &fej : nullptr, T_I_O_, z_O_ground, p_G_f, options_.ground,
                                         sigma_normalized_, &ground);
     if (ground_point) appendGroundRow(ground, &fj);
     bool passed = gate(fj, columns, P_clones);
@@ -213,7 +226,7 @@ void MsckfUpdater::reserve(int max_observations, int max_clones) {
   work_.elimination.U.reserve(static_cast<std::size_t>(max_observations));
 }
 
-bool MsckfUpdater::gate(const FeatureJacobian& fj, const std::vector<int>& columns, const MatX& P_clones) const {
+bool MsckfUpdater::gate(const FeatureJacobian& fj, const FeatureColumns& columns, const MatX& P_clones) const {
   // Gate on the projected measurement, computed from the unprojected one:
   // C = H_x P_f H_x^T + sigma^2 I is cheap while H_x is block diagonal, and
   // r_o^T (N^T C N)^-1 r_o is a 4-column least squares in the C^-1 metric.

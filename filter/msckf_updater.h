@@ -110,7 +110,7 @@ class MsckfUpdater {
 
  private:
   /// The chi-square gate of one feature's projected measurement.
-  bool gate(const FeatureJacobian& fj, const std::vector<int>& columns, const MatX& P_clones) const;
+  bool gate(const FeatureJacobian& fj, const FeatureColumns& columns, const MatX& P_clones) const;
 
   MsckfOptions options_;
   Pose T_I_C_;
@@ -123,20 +123,20 @@ class MsckfUpdater {
   /// them) about 0.3 MB every keyframe. One updater must not be used from two
   /// threads at once.
   struct Workspace {
-    MatX P_clones;  ///< covariance of all clones
+    MatX P_clones;  ///< covariance of all clones (and of the ground offset, last, when estimated)
     MatX Lambda;    ///< normal equations of the stacked projected measurement
     VecX g;
     MatrixBuffer H_o, r_o;  ///< the stacked projected rows while fewer than the clone columns
     MatrixBuffer R;         ///< their noise, sigma^2 I
     InformationUpdateScratch update;
-    std::vector<StateBlock> blocks;     ///< the clones' blocks, in time order
+    std::vector<StateBlock> blocks;     ///< the clones' blocks, in time order (then the ground offset's)
     std::vector<StateBlock> runs;       ///< the same columns as runs of adjacent blocks
     std::vector<TimeNs> column_times;   ///< their times: column 6 k is clone column_times[k]
     std::vector<TimeNs> relinearized;   ///< relinearizeClones
     // Of one track:
     std::vector<CloneObservation> obs;
     std::vector<Pose> fej;
-    std::vector<int> columns;
+    FeatureColumns columns;
     TriangulationScratch triangulation;
     MatrixBuffer C;  ///< residual covariance of the gate
     FeatureEliminationScratch elimination;

@@ -85,14 +85,19 @@ State::State(const StateInit& init)
       m_(init.m),
       m_fej_(init.m),
       use_camera_time_offset_(init.use_camera_time_offset),
-      t_d_(init.use_camera_time_offset ? init.camera_time_offset_s : 0.0) {
+      t_d_(init.use_camera_time_offset ? init.camera_time_offset_s : 0.0),
+      use_ground_offset_(init.use_ground_offset),
+      z_O_ground_(init.use_ground_offset ? init.ground_offset_m : 0.0) {
   requirePrior(init.P_imu, "P_imu");
   requirePrior(init.P_xi, "P_xi");
   if (use_manifold_) requirePrior(init.P_m, "P_m");
   if (use_camera_time_offset_) requirePrior(MatX::Constant(1, 1, init.P_camera_time_offset), "P_camera_time_offset");
   if (!std::isfinite(t_d_)) throw std::invalid_argument("State: the camera time offset must be finite");
+  if (use_ground_offset_) requirePrior(MatX::Constant(1, 1, init.P_ground_offset), "P_ground_offset");
+  if (!std::isfinite(z_O_ground_)) throw std::invalid_argument("State: the ground offset must be finite");
   const int n = StateLayout::kImuDim + StateLayout::kXiDim + (use_manifold_ ? StateLayout::kManifoldDim : 0) +
-                (use_camera_time_offset_ ? StateLayout::kCameraTimeOffsetDim : 0);
+                (use_camera_time_offset_ ? StateLayout::kCameraTimeOffsetDim : 0) +
+                (use_ground_offset_ ? StateLayout::kGroundOffsetDim : 0);
   if (init.reserve_clones < 0) throw std::invalid_argument("State: reserve_clones must be >= 0");
   const int n_max = n + init.reserve_clones * StateLayout::kCloneDim;
   P_storage_.resize(static_cast<Eigen::Index>(n_max) * n_max);
@@ -106,7 +111,14 @@ State::State(const StateInit& init)
     P.block<StateLayout::kManifoldDim, StateLayout::kManifoldDim>(StateLayout::kManifoldOffset,
                                                                    StateLayout::kManifoldOffset) = init.P_m;
   }
-  if (use_camera_time_offset_) P(n - 1, n - 1) = init.P_camera_time_offset;
+  if (use_camera_time_offset_) {
+    const int i = cameraTimeOffsetBlock().offset;
+    P(i, i) = init.P_camera_time_offset;
+  }
+  if (use_ground_offset_) {
+    const int i = groundOffsetBlock().offset;
+    P(i, i) = init.P_ground_offset;
+  }
   mirrorLowerToUpper(P);
 }
 
@@ -119,6 +131,13 @@ StateBlock State::cameraTimeOffsetBlock() const {
   if (!use_camera_time_offset_) throw std::invalid_argument("State: the camera time offset is not estimated");
   return {StateLayout::kManifoldOffset + (use_manifold_ ? StateLayout::kManifoldDim : 0),
           StateLayout::kCameraTimeOffsetDim};
+}
+
+StateBlock State::groundOffsetBlock() const {
+  if (!use_ground_offset_) throw std::invalid_argument("State: the ground offset is not estimated");
+  return {StateLayout::kManifoldOffset + (use_manifold_ ? StateLayout::kManifoldDim : 0) +
+              (use_camera_time_offset_ ? StateLayout::kCameraTimeOffsetDim : 0),
+          StateLayout::kGroundOffsetDim};
 }
 
 const Vec6& State::manifold() const {
@@ -511,6 +530,7 @@ void State::boxplusInPlace(const Eigen::Ref<const VecX>& dx) {
   xi_ += dx.segment<StateLayout::kXiDim>(StateLayout::kXiOffset);
   if (use_manifold_) m_ += dx.segment<StateLayout::kManifoldDim>(StateLayout::kManifoldOffset);
   if (use_camera_time_offset_) t_d_ += dx(cameraTimeOffsetBlock().offset);
+  if (use_ground_offset_) z_O_ground_ += dx(groundOffsetBlock().offset);
   for (auto& kv : clones_) {
     Clone& c = kv.second;
     c.T_G_I = skidvio::boxplus(c.T_G_I, Vec6(dx.segment<StateLayout::kCloneDim>(c.offset)));
@@ -558,7 +578,8 @@ State boxplus(const State& x, const VecX& dx) {
 
 VecX boxminus(const State& x1, const State& x0) {
   if (x1.dim() != x0.dim() || x1.hasManifold() != x0.hasManifold() ||
-      x1.hasCameraTimeOffset() != x0.hasCameraTimeOffset() || x1.clones().size() != x0.clones().size()) {
+      x1.hasCameraTimeOffset() != x0.hasCameraTimeOffset() || x1.hasGroundOffset() != x0.hasGroundOffset() ||
+      x1.clones().size() != x0.clones().size()) {
     throw std::invalid_argument("boxminus(State): the two states have different layouts");
   }
   VecX d(x0.dim());
@@ -568,6 +589,7 @@ VecX boxminus(const State& x1, const State& x0) {
     d.segment<StateLayout::kManifoldDim>(StateLayout::kManifoldOffset) = x1.manifold() - x0.manifold();
   }
   if (x0.hasCameraTimeOffset()) d(x0.cameraTimeOffsetBlock().offset) = x1.cameraTimeOffset() - x0.cameraTimeOffset();
+  if (x0.hasGroundOffset()) d(x0.groundOffsetBlock().offset) = x1.groundOffset() - x0.groundOffset();
   auto it1 = x1.clones().begin();
   for (const auto& kv : x0.clones()) {
     if (it1->first != kv.first || it1->second.offset != kv.second.offset) {

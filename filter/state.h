@@ -4,10 +4,11 @@
 ///
 /// Error-state layout (rows/columns of the covariance):
 ///   [ IMU (15) | xi (5) | m (6, only when the manifold is enabled) |
-///     t_d (1, only when the camera time offset is estimated) | clones (6 each) ]
+///     t_d (1, only when the camera time offset is estimated) |
+///     z_O_ground (1, only when the ground offset is estimated) | clones (6 each) ]
 /// The IMU, xi and m blocks have fixed offsets (StateLayout), t_d follows m
-/// (or xi) and clones follow
-/// in the order they were added, and the offsets of later clones shift down
+/// (or xi), z_O_ground follows t_d (or m, or xi), and clones follow in the
+/// order they were added, and the offsets of later clones shift down
 /// when one is marginalized. Each variable has a boxplus: the IMU and clone
 /// rotations are perturbed on the right (R = R_hat Exp(dtheta)), everything
 /// else is additive.
@@ -51,6 +52,7 @@ struct StateLayout {
   static constexpr int kManifoldOffset = kXiOffset + kXiDim;  // 20, when enabled
   static constexpr int kManifoldDim = 6;
   static constexpr int kCameraTimeOffsetDim = 1;
+  static constexpr int kGroundOffsetDim = 1;
   static constexpr int kCloneDim = kPoseDim;  // [dtheta; dp]
 };
 
@@ -81,6 +83,10 @@ struct StateInit {
   bool use_camera_time_offset = false;
   double camera_time_offset_s = 0.0;      ///< t_d, s: beyond camera.time_offset_s
   double P_camera_time_offset = 1e-4;     ///< s^2
+  /// When false the state has no z_O_ground block at all.
+  bool use_ground_offset = false;
+  double ground_offset_m = 0.0;    ///< z_O_ground, m (ground_offset.h)
+  double P_ground_offset = 1e-4;   ///< m^2
   /// Covariance storage for this many clones is allocated at construction,
   /// so that adding and removing clones in a full window never allocates
   /// (issue 21). 0: the storage grows to the largest size reached.
@@ -166,6 +172,8 @@ class State {
   StateBlock manifoldBlock() const;
   /// The camera time offset t_d; throws std::invalid_argument when it is not estimated.
   StateBlock cameraTimeOffsetBlock() const;
+  /// The ground offset z_O_ground; throws std::invalid_argument when it is not estimated.
+  StateBlock groundOffsetBlock() const;
   /// Throws std::invalid_argument when there is no clone at t_ns.
   StateBlock cloneBlock(TimeNs t_ns) const { return clone(t_ns).block(); }
 
@@ -183,6 +191,10 @@ class State {
   /// t_d, s (0 when it is not estimated): the frames' capture time on the
   /// IMU clock is their stamp + camera.time_offset_s + t_d.
   double cameraTimeOffset() const { return t_d_; }
+  bool hasGroundOffset() const { return use_ground_offset_; }
+  /// z_O_ground, m (0 when it is not estimated): the height in the odometer
+  /// frame O of the ground the camera sees (ground_offset.h).
+  double groundOffset() const { return z_O_ground_; }
 
   /// Clones by timestamp (oldest first).
   const std::map<TimeNs, Clone>& clones() const { return clones_; }
@@ -313,6 +325,8 @@ class State {
   Vec6 m_fej_ = Vec6::Zero();
   bool use_camera_time_offset_ = false;
   double t_d_ = 0.0;
+  bool use_ground_offset_ = false;
+  double z_O_ground_ = 0.0;
   std::map<TimeNs, Clone> clones_;
   /// The map node of the last marginalized clone, reused by the next
   /// augmentClone. A cache: a copied state starts without one.
@@ -349,7 +363,7 @@ class State {
 State boxplus(const State& x, const VecX& dx);
 
 /// boxminus(boxplus(x0, d), x0) == d. Both states must have the same layout
-/// (same clone timestamps and offsets, manifold and t_d on/off); otherwise throws
+/// (same clone timestamps and offsets, manifold, t_d and z_O_ground on/off); otherwise throws
 /// std::invalid_argument.
 VecX boxminus(const State& x1, const State& x0);
 

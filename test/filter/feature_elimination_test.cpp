@@ -159,11 +159,11 @@ TEST_CASE("feature elimination rejects bad input", "[msckf]") {
   CHECK_THROWS_AS(projectedMahalanobisSquared(MatX::Identity(5, 5), J.H_f, J.r, &d2), std::invalid_argument);
   MatX Lambda = MatX::Zero(18, 18);
   VecX g = VecX::Zero(18);
-  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6}, &Lambda, &g), std::invalid_argument);       // 2 columns, 3 clones
-  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6, 13}, &Lambda, &g), std::invalid_argument);   // outside Lambda
+  CHECK_THROWS_AS(addEliminatedFeature(J, std::vector<int>{0, 6}, &Lambda, &g), std::invalid_argument);       // 2 columns, 3 clones
+  CHECK_THROWS_AS(addEliminatedFeature(J, std::vector<int>{0, 6, 13}, &Lambda, &g), std::invalid_argument);   // outside Lambda
   VecX g_short = VecX::Zero(17);
-  CHECK_THROWS_AS(addEliminatedFeature(J, {0, 6, 12}, &Lambda, &g_short), std::invalid_argument);
-  CHECK_THROWS_AS(featureResidualCovariance(J, MatX::Identity(12, 12), {0, 6, 12}, 1.0), std::invalid_argument);
+  CHECK_THROWS_AS(addEliminatedFeature(J, std::vector<int>{0, 6, 12}, &Lambda, &g_short), std::invalid_argument);
+  CHECK_THROWS_AS(featureResidualCovariance(J, MatX::Identity(12, 12), std::vector<int>{0, 6, 12}, 1.0), std::invalid_argument);
 }
 
 TEST_CASE("projected rows are an orthonormal nullspace projection with the normal equations' Lambda and g", "[msckf]") {
@@ -204,12 +204,16 @@ TEST_CASE("projected rows are an orthonormal nullspace projection with the norma
   const FeatureJacobian J = randomFeature(rng, 4, 1.0, 8.0);
   MatX wrong(4, 24);
   VecX r(5);
-  CHECK_THROWS_AS(projectedRowsInto(J, {0, 6, 12, 18}, wrong, r), std::invalid_argument);
+  CHECK_THROWS_AS(projectedRowsInto(J, std::vector<int>{0, 6, 12, 18}, wrong, r), std::invalid_argument);
 }
 
 TEST_CASE("feature elimination, covariance and gate with a ground row equal their dense forms", "[msckf][ground]") {
   std::mt19937 rng(75);
   std::normal_distribution<double> normal(0.0, 1.0);
+  // The ground offset z_O_ground: not in the layout, in the first column
+  // (before the clones), in the last one (after them, as the updater has it).
+  enum class Offset { kNone, kFirst, kLast };
+  for (const Offset offset : {Offset::kNone, Offset::kFirst, Offset::kLast})
   for (const int n : {2, 3, 7}) {
     FeatureJacobian J = randomFeature(rng, n, 1.0, 8.0);
     // A ground row on a middle observation, of the size of a bearing row.
@@ -218,14 +222,20 @@ TEST_CASE("feature elimination, covariance and gate with a ground row equal thei
     for (int i = 0; i < 6; ++i) row.H_x(i) = normal(rng);
     for (int i = 0; i < 3; ++i) row.H_f(i) = normal(rng);
     row.r = 0.01 * normal(rng);
+    row.H_offset = normal(rng);
     appendGroundRow(row, &J);
-    const int dim = 6 * (n + 3);
-    const std::vector<int> slots = shuffledSlots(rng, n + 3);
-    const std::vector<int> columns(slots.begin(), slots.begin() + n);
-    INFO("n = " << n);
+    const int dim = 6 * (n + 3) + (offset == Offset::kNone ? 0 : 1);
+    std::vector<int> slots = shuffledSlots(rng, n + 3);
+    if (offset == Offset::kFirst) {
+      for (int& c : slots) ++c;
+    }
+    const int offset_column = offset == Offset::kNone ? -1 : offset == Offset::kFirst ? 0 : dim - 1;
+    const FeatureColumns columns(std::vector<int>(slots.begin(), slots.begin() + n), offset_column);
+    INFO("n = " << n << ", offset column " << offset_column);
 
-    const MatX H = scatter(J, columns, dim);
+    MatX H = scatter(J, columns.clone, dim);
     REQUIRE(H.rows() == 2 * n + 1);
+    if (offset_column >= 0) H(2 * n, offset_column) = row.H_offset;
     MatX H_f = J.H_f, H_o = H;
     VecX r_o = J.r;
     nullspaceProjectInPlace(H_f, H_o, r_o);

@@ -72,7 +72,7 @@ TEST_CASE("ground row: classification, the nearest clone, the noise and the whit
   const Vec3 p_ground = pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, -0.02);
   const auto obs = test::observe(T_G_I, T_I_C, p_ground);
   GroundRow row;
-  REQUIRE(groundRow(obs, nullptr, T_I_O, p_ground, options, sigma_bearing, &row));
+  REQUIRE(groundRow(obs, nullptr, T_I_O, 0.0, p_ground, options, sigma_bearing, &row));
   CHECK(row.observation == 4);
   CHECK(row.height_m == Approx(-0.02).margin(1e-12));
   const double d = std::hypot(1.5, 0.3);
@@ -92,7 +92,7 @@ TEST_CASE("ground row: classification, the nearest clone, the noise and the whit
   std::vector<Pose> fej = T_G_I;
   fej.back() = boxplus(fej.back(), (Vec6() << 0.01, -0.02, 0.0, 0.03, 0.0, -0.01).finished());
   GroundRow row_fej;
-  REQUIRE(groundRow(obs, &fej, T_I_O, p_ground, options, sigma_bearing, &row_fej));
+  REQUIRE(groundRow(obs, &fej, T_I_O, 0.0, p_ground, options, sigma_bearing, &row_fej));
   CHECK(row_fej.r == row.r);
   groundHeight(fej.back(), T_I_O, p_ground, &H_x, &H_f);
   CHECK((row_fej.H_x - weight * H_x).cwiseAbs().maxCoeff() < 1e-15);
@@ -104,11 +104,11 @@ TEST_CASE("ground row: classification, the nearest clone, the noise and the whit
   for (const Vec3& p : {pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, 0.15),
                         pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, -0.15),
                         pointAboveGround(T_G_I.back(), T_I_O, 20.0, 0.0, 0.0)}) {
-    CHECK_FALSE(groundRow(test::observe(T_G_I, T_I_C, p), nullptr, T_I_O, p, options, sigma_bearing, &untouched));
+    CHECK_FALSE(groundRow(test::observe(T_G_I, T_I_C, p), nullptr, T_I_O, 0.0, p, options, sigma_bearing, &untouched));
     CHECK(untouched.observation == 99);
   }
   const std::vector<Pose> too_few(2, Pose());
-  CHECK_THROWS_AS(groundRow(obs, &too_few, T_I_O, p_ground, options, sigma_bearing, &row), std::invalid_argument);
+  CHECK_THROWS_AS(groundRow(obs, &too_few, T_I_O, 0.0, p_ground, options, sigma_bearing, &row), std::invalid_argument);
 }
 
 TEST_CASE("a ground row appended to a feature and removed again", "[msckf][ground]") {
@@ -124,8 +124,10 @@ TEST_CASE("a ground row appended to a feature and removed again", "[msckf][groun
   row.r = 0.3;
   row.H_x << 1, 2, 3, 4, 5, 6;
   row.H_f << 7, 8, 9;
+  row.H_offset = -0.4;
   appendGroundRow(row, &fj);
   REQUIRE(fj.r.size() == 7);
+  CHECK(fj.ground_H_offset == -0.4);
   CHECK(fj.hasGroundRow());
   CHECK(fj.observations() == 3);
   CHECK(fj.r(6) == 0.3);
@@ -138,8 +140,39 @@ TEST_CASE("a ground row appended to a feature and removed again", "[msckf][groun
   CHECK_THROWS_AS(appendGroundRow(row, &fj), std::invalid_argument);  // one only
   removeGroundRow(&fj);
   CHECK_FALSE(fj.hasGroundRow());
+  CHECK(fj.ground_H_offset == 0.0);
   CHECK(fj.r == plain.r);
   CHECK(fj.H_f == plain.H_f);
   row.observation = 3;  // out of range
   CHECK_THROWS_AS(appendGroundRow(row, &fj), std::invalid_argument);
+}
+
+TEST_CASE("ground row with the ground offset: the shifted plane, its classification and its Jacobian", "[msckf][ground]") {
+  std::mt19937 rng(94);
+  const Pose T_I_O = odometerExtrinsics();
+  const Pose T_I_C = test::forwardCameraExtrinsics();
+  const auto T_G_I = test::cloneWindow(rng, 4, 0.4);
+  GroundFeatureOptions options;
+  options.enabled = true;
+  const double sigma_bearing = 1.0 / 400.0;
+  // 5 cm under O's plane: a ground point of the plane at -0.04, not of the one at +0.04.
+  const Vec3 p = pointAboveGround(T_G_I.back(), T_I_O, 2.0, -0.5, -0.05);
+  const auto obs = test::observe(T_G_I, T_I_C, p);
+  GroundRow row;
+  REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04, p, options, sigma_bearing, &row));
+  CHECK(row.height_m == Approx(-0.05).margin(1e-12));
+  const double weight = sigma_bearing / row.sigma_m;
+  CHECK(row.r == Approx(weight * 0.01).epsilon(1e-10));
+  CHECK_FALSE(groundRow(obs, nullptr, T_I_O, 0.04, p, options, sigma_bearing, &row));
+
+  // d r / d z_O_ground = -H_offset (r = 0 - h(x, z)), against central differences.
+  REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04, p, options, sigma_bearing, &row));
+  const auto residual = [&](const VecX& dz) {
+    GroundRow moved;
+    REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04 + dz(0), p, options, sigma_bearing, &moved));
+    return VecX::Constant(1, moved.r);
+  };
+  const MatX numerical = numericalJacobian(residual, 1, 1e-6);
+  requireJacobianNear(MatX::Constant(1, 1, -row.H_offset), numerical, 1e-9);
+  CHECK(row.H_offset == Approx(-weight).epsilon(1e-12));
 }

@@ -88,8 +88,13 @@ inline std::vector<CloneObservation> observe(const std::vector<Pose>& T_G_I, con
 /// A state with one clone at each pose of T_G_I, 0.2 s apart (IMU prior
 /// variance 1e-4 per component, xi [0, 0.3, -0.3, 1, 1] with sigma 0.1).
 /// Returns the clone times through `times`.
-inline State stateWithClones(const std::vector<Pose>& T_G_I, std::vector<TimeNs>* times) {
+/// With ground_offset_sigma_m > 0 the state also has the ground offset
+/// z_O_ground (0, with that prior sigma).
+inline State stateWithClones(const std::vector<Pose>& T_G_I, std::vector<TimeNs>* times,
+                             double ground_offset_sigma_m = 0.0) {
   StateInit init;
+  init.use_ground_offset = ground_offset_sigma_m > 0.0;
+  init.P_ground_offset = init.use_ground_offset ? ground_offset_sigma_m * ground_offset_sigma_m : 1.0;
   init.imu.R_G_I = T_G_I.front().R;
   init.imu.p_G_I = T_G_I.front().p;
   init.P_imu = Mat15::Identity() * 1e-4;

@@ -44,8 +44,9 @@ Vec3 groundPoint(std::mt19937& rng, const std::vector<Pose>& seen, const Pose& T
 // to the true path, so their first estimates differ from the current ones.
 // With `ground_features`, that many more tracks of points on the ground, every
 // second one raised by `raised_m`.
+// With ground_offset_sigma_m > 0 the state estimates the ground offset (stateWithClones).
 Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset, int ground_features = 0,
-                double raised_m = 0.0) {
+                double raised_m = 0.0, double ground_offset_sigma_m = 0.0) {
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Pose> T_G_I = test::cloneWindow(rng, clones, 0.3);
   Scene scene;
@@ -54,7 +55,7 @@ Scene makeScene(std::mt19937& rng, int clones, int features, double fej_offset, 
     T_G_I_perturbed.push_back(boxplus(T, fej_offset * Vec6(n(rng), n(rng), n(rng), n(rng), n(rng), n(rng))));
   }
   std::vector<TimeNs> times;
-  scene.state = std::make_unique<State>(test::stateWithClones(T_G_I_perturbed, &times));
+  scene.state = std::make_unique<State>(test::stateWithClones(T_G_I_perturbed, &times, ground_offset_sigma_m));
   // Current clone estimates back on the true path; first estimates stay perturbed.
   VecX dx = VecX::Zero(scene.state->dim());
   for (int k = 0; k < clones; ++k) {
@@ -101,6 +102,12 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     column_of[t] = cols;
     cols += 6;
   }
+  // The ground offset, when estimated, in one more column: the ground rows' entry.
+  const bool offset = options.ground.enabled && state.hasGroundOffset();
+  if (offset) {
+    blocks.push_back(state.groundOffsetBlock());
+    ++cols;
+  }
   std::vector<MatX> H_rows;
   std::vector<VecX> r_rows;
   int rows = 0;
@@ -118,18 +125,20 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
     REQUIRE(computeFeatureJacobian(obs, T_I_C, tri.p_G_f, &fj, use_fej ? &fej : nullptr));
     GroundRow ground;
     if (options.ground.enabled &&
-        groundRow(obs, use_fej ? &fej : nullptr, T_I_O, tri.p_G_f, options.ground, sigma, &ground)) {
+        groundRow(obs, use_fej ? &fej : nullptr, T_I_O, state.groundOffset(), tri.p_G_f, options.ground, sigma, &ground)) {
       appendGroundRow(ground, &fj);
     }
     // The projected rows over all clones, and whether they pass the dense gate.
     const auto project = [&](MatX& H, VecX& r_o) {
-      MatX H_f = fj.H_f, H_x = fj.denseHx();
-      r_o = fj.r;
-      nullspaceProjectInPlace(H_f, H_x, r_o);
+      const MatX H_x = fj.denseHx();
       H = MatX::Zero(H_x.rows(), cols);
       for (std::size_t k = 0; k < track.clone_times.size(); ++k) {
         H.middleCols(column_of[track.clone_times[k]], 6) = H_x.middleCols(6 * static_cast<long>(k), 6);
       }
+      if (offset && fj.hasGroundRow()) H(H.rows() - 1, cols - 1) = fj.ground_H_offset;
+      MatX H_f = fj.H_f;
+      r_o = fj.r;
+      nullspaceProjectInPlace(H_f, H, r_o);
       if (!gate) return true;
       const MatX S = state.projectCovariance(H, blocks) + sigma * sigma * MatX::Identity(H.rows(), H.rows());
       const double d2 = r_o.dot(S.ldlt().solve(r_o));
@@ -281,6 +290,37 @@ TEST_CASE("MSCKF update with ground rows equals the dense update with them", "[m
   State plain = *scene.state;
   MsckfUpdater(plain_options, scene.T_I_C, kFocalPx, scene.T_I_O).update(plain, scene.tracks);
   CHECK(maxAbs(fast.covariance() - plain.covariance()) > 1e-6 * maxAbs(scene.state->covariance()));
+}
+
+TEST_CASE("MSCKF update with ground rows and the ground offset equals the dense update", "[msckf][ground]") {
+  std::mt19937 rng(68);
+  // The ground 2 cm under O's plane, the offset estimated from 0 with a 3 cm prior.
+  const Scene scene = makeScene(rng, 11, 10, 0.0, 20, 0.0, 0.03);
+  REQUIRE(scene.state->hasGroundOffset());
+  MsckfOptions options;
+  options.max_features = 40;
+  for (const bool stacked : {true, false}) {
+    options.stacked_rows_fraction = stacked ? 50.0 : 0.0;
+    INFO((stacked ? "Kalman form" : "information form"));
+    const Pose T_I_O_high = Pose(scene.T_I_O.R, scene.T_I_O.p + Vec3(0.0, 0.0, 0.02));
+    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, T_I_O_high);
+    State fast = *scene.state;
+    const MsckfStats stats = updater.update(fast, scene.tracks);
+    REQUIRE(stats.update_ok);
+    State reference = *scene.state;
+    int gated = 0, ground_rows = 0;
+    const int used =
+        referenceUpdate(reference, scene.tracks, scene.T_I_C, T_I_O_high, options, true, true, &gated, &ground_rows);
+    CHECK(stats.used == used);
+    CHECK(stats.ground_rows == ground_rows);
+    CHECK(stats.ground_rows >= 15);
+    CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
+    CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+    // The rows see the ground 2 cm under the plane: the offset moves there and its sigma shrinks.
+    const int o = fast.groundOffsetBlock().offset;
+    CHECK(fast.groundOffset() == Approx(-0.02).margin(0.006));
+    CHECK(std::sqrt(fast.covariance()(o, o)) < 0.01);
+  }
 }
 
 TEST_CASE("a ground row the gate refuses leaves the feature its bearings", "[msckf][ground]") {

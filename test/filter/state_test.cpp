@@ -123,6 +123,49 @@ TEST_CASE("state layout: fixed blocks, optional manifold, clones after them", "[
   CHECK_THROWS_AS(State(bad), std::invalid_argument);
 }
 
+TEST_CASE("state layout: the ground offset after t_d (or m, or xi), before the clones", "[state]") {
+  for (const bool m : {false, true}) {
+    for (const bool t_d : {false, true}) {
+      StateInit init = someInit(m);
+      init.use_camera_time_offset = t_d;
+      init.P_camera_time_offset = 4e-6;
+      init.use_ground_offset = true;
+      init.ground_offset_m = -0.015;
+      init.P_ground_offset = 9e-4;
+      State state(init);
+      INFO("manifold " << m << ", t_d " << t_d);
+      const int expected = 20 + (m ? 6 : 0) + (t_d ? 1 : 0);
+      REQUIRE(state.hasGroundOffset());
+      CHECK(state.groundOffsetBlock().offset == expected);
+      CHECK(state.groundOffsetBlock().size == 1);
+      CHECK(state.dim() == expected + 1);
+      CHECK(state.groundOffset() == -0.015);
+      CHECK(state.covariance()(expected, expected) == 9e-4);
+      if (t_d) CHECK(state.covariance()(state.cameraTimeOffsetBlock().offset, state.cameraTimeOffsetBlock().offset) == 4e-6);
+      const TimeNs key = state.augmentClone();
+      CHECK(state.cloneBlock(key).offset == expected + 1);
+      // boxplus moves it by its own entry; boxminus gives it back.
+      VecX d = VecX::Zero(state.dim());
+      d(expected) = 0.01;
+      const State moved = boxplus(state, d);
+      CHECK(moved.groundOffset() == Approx(-0.005).epsilon(1e-12));
+      CHECK((boxminus(moved, state) - d).norm() < 1e-15);
+    }
+  }
+  const State without(someInit(true));
+  CHECK_FALSE(without.hasGroundOffset());
+  CHECK(without.groundOffset() == 0.0);
+  CHECK_THROWS_AS(without.groundOffsetBlock(), std::invalid_argument);
+  StateInit with = someInit(true);
+  with.use_ground_offset = true;
+  CHECK_THROWS_AS(boxminus(State(with), without), std::invalid_argument);
+  with.P_ground_offset = 0.0;
+  CHECK_THROWS_AS(State(with), std::invalid_argument);
+  with.P_ground_offset = 1e-4;
+  with.ground_offset_m = std::nan("");
+  CHECK_THROWS_AS(State(with), std::invalid_argument);
+}
+
 TEST_CASE("clone augmentation copies the IMU pose rows and columns", "[state]") {
   std::mt19937 rng(7);
   State state = denseState(true, rng);

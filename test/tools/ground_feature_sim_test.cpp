@@ -33,24 +33,23 @@ Vec3 truthAt(const std::vector<StampedPose>& truth, TimeNs t) {
 struct ScaleRun {
   double scale = 0.0;  ///< path length over 5 s windows, estimate / truth
   long ground_rows = 0;
+  RunSummary summary;
 };
 
-ScaleRun runVio(std::uint64_t seed, bool ground_features) {
-  SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
-  robot.robot.imu.accelerometer_noise_density *= 25.0;
-  robot.robot.imu.accelerometer_random_walk *= 25.0;
+/// The built-in robot (modified by `robot`) on `short`, simulated with
+/// `seed`, run with the config `overrides`.
+ScaleRun runShort(const SkidvioConfig& robot, std::uint64_t seed, const std::vector<std::string>& overrides) {
   const sim::SimulatorOptions scenario = sim::builtinScenario("short");
   const test::TempDir dir;
   const std::filesystem::path dataset = dir.path() / "data";
   const sim::SimulatedData data = test::writeDataset(robot, scenario, seed, dataset);
-  const RunConfig config = loadRunConfig(
-      (dataset / "config.yaml").string(),
-      {"filter.use_wheels=false", std::string("filter.msckf.ground_features.enabled=") + (ground_features ? "true" : "false")});
+  const RunConfig config = loadRunConfig((dataset / "config.yaml").string(), overrides);
   std::vector<std::pair<TimeNs, Vec3>> path;
   RunCallbacks callbacks;
   callbacks.on_keyframe = [&](const KeyframeEstimate& e) { path.emplace_back(e.t_ns, e.T_G_O.p); };
   ScaleRun out;
-  out.ground_rows = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks).counters.msckf_ground_rows;
+  out.summary = runDataset(dataset.string(), config, CameraSource::kAuto, callbacks);
+  out.ground_rows = out.summary.counters.msckf_ground_rows;
   double estimated = 0.0, truth = 0.0;
   std::size_t start = 0;
   for (std::size_t k = 1; k < path.size(); ++k) {
@@ -62,6 +61,17 @@ ScaleRun runVio(std::uint64_t seed, bool ground_features) {
   REQUIRE(truth > 10.0);
   out.scale = estimated / truth;
   return out;
+}
+
+SkidvioConfig builtinRobot() { return loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml"); }
+
+ScaleRun runVio(std::uint64_t seed, bool ground_features) {
+  SkidvioConfig robot = builtinRobot();
+  robot.robot.imu.accelerometer_noise_density *= 25.0;
+  robot.robot.imu.accelerometer_random_walk *= 25.0;
+  return runShort(robot, seed,
+                  {"filter.use_wheels=false",
+                   std::string("filter.msckf.ground_features.enabled=") + (ground_features ? "true" : "false")});
 }
 
 }  // namespace
@@ -83,7 +93,7 @@ TEST_CASE("a calibration that puts the camera under the ground turns the ground 
           "[estimator][ground]") {
   // T_I_O with the odometer frame 0.2 m above the IMU: the built-in camera
   // (0.1 m above the IMU) is then 0.1 m under the ground plane.
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  const SkidvioConfig robot = builtinRobot();
   sim::SimulatorOptions scenario = sim::builtinScenario("short");
   scenario.max_duration_s = 20.0;
   const test::TempDir dir;
@@ -98,4 +108,29 @@ TEST_CASE("a calibration that puts the camera under the ground turns the ground 
   bool said = false;
   for (const HealthEvent& e : summary.events) said |= e.what.find("ground rows off") != std::string::npos;
   CHECK(said);
+}
+
+TEST_CASE("the ground offset finds a T_I_O 2 cm off in height and takes the scale error out of the rows",
+          "[estimator][ground]") {
+  // The filter's odometer frame 2 cm under the simulator's (T_I_O z -0.22
+  // against -0.20): the ground is then 2 cm above O's plane.
+  const std::string low_O = "T_I_O=[[1,0,0,-0.05],[0,1,0,0],[0,0,1,-0.22],[0,0,0,1]]";
+  for (const std::uint64_t seed : {74u, 75u}) {
+    const ScaleRun exact = runShort(builtinRobot(), seed, {});
+    const ScaleRun taken = runShort(builtinRobot(), seed, {low_O});
+    const ScaleRun estimated =
+        runShort(builtinRobot(), seed,
+                 {low_O, "filter.msckf.ground_features.estimate_offset=true",
+                  "filter.msckf.ground_features.offset_sigma_m=0.02"});  // a wide prior: the data must find it
+    const RunSummary& s = estimated.summary;
+    WARN("seed " << seed << ": path scale " << exact.scale << " with T_I_O right, " << taken.scale
+                 << " 2 cm off, " << estimated.scale << " 2 cm off with the offset estimated: " << s.ground_offset_m
+                 << " m, sigma " << s.ground_offset_sigma_m);
+    CHECK(taken.summary.ground_offset_sigma_m == 0.0);  // not estimated unless asked
+    REQUIRE(s.ground_offset_sigma_m > 0.0);
+    CHECK(s.ground_offset_sigma_m < 0.5 * 0.02);  // learned: under half the prior
+    CHECK(std::abs(s.ground_offset_m - 0.02) < 3.0 * s.ground_offset_sigma_m + 0.002);
+    CHECK(std::abs(estimated.scale - 1.0) < std::abs(taken.scale - 1.0));  // 60 s: other errors are as large
+    CHECK(estimated.ground_rows > 100);
+  }
 }

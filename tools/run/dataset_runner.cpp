@@ -1,6 +1,8 @@
 #include "tools/run/dataset_runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <type_traits>
 
@@ -139,6 +141,14 @@ RunSummary runWith(const Dataset& dataset, const RunConfig& config, CameraSource
   summary.first_unreadable_image = pipeline.firstUnreadableImage();
   summary.counters = pipeline.estimator().counters();
   summary.events = pipeline.estimator().events();
+  if constexpr (std::is_same_v<AnyEstimator, Estimator>) {
+    const State* state = pipeline.estimator().state();
+    if (state != nullptr && state->hasGroundOffset()) {
+      const int i = state->groundOffsetBlock().offset;
+      summary.ground_offset_m = state->groundOffset();
+      summary.ground_offset_sigma_m = std::sqrt(std::max(0.0, state->covariance()(i, i)));
+    }
+  }
   summary.imu_stats = imu.stats();
   summary.wheel_stats = wheels.stats();
   summary.camera_stats = camera.stats();

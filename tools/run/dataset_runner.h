@@ -37,6 +37,10 @@ struct RunSummary {
   /// T_I_C (m), which the rows take as exact (docs/msckf_update.md "Limits").
   bool ground_rows = false;
   double camera_over_ground_m = 0.0;
+  /// With filter.msckf.ground_features.estimate_offset: the ground's height
+  /// in the odometer frame at the end of the run and its sigma, m (sigma 0:
+  /// not estimated).
+  double ground_offset_m = 0.0, ground_offset_sigma_m = 0.0;
   /// RunCallbacks::should_stop ended the run early: the outputs cover the
   /// data up to data_duration_s only.
   bool interrupted = false;

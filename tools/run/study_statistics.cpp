@@ -47,6 +47,7 @@ const std::vector<StudyMetric> kMetrics = {
     {"xi_settled_inside_alpha_l", "xi inside 3 sigma after 30 s, alpha_l (fraction)"},
     {"xi_settled_inside_alpha_r", "xi inside 3 sigma after 30 s, alpha_r (fraction)"},
     {"xi_settled_inside_worst", "xi worst component inside 3 sigma after 30 s (fraction)"},
+    {"ground_offset_m", "ground offset z_O_ground at the end, when estimated (m)"},
     {"keyframes", "keyframes"},
     {"cpu_s", "CPU (s)"},
     {"keyframe_ms_median", "estimator per keyframe, median (ms)"},
@@ -90,6 +91,7 @@ std::vector<double> studyMetricValues(const VariantResult& result, double cpu_s)
   std::vector<double> v(kMetrics.size(), kNaN);
   auto set = [&v](const char* column, double value) { v[studyMetricIndex(column)] = value; };
   set("cpu_s", cpu_s);
+  if (result.summary.ground_offset_sigma_m > 0.0) set("ground_offset_m", result.summary.ground_offset_m);
   if (!result.report_markdown.empty()) {
     set("keyframe_ms_median", result.keyframe_ms_median);
     set("keyframe_ms_p99", result.keyframe_ms_p99);
