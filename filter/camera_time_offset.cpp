@@ -1,11 +1,30 @@
 #include "filter/camera_time_offset.h"
 
+#include <algorithm>
+#include <stdexcept>
+
+#include "filter/imu_propagator.h"
+
 namespace skidvio {
 
 Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I) {
   Vec6 J;
   J << w_I, v_G_I;  // R(t + dt) = R Exp(w_I dt), p(t + dt) = p + v_G_I dt
   return J;
+}
+
+Vec3 gyroRateAround(const std::vector<ImuSample>& samples, TimeNs t_ns, double window_s) {
+  if (samples.empty()) throw std::invalid_argument("gyroRateAround: no samples");
+  const TimeNs half = fromSeconds(0.5 * window_s);
+  const auto first = std::lower_bound(samples.begin(), samples.end(), t_ns - half,
+                                      [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (auto it = first; it != samples.end() && it->t_ns <= t_ns + half; ++it) {
+    sum += it->w_m;
+    ++n;
+  }
+  return window_s > 0.0 && n > 0 ? Vec3(sum / n) : imuSampleAt(samples, t_ns).w_m;
 }
 
 bool needsKeyTimeColumn(const State& state, const std::vector<StateBlock>& blocks) {

@@ -11,6 +11,8 @@
 /// (addKeyTimeColumn).
 #include <vector>
 
+#include "core/sensor_data.h"
+
 #include "filter/state.h"
 
 namespace skidvio {
@@ -19,6 +21,18 @@ namespace skidvio {
 /// (right rotation error, additive position): [w_I; v_G_I], w_I the body
 /// rate (gyro minus bias) and v_G_I the velocity at the key.
 Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I);
+
+/// The gyro reading to put in J at t_ns: the mean of the samples within
+/// window_s / 2 of t_ns, or the reading interpolated at t_ns when window_s
+/// is 0 or no sample is that close. One reading is the rate plus the gyro's
+/// white noise; where the robot drives straight the true rate is 0 and J's
+/// rotation part is that noise alone, so every such keyframe says "t_d = 0"
+/// (errors in variables: with a 28x gyro t_d settled at a fifth of the
+/// truth, docs/camera_time_offset.md "Rate window"). The window must be
+/// centred: a mean of the past lags the rate in turns and biases t_d too;
+/// the estimator waits for the samples after the key.
+/// Throws std::invalid_argument when `samples` is empty.
+Vec3 gyroRateAround(const std::vector<ImuSample>& samples, TimeNs t_ns, double window_s);
 
 /// For a measurement h(poses at the clones' keys): with `blocks` naming the
 /// columns of H, appends the t_d column -sum_c H_c J_c over the camera

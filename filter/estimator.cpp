@@ -308,7 +308,8 @@ TimeNs Estimator::captureKey(TimeNs frame_t_ns) const {
 
 Vec6 Estimator::captureJacobianNow() const {
   const ImuState& x = state_->imu();
-  return captureTimeJacobian(imuSampleAt(imu_, state_->timeNs()).w_m - x.b_g, x.v_G_I);
+  return captureTimeJacobian(gyroRateAround(imu_, state_->timeNs(), options_.camera_time_offset.rate_window_s) - x.b_g,
+                             x.v_G_I);
 }
 
 void Estimator::checkCameraTimeOffset(TimeNs t_ns) {
@@ -508,6 +509,12 @@ void Estimator::processPending() {
   const auto first_at_or_after = std::lower_bound(
       imu_.begin(), imu_.end(), pending_->t_ns, [](const ImuSample& s, TimeNs t) { return s.t_ns < t; });
   if (first_at_or_after == imu_.end() || std::next(first_at_or_after) == imu_.end()) return;
+  // A camera keyframe with t_d in the state also waits for the second half
+  // of the capture Jacobian's rate window (captureJacobianNow): a window of
+  // the past alone lags the rate and biases t_d.
+  if (pending_->frame && state_ && state_->hasCameraTimeOffset() &&
+      imu_.back().t_ns < pending_->t_ns + fromSeconds(0.5 * options_.camera_time_offset.rate_window_s))
+    return;
   processPendingNow();
 }
 

@@ -159,6 +159,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     ConfigReader t = in.child("camera_time_offset");
     t.read("estimate", o.camera_time_offset.estimate);
     t.readPositive("sigma_s", o.camera_time_offset.sigma_s);
+    t.readNonNegative("rate_window_s", o.camera_time_offset.rate_window_s);
     t.readInRange("max_abs_s", o.camera_time_offset.max_abs_s, NumberRange{0.0, 1.0, false, true});
   }
 }
@@ -319,6 +320,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.write("estimate", o.camera_time_offset.estimate, "estimate t_d, the offset beyond camera.time_offset_s, online");
   out.write("sigma_s", o.camera_time_offset.sigma_s, "s, prior sigma of t_d");
   out.write("max_abs_s", o.camera_time_offset.max_abs_s, "s, |t_d| beyond this is reset to 0");
+  out.write("rate_window_s", o.camera_time_offset.rate_window_s,
+            "s, the capture Jacobian's body rate is the mean gyro over this window around the key; 0 = one reading");
   out.endSection();
 }
 

@@ -102,6 +102,13 @@ struct CameraTimeOffsetOptions {
   /// Keys are placed at most this far from the frame's stamp; an estimate
   /// beyond it is reset to 0 with the prior sigma (an event), s.
   double max_abs_s = 0.1;
+  /// The capture Jacobian's body rate is the mean gyro reading over this
+  /// window centred on the key (gyroRateAround), s; a camera keyframe then
+  /// waits for the window's second half of IMU samples. 0: the one reading
+  /// at the key. 0.1 s: on 20 drawn robots with IMUs >= 10x t_d went from 0
+  /// to 100 % inside 3 sigma and their drift from 0.64 to 0.54 %
+  /// (docs/camera_time_offset.md "Rate window").
+  double rate_window_s = 0.1;
 };
 
 struct EstimatorOptions {

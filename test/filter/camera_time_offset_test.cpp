@@ -185,3 +185,30 @@ TEST_CASE("updates of the pose at the key subtract J dt_d from camera clones", "
   CHECK(H_wheel.cols() == 6);
   CHECK(wheel_only.size() == 1);
 }
+
+TEST_CASE("the capture Jacobian's gyro rate: the mean over the window, else the reading at the key",
+          "[camera_time_offset]") {
+  // 100 Hz, the rate ramping on z and a +-0.05 rad/s alternating noise on x.
+  std::vector<ImuSample> samples;
+  for (int k = 0; k <= 100; ++k) {
+    ImuSample s;
+    s.t_ns = fromSeconds(0.01 * k);
+    s.w_m = Vec3(k % 2 == 0 ? 0.05 : -0.05, 0.0, 0.01 * k);
+    samples.push_back(s);
+  }
+  const TimeNs t = fromSeconds(0.5);
+  // Window 0: the reading at the key (interpolated between 0.50 and 0.51 s at 0.505 s).
+  CHECK(gyroRateAround(samples, t, 0.0).isApprox(samples[50].w_m, 1e-12));
+  const Vec3 between = gyroRateAround(samples, fromSeconds(0.505), 0.0);
+  CHECK(between.x() == Approx(0.0).margin(1e-12));
+  CHECK(between.z() == Approx(0.505).epsilon(1e-12));
+  // 0.1 s: the 11 samples 0.45-0.55 s; the ramp averages to its middle, the noise to 1/11 of it.
+  const Vec3 mean = gyroRateAround(samples, t, 0.1);
+  CHECK(mean.z() == Approx(0.5).epsilon(1e-12));
+  CHECK(std::abs(mean.x()) == Approx(0.05 / 11.0).epsilon(1e-9));
+  // At the end of the buffer only the samples before it count.
+  CHECK(gyroRateAround(samples, fromSeconds(1.0), 0.1).z() == Approx(0.975).epsilon(1e-12));
+  // No sample within the window (a gap): the reading at the key.
+  CHECK(gyroRateAround(samples, fromSeconds(2.0), 0.1).isApprox(imuSampleAt(samples, fromSeconds(2.0)).w_m, 1e-12));
+  CHECK_THROWS_AS(gyroRateAround({}, t, 0.1), std::invalid_argument);
+}

@@ -26,9 +26,12 @@ struct OffsetRun {
   long resets = 0;
 };
 
+// gyro_factor scales the built-in robot's gyro noise (white and bias walk).
 OffsetRun runWithClockOffset(double camera_clock_offset_s, std::uint64_t seed,
-                              std::vector<std::string> overrides = {}) {
-  const SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+                              std::vector<std::string> overrides = {}, double gyro_factor = 1.0) {
+  SkidvioConfig robot = loadConfigFile(std::string(SKIDVIO_SOURCE_DIR) + "/config/sim_robot.yaml");
+  robot.robot.imu.gyroscope_noise_density *= gyro_factor;
+  robot.robot.imu.gyroscope_random_walk *= gyro_factor;
   sim::SimulatorOptions scenario = sim::builtinScenario("short");
   scenario.max_duration_s = 30.0;
   scenario.sensors.camera_clock_offset_s = camera_clock_offset_s;
@@ -59,6 +62,20 @@ TEST_CASE("a camera clock offset the config does not know is estimated online", 
     CHECK(r.sigma_s < 0.002);  // from the prior's 10 ms
     CHECK(std::abs(r.t_d_s - offset_s) < 0.003);
     CHECK(std::abs(r.t_d_s - offset_s) < 3.0 * r.sigma_s);
+  }
+}
+
+TEST_CASE("with a noisy gyro t_d needs the rate window: one reading pulls it towards 0",
+          "[estimator][camera_time_offset]") {
+  // A 25x gyro: one reading's noise is comparable to the turns' rates, and
+  // the straights, where the rate is 0, then say "t_d = 0" (errors in variables).
+  for (const std::uint64_t seed : {63u, 64u}) {
+    const OffsetRun one = runWithClockOffset(0.03, seed, {"filter.camera_time_offset.rate_window_s=0"}, 25.0);
+    const OffsetRun window = runWithClockOffset(0.03, seed, {}, 25.0);
+    WARN("seed " << seed << ", 30 ms: one reading " << one.t_d_s << " +- " << one.sigma_s << " s, the window "
+                 << window.t_d_s << " +- " << window.sigma_s << " s");
+    CHECK(std::abs(window.t_d_s - 0.03) < 3.0 * window.sigma_s + 0.001);
+    CHECK(std::abs(window.t_d_s - 0.03) < 0.5 * std::abs(one.t_d_s - 0.03));
   }
 }
 

@@ -43,7 +43,8 @@ void ImuRateTrajectoryWriter::close() {
 
 double imuRateHoldS(const CameraTimeOffsetOptions& t_d) {
   constexpr double kImuSpacingS = 0.25;
-  return kImuSpacingS + (t_d.estimate ? t_d.max_abs_s : 0.0);
+  // With t_d a camera keyframe also waits for half its rate window (gyroRateAround).
+  return kImuSpacingS + (t_d.estimate ? t_d.max_abs_s + 0.5 * t_d.rate_window_s : 0.0);
 }
 
 }  // namespace skidvio

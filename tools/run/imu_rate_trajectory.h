@@ -58,7 +58,8 @@ class ImuRateTrajectoryWriter {
 /// once the sample after the first one at or after its key is in
 /// (Estimator::processPending), one IMU spacing (at most 0.25 s: IMUs of
 /// 4 Hz and faster) after the pose there; with t_d estimated its key may also
-/// lie up to max_abs_s before its frame.
+/// lie up to max_abs_s before its frame, and it waits rate_window_s / 2 more
+/// for its capture Jacobian's rate window.
 double imuRateHoldS(const CameraTimeOffsetOptions& t_d);
 
 }  // namespace skidvio
