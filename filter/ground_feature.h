@@ -61,9 +61,9 @@ struct GroundFeatureOptions {
   /// Estimate the ground's height in O, z_O_ground, as a state (a random
   /// walk from 0 with sigma offset_sigma_m), instead of taking T_I_O's
   /// ground as exact. Off by default: it repairs a T_I_O 2 cm off in height
-  /// on the built-in robot (ATE 1.48 -> 0.75 m), but with a noisy IMU the
+  /// on the built-in robot (ATE 1.48 -> 0.79 m), but with a noisy IMU the
   /// rest of the filter's scale is biased and moves the offset instead of
-  /// being corrected by it (drawn robots, IMUs >= 10x: ATE 1.47 -> 3.4 m;
+  /// being corrected by it (drawn robots, IMUs >= 10x: ATE 1.47 -> 3.95 m;
   /// docs/msckf_update.md "Ground offset"). Config keys
   /// `filter.msckf.ground_features.{estimate_offset, offset_sigma_m,
   /// offset_walk_m_per_sqrt_s}`.
