@@ -85,6 +85,15 @@ TEST_CASE("cli: simulate, run and eval a short run", "[cli]") {
   CHECK_THAT(report, Catch::Contains("ATE (pos-yaw aligned)"));
   // The built-in robot's camera: 0.10 m over the IMU, the IMU 0.20 m over O.
   CHECK_THAT(report, Catch::Contains("| ground rows | on: the camera is 0.300 m above the ground plane"));
+  CHECK_THAT(report, !Catch::Contains("the ground was estimated"));
+  // With the ground offset estimated the row gives its estimate.
+  const Result offset = runSkidvio(
+      "run --dataset data --out R_offset --quiet --set filter.msckf.ground_features.estimate_offset=true", dir.path());
+  INFO(offset.output);
+  REQUIRE(offset.exit_code == 0);
+  CHECK_THAT(dir.read("R_offset/report.md"),
+             Catch::Matches("[\\s\\S]*\\| ground rows \\| on: the camera is 0\\.300 m above [^|]*; the ground was "
+                            "estimated -?[0-9.]+ cm from that plane \\(sigma [0-9.]+ cm, at the end\\)[\\s\\S]*"));
   const std::size_t keyframes = readLines(dir.path() / "R" / "trajectory.tum").size();
   CHECK(keyframes > 50);
 
