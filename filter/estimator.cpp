@@ -733,11 +733,6 @@ KeyframeEstimate Estimator::makeEstimate(const PendingKeyframe& p) const {
     e.camera_time_offset_sigma_s =
         std::sqrt(std::max(0.0, P(state_->cameraTimeOffsetBlock().offset, state_->cameraTimeOffsetBlock().offset)));
   }
-  if (state_->hasGroundOffset()) {
-    const int i = state_->groundOffsetBlock().offset;
-    e.ground_offset_m = state_->groundOffset();
-    e.ground_offset_sigma_m = std::sqrt(std::max(0.0, P(i, i)));
-  }
   return e;
 }
 

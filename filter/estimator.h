@@ -71,9 +71,6 @@ struct KeyframeEstimate {
   /// The camera time offset t_d beyond camera.time_offset_s and its sigma, s
   /// (both 0 when it is not estimated).
   double camera_time_offset_s = 0.0, camera_time_offset_sigma_s = 0.0;
-  /// The ground's height in the odometer frame, z_O_ground, and its sigma, m
-  /// (both 0 when it is not estimated; ground_feature.h).
-  double ground_offset_m = 0.0, ground_offset_sigma_m = 0.0;
   MsckfStats msckf;
   OdometryUpdateStats odometry;
   ManifoldUpdateStats manifold;

@@ -56,7 +56,8 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
     blocks.push_back(clone.block());
     column_times.push_back(t);
   }
-  const int clone_cols = kC * static_cast<int>(blocks.size());
+  const int clones = static_cast<int>(blocks.size());
+  const int clone_cols = kC * clones;
   // The ground offset z_O_ground, when estimated, is one column after the
   // clones: only ground rows have an entry there (ground_feature.h).
   const bool offset_column = options_.ground.enabled && state.hasGroundOffset();
@@ -83,15 +84,17 @@ MsckfStats MsckfUpdater::update(State& state, std::vector<const FeatureTrack*>& 
   P_clones.resize(cols, cols);
   {
     const auto P = state.covariance();
-    int ci = 0;
-    for (const StateBlock& bi : blocks) {
-      int cj = 0;
-      for (const StateBlock& bj : blocks) {
-        P_clones.block(ci, cj, bi.size, bj.size) = P.block(bi.offset, bj.offset, bi.size, bj.size);
-        cj += bj.size;
+    for (int i = 0; i < clones; ++i) {
+      const int oi = blocks[static_cast<std::size_t>(i)].offset;
+      for (int j = 0; j < clones; ++j) {
+        P_clones.block<kC, kC>(kC * i, kC * j) = P.block<kC, kC>(oi, blocks[static_cast<std::size_t>(j)].offset);
       }
-      ci += bi.size;
+      if (offset_column) {
+        P_clones.block<1, kC>(clone_cols, kC * i) = P.block<1, kC>(blocks.back().offset, oi);
+        P_clones.block<kC, 1>(kC * i, clone_cols) = P.block<kC, 1>(oi, blocks.back().offset);
+      }
     }
+    if (offset_column) P_clones(clone_cols, clone_cols) = P(blocks.back().offset, blocks.back().offset);
   }
 
   // Two forms of one update (docs/msckf_update.md "Two forms"). While the

@@ -85,7 +85,7 @@ struct StateInit {
   double P_camera_time_offset = 1e-4;     ///< s^2
   /// When false the state has no z_O_ground block at all.
   bool use_ground_offset = false;
-  double ground_offset_m = 0.0;    ///< z_O_ground, m (ground_offset.h)
+  double ground_offset_m = 0.0;    ///< z_O_ground, m (ground_feature.h)
   double P_ground_offset = 1e-4;   ///< m^2
   /// Covariance storage for this many clones is allocated at construction,
   /// so that adding and removing clones in a full window never allocates
@@ -193,7 +193,7 @@ class State {
   double cameraTimeOffset() const { return t_d_; }
   bool hasGroundOffset() const { return use_ground_offset_; }
   /// z_O_ground, m (0 when it is not estimated): the height in the odometer
-  /// frame O of the ground the camera sees (ground_offset.h).
+  /// frame O of the ground the camera sees (ground_feature.h).
   double groundOffset() const { return z_O_ground_; }
 
   /// Clones by timestamp (oldest first).

@@ -24,6 +24,17 @@ Vec3 pointAboveGround(const Pose& T_G_I, const Pose& T_I_O, double x, double y, 
   return (T_G_I * T_I_O) * Vec3(x, y, h);
 }
 
+/// A window of `clones` clones 0.4 m apart seen with the tilted odometer
+/// frame and a forward camera, the default ground options, 1/400 bearings.
+struct GroundScene {
+  GroundScene(std::mt19937& rng, int clones) : T_G_I(test::cloneWindow(rng, clones, 0.4)) {}
+  Pose T_I_O = odometerExtrinsics();
+  Pose T_I_C = test::forwardCameraExtrinsics();
+  std::vector<Pose> T_G_I;
+  GroundFeatureOptions options;
+  double sigma_bearing = 1.0 / 400.0;
+};
+
 }  // namespace
 
 TEST_CASE("ground height: the value and its Jacobians against central differences", "[msckf][ground]") {
@@ -61,54 +72,51 @@ TEST_CASE("ground height: a point on the plane is at 0, whatever the robot's pos
 
 TEST_CASE("ground row: classification, the nearest clone, the noise and the whitening", "[msckf][ground]") {
   std::mt19937 rng(92);
-  const Pose T_I_O = odometerExtrinsics();
-  const Pose T_I_C = test::forwardCameraExtrinsics();
-  const auto T_G_I = test::cloneWindow(rng, 5, 0.4);
-  GroundFeatureOptions options;
-  options.enabled = true;
-  const double sigma_bearing = 1.0 / 400.0;
+  const GroundScene s(rng, 5);
 
   // 1.5 m ahead of the last clone, 2 cm low: a ground point, nearest to the last clone.
-  const Vec3 p_ground = pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, -0.02);
-  const auto obs = test::observe(T_G_I, T_I_C, p_ground);
+  const Vec3 p_ground = pointAboveGround(s.T_G_I.back(), s.T_I_O, 1.5, 0.3, -0.02);
+  const auto obs = test::observe(s.T_G_I, s.T_I_C, p_ground);
   GroundRow row;
-  REQUIRE(groundRow(obs, nullptr, T_I_O, 0.0, p_ground, options, sigma_bearing, &row));
+  REQUIRE(groundRow(obs, nullptr, s.T_I_O, 0.0, p_ground, s.options, s.sigma_bearing, &row));
   CHECK(row.observation == 4);
   CHECK(row.height_m == Approx(-0.02).margin(1e-12));
   const double d = std::hypot(1.5, 0.3);
-  const double sigma = std::sqrt(std::pow(options.sigma_m, 2) + std::pow(options.sigma_slope * d, 2) +
-                                 std::pow(0.5 * options.sigma_curvature * d * d, 2));
+  const double sigma = std::sqrt(std::pow(s.options.sigma_m, 2) + std::pow(s.options.sigma_slope * d, 2) +
+                                 std::pow(0.5 * s.options.sigma_curvature * d * d, 2));
   CHECK(row.sigma_m == Approx(sigma).epsilon(1e-12));
-  CHECK(groundHeightSigma(options, d) == Approx(sigma).epsilon(1e-12));
-  const double weight = sigma_bearing / sigma;
+  CHECK(groundHeightSigma(s.options, d) == Approx(sigma).epsilon(1e-12));
+  const double weight = s.sigma_bearing / sigma;
   CHECK(row.r == Approx(weight * 0.02).epsilon(1e-12));
   Mat16 H_x;
   Mat13 H_f;
-  groundHeight(T_G_I.back(), T_I_O, p_ground, &H_x, &H_f);
+  groundHeight(s.T_G_I.back(), s.T_I_O, p_ground, &H_x, &H_f);
   CHECK((row.H_x - weight * H_x).cwiseAbs().maxCoeff() < 1e-15);
   CHECK((row.H_f - weight * H_f).cwiseAbs().maxCoeff() < 1e-15);
 
   // The Jacobians at other poses (first estimates) when given, the residual not.
-  std::vector<Pose> fej = T_G_I;
+  std::vector<Pose> fej = s.T_G_I;
   fej.back() = boxplus(fej.back(), (Vec6() << 0.01, -0.02, 0.0, 0.03, 0.0, -0.01).finished());
   GroundRow row_fej;
-  REQUIRE(groundRow(obs, &fej, T_I_O, 0.0, p_ground, options, sigma_bearing, &row_fej));
+  REQUIRE(groundRow(obs, &fej, s.T_I_O, 0.0, p_ground, s.options, s.sigma_bearing, &row_fej));
   CHECK(row_fej.r == row.r);
-  groundHeight(fej.back(), T_I_O, p_ground, &H_x, &H_f);
+  groundHeight(fej.back(), s.T_I_O, p_ground, &H_x, &H_f);
   CHECK((row_fej.H_x - weight * H_x).cwiseAbs().maxCoeff() < 1e-15);
   CHECK((row_fej.H_x - row.H_x).cwiseAbs().maxCoeff() > 1e-6);
 
   // Not a ground point: too high, too low, too far.
   GroundRow untouched;
   untouched.observation = 99;
-  for (const Vec3& p : {pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, 0.15),
-                        pointAboveGround(T_G_I.back(), T_I_O, 1.5, 0.3, -0.15),
-                        pointAboveGround(T_G_I.back(), T_I_O, 20.0, 0.0, 0.0)}) {
-    CHECK_FALSE(groundRow(test::observe(T_G_I, T_I_C, p), nullptr, T_I_O, 0.0, p, options, sigma_bearing, &untouched));
+  for (const Vec3& p : {pointAboveGround(s.T_G_I.back(), s.T_I_O, 1.5, 0.3, 0.15),
+                        pointAboveGround(s.T_G_I.back(), s.T_I_O, 1.5, 0.3, -0.15),
+                        pointAboveGround(s.T_G_I.back(), s.T_I_O, 20.0, 0.0, 0.0)}) {
+    CHECK_FALSE(groundRow(test::observe(s.T_G_I, s.T_I_C, p), nullptr, s.T_I_O, 0.0, p, s.options, s.sigma_bearing,
+                          &untouched));
     CHECK(untouched.observation == 99);
   }
   const std::vector<Pose> too_few(2, Pose());
-  CHECK_THROWS_AS(groundRow(obs, &too_few, T_I_O, 0.0, p_ground, options, sigma_bearing, &row), std::invalid_argument);
+  CHECK_THROWS_AS(groundRow(obs, &too_few, s.T_I_O, 0.0, p_ground, s.options, s.sigma_bearing, &row),
+                  std::invalid_argument);
 }
 
 TEST_CASE("a ground row appended to a feature and removed again", "[msckf][ground]") {
@@ -149,27 +157,22 @@ TEST_CASE("a ground row appended to a feature and removed again", "[msckf][groun
 
 TEST_CASE("ground row with the ground offset: the shifted plane, its classification and its Jacobian", "[msckf][ground]") {
   std::mt19937 rng(94);
-  const Pose T_I_O = odometerExtrinsics();
-  const Pose T_I_C = test::forwardCameraExtrinsics();
-  const auto T_G_I = test::cloneWindow(rng, 4, 0.4);
-  GroundFeatureOptions options;
-  options.enabled = true;
-  const double sigma_bearing = 1.0 / 400.0;
+  const GroundScene s(rng, 4);
   // 5 cm under O's plane: a ground point of the plane at -0.04, not of the one at +0.04.
-  const Vec3 p = pointAboveGround(T_G_I.back(), T_I_O, 2.0, -0.5, -0.05);
-  const auto obs = test::observe(T_G_I, T_I_C, p);
+  const Vec3 p = pointAboveGround(s.T_G_I.back(), s.T_I_O, 2.0, -0.5, -0.05);
+  const auto obs = test::observe(s.T_G_I, s.T_I_C, p);
   GroundRow row;
-  REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04, p, options, sigma_bearing, &row));
+  REQUIRE(groundRow(obs, nullptr, s.T_I_O, -0.04, p, s.options, s.sigma_bearing, &row));
   CHECK(row.height_m == Approx(-0.05).margin(1e-12));
-  const double weight = sigma_bearing / row.sigma_m;
+  const double weight = s.sigma_bearing / row.sigma_m;
   CHECK(row.r == Approx(weight * 0.01).epsilon(1e-10));
-  CHECK_FALSE(groundRow(obs, nullptr, T_I_O, 0.04, p, options, sigma_bearing, &row));
+  CHECK_FALSE(groundRow(obs, nullptr, s.T_I_O, 0.04, p, s.options, s.sigma_bearing, &row));
 
   // d r / d z_O_ground = -H_offset (r = 0 - h(x, z)), against central differences.
-  REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04, p, options, sigma_bearing, &row));
+  REQUIRE(groundRow(obs, nullptr, s.T_I_O, -0.04, p, s.options, s.sigma_bearing, &row));
   const auto residual = [&](const VecX& dz) {
     GroundRow moved;
-    REQUIRE(groundRow(obs, nullptr, T_I_O, -0.04 + dz(0), p, options, sigma_bearing, &moved));
+    REQUIRE(groundRow(obs, nullptr, s.T_I_O, -0.04 + dz(0), p, s.options, s.sigma_bearing, &moved));
     return VecX::Constant(1, moved.r);
   };
   const MatX numerical = numericalJacobian(residual, 1, 1e-6);

@@ -174,6 +174,26 @@ int referenceUpdate(State& state, const std::vector<FeatureTrack>& tracks, const
 
 double maxAbs(const MatX& A) { return A.cwiseAbs().maxCoeff(); }
 
+// The updater with `options` and T_I_O on a copy of the scene's state,
+// checked against referenceUpdate (FEJ, gated, with the ground rows): the
+// same tracks used, the same ground rows, the same state and covariance.
+// Returns the updater's state; its stats go to *stats.
+State updateMatchingReference(const Scene& scene, const MsckfOptions& options, const Pose& T_I_O,
+                              MsckfStats* stats) {
+  State fast = *scene.state;
+  *stats = MsckfUpdater(options, scene.T_I_C, kFocalPx, T_I_O).update(fast, scene.tracks);
+  REQUIRE(stats->update_ok);
+  State reference = *scene.state;
+  int gated = 0, ground_rows = 0;
+  const int used = referenceUpdate(reference, scene.tracks, scene.T_I_C, T_I_O, options, true, true, &gated,
+                                   &ground_rows);
+  CHECK(stats->used == used);
+  CHECK(stats->ground_rows == ground_rows);
+  CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
+  return fast;
+}
+
 }  // namespace
 
 TEST_CASE("MSCKF update in either form equals the uncompressed update", "[msckf]") {
@@ -270,20 +290,10 @@ TEST_CASE("MSCKF update with ground rows equals the dense update with them", "[m
   MsckfOptions options;
   options.max_features = 40;
   REQUIRE(options.ground.enabled);
-  const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, scene.T_I_O);
-  State fast = *scene.state;
-  const MsckfStats stats = updater.update(fast, scene.tracks);
-  REQUIRE(stats.update_ok);
-  State reference = *scene.state;
-  int gated = 0, ground_rows = 0;
-  const int used =
-      referenceUpdate(reference, scene.tracks, scene.T_I_C, scene.T_I_O, options, true, true, &gated, &ground_rows);
-  CHECK(stats.used == used);
-  CHECK(stats.ground_rows == ground_rows);
+  MsckfStats stats;
+  const State fast = updateMatchingReference(scene, options, scene.T_I_O, &stats);
   CHECK(stats.ground_rows >= 15);
   CHECK(stats.ground_rejected == 0);
-  CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
-  CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
   // The rows add information: without them the update differs.
   MsckfOptions plain_options = options;
   plain_options.ground.enabled = false;
@@ -303,19 +313,9 @@ TEST_CASE("MSCKF update with ground rows and the ground offset equals the dense 
     options.stacked_rows_fraction = stacked ? 50.0 : 0.0;
     INFO((stacked ? "Kalman form" : "information form"));
     const Pose T_I_O_high = Pose(scene.T_I_O.R, scene.T_I_O.p + Vec3(0.0, 0.0, 0.02));
-    const MsckfUpdater updater(options, scene.T_I_C, kFocalPx, T_I_O_high);
-    State fast = *scene.state;
-    const MsckfStats stats = updater.update(fast, scene.tracks);
-    REQUIRE(stats.update_ok);
-    State reference = *scene.state;
-    int gated = 0, ground_rows = 0;
-    const int used =
-        referenceUpdate(reference, scene.tracks, scene.T_I_C, T_I_O_high, options, true, true, &gated, &ground_rows);
-    CHECK(stats.used == used);
-    CHECK(stats.ground_rows == ground_rows);
+    MsckfStats stats;
+    const State fast = updateMatchingReference(scene, options, T_I_O_high, &stats);
     CHECK(stats.ground_rows >= 15);
-    CHECK(boxminus(fast, reference).cwiseAbs().maxCoeff() < 1e-9);
-    CHECK(maxAbs(fast.covariance() - reference.covariance()) < 1e-9 * maxAbs(scene.state->covariance()));
     // The rows see the ground 2 cm under the plane: the offset moves there and its sigma shrinks.
     const int o = fast.groundOffsetBlock().offset;
     CHECK(fast.groundOffset() == Approx(-0.02).margin(0.006));

@@ -51,16 +51,17 @@ std::string runReportMarkdown(const RunSummary& s, const KeyframeCost& cost,
       << "| | |\n| --- | --- |\n"
       << "| duration | " << s.data_duration_s << " s |\n"
       << "| camera input | " << camera << " |\n";
-  if (s.ground_rows && s.ground_offset_sigma_m > 0.0) {
+  if (s.ground_rows) {
     out << "| ground rows | on: the camera is " << s.camera_over_ground_m
-        << " m above the ground plane of the odometer frame (T_I_O, T_I_C); the ground was estimated "
-        << 100.0 * s.ground_offset_m << " cm from that plane (sigma " << 100.0 * s.ground_offset_sigma_m
-        << " cm, at the end); with a good IMU more than 1 cm means T_I_O's height is off, with a noisy one the "
-           "filter's scale moves it too (docs/msckf_update.md \"Ground offset\") |\n";
-  } else if (s.ground_rows) {
-    out << "| ground rows | on: the camera is " << s.camera_over_ground_m
-        << " m above the ground plane of the odometer frame (T_I_O, T_I_C); the rows take this as exact, an error "
-           "of 1 cm is a scale error of 1 cm over this height |\n";
+        << " m above the ground plane of the odometer frame (T_I_O, T_I_C); ";
+    if (s.ground_offset_sigma_m > 0.0) {
+      out << "the ground was estimated " << 100.0 * s.ground_offset_m << " cm from that plane (sigma "
+          << 100.0 * s.ground_offset_sigma_m
+          << " cm, at the end); with a good IMU more than 1 cm means T_I_O's height is off, with a noisy one the "
+             "filter's scale moves it too (docs/msckf_update.md \"Ground offset\") |\n";
+    } else {
+      out << "the rows take this as exact, an error of 1 cm is a scale error of 1 cm over this height |\n";
+    }
   }
   out
       << "| IMU / wheel / camera samples | " << c.imu_samples << " / " << c.wheel_samples << " / " << c.frames << " |\n"
