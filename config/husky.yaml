@@ -34,7 +34,7 @@ kinematics:
   # xi online; if you have estimated xi on your terrain before, put it here.
   xi_prior: [0.0, 0.5203, -0.5203, 1.0, 1.0]  # [X_v m, Y_l m, Y_r m, alpha_l, alpha_r]
   xi_prior_sigma: [0.05, 0.15, 0.15, 0.10, 0.10]   # [m, m, m, -, -]
-  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 1.0e-3, 1.0e-3]  # [m/sqrt(s) x3, 1/sqrt(s) x2]
+  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 4.0e-3, 4.0e-3]  # [m/sqrt(s) x3, 1/sqrt(s) x2]
 
 camera:
   # FILL IN from Kalibr's camchain-imucam.yaml (cam0): copy camera_model,

@@ -48,7 +48,7 @@ kinematics:
   # the filter estimates xi online from the controller's value.
   xi_prior: [0.0, 0.5351, -0.5351, 1.0, 1.0]        # [X_v m, Y_l m, Y_r m, alpha_l, alpha_r]
   xi_prior_sigma: [0.05, 0.10, 0.10, 0.10, 0.10]    # [m, m, m, -, -]: the defaults (docs/config.md)
-  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 1.0e-3, 1.0e-3]  # the defaults
+  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 4.0e-3, 4.0e-3]  # the defaults
 
 # No camera in this bag: a placeholder camera (required by the schema, never
 # used: filter.use_camera is false below).

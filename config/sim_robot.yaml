@@ -31,7 +31,7 @@ kinematics:
   # Skid-steering: the effective track is ~1.5x the geometric one.
   xi_prior: [0.0, 0.282, -0.282, 1.0, 1.0]  # [m, m, m, -, -]
   xi_prior_sigma: [0.05, 0.10, 0.10, 0.10, 0.10]   # [m, m, m, -, -], 1-sigma of the prior
-  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 1.0e-3, 1.0e-3]  # [m/sqrt(s) x3, 1/sqrt(s) x2]
+  xi_random_walk: [1.0e-3, 2.0e-3, 2.0e-3, 4.0e-3, 4.0e-3]  # [m/sqrt(s) x3, 1/sqrt(s) x2]
 
 camera:                                     # Kalibr camchain.yaml fields
   camera_model: pinhole                     # only pinhole

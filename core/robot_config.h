@@ -59,7 +59,7 @@ struct KinematicsOptions {
   /// Prior standard deviation of xi (m, m, m, -, -).
   Vec5 xi_prior_sigma = (Vec5() << 0.05, 0.10, 0.10, 0.10, 0.10).finished();
   /// Random-walk density of xi: m/sqrt(s) for X_v, Y_l, Y_r; 1/sqrt(s) for alpha.
-  Vec5 xi_random_walk = (Vec5() << 1e-3, 2e-3, 2e-3, 1e-3, 1e-3).finished();
+  Vec5 xi_random_walk = (Vec5() << 1e-3, 2e-3, 2e-3, 4e-3, 4e-3).finished();
 };
 
 /// One pinhole camera, as Kalibr's camchain.yaml describes it.
