@@ -8,6 +8,7 @@
 
 #include "core/sample_window.h"
 #include "filter/camera_time_offset.h"
+#include "filter/chi_square.h"
 #include "filter/feature_elimination.h"
 #include "filter/ground_feature.h"
 
@@ -93,6 +94,7 @@ Estimator::Estimator(const EstimatorOptions& options, const Calibration& calibra
   if (msckf_) msckf_->reserve(options_.max_clones + 1, options_.max_clones + 1);
   const XiOptions& k = options_.kinematics;
   validateXi(k.mode == KinematicsMode::kXi ? k.xi_prior : differentialDriveXi(k.track_width_m));
+  zupt_gate_nis_ = chiSquareQuantile(6, options_.zupt.gate_probability);
   updateSamplingLimits(0);
 }
 
@@ -564,6 +566,7 @@ void Estimator::processStill(TimeNs t_ns) {
   propagateTo(t_ns);
   stillWindow(t_ns);
   const StillStats still = detectStill(still_imu_, still_wheels_, still_);
+  recoverStillDivergence(t_ns, still.mean_w_m);
   const UpdateResult zupt = zeroVelocityUpdate(*state_, still.mean_w_m, options_.zupt);
   if (!zupt.ok()) {
     ++counters_.update_failures;
@@ -849,6 +852,14 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
     const double sigma = in.speed_limit_m_s / 3.0;
     state_->resetVelocity(Vec3::Zero(), sigma * sigma);
   }
+  widenAfterDivergence();
+  ++counters_.divergence_recoveries;
+  event(t_ns, "divergence: " + why + (wheels ? ": velocity re-initialized from the wheels" : ": velocity re-initialized to 0 (no wheel speed)") +
+                 ", attitude, IMU-bias and xi covariances widened");
+}
+
+void Estimator::widenAfterDivergence() {
+  const InitializerOptions& init = options_.initialization;
   auto widen = [&](int offset, int size, double sigma) {
     state_->addProcessNoise({StateLayout::kImuOffset + offset, size}, VecX::Constant(size, sigma * sigma));
   };
@@ -857,9 +868,38 @@ void Estimator::checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry
   widen(ImuErr::kBa, 3, init.sigma_accel_bias);
   if (options_.kinematics.mode == KinematicsMode::kXi)
     state_->addProcessNoise(State::xiBlock(), options_.kinematics.xi_prior_sigma.array().square().matrix());
+}
+
+bool Estimator::recoverStillDivergence(TimeNs t_ns, const Vec3& mean_w_m) {
+  // The IMU and the wheels say still (detectStill's tests), the filter says
+  // otherwise by far more than its covariance allows: its velocity has run
+  // away (a wheel-inertial run drove on at 1.1 m/s through a
+  // stop; the update that followed set the velocity to 4.6 km/s). Updating
+  // through such an innovation moves everything it is correlated with;
+  // instead, the velocity is the still robot's, and the rest is widened as
+  // in checkDivergence, so that the still update repairs the gyro bias.
+  // Both tests: healthy runs reach a stop with a NIS of 40-200 at a few cm/s
+  // (an overconfident velocity or gyro bias, which the update itself
+  // repairs), so the speed must also be a divergence by checkDivergence's
+  // measure, the wheels' speed here being 0.
+  const double speed = state_->imu().v_G_I.norm();
+  if (!(speed > options_.divergence.speed_abs_m_s)) return false;
+  const double nis = zeroVelocityNis(*state_, mean_w_m, options_.zupt);
+  if (!(nis > zupt_gate_nis_)) return false;
+  std::ostringstream msg;
+  msg << "divergence: still by the IMU and the wheels, but the filter moves at " << speed
+      << " m/s (the zero-velocity update's NIS " << nis << ")";
+  if (!options_.divergence.enabled) {
+    event(t_ns, msg.str() + " (recovery disabled: filter.health.divergence_recovery)");
+    return false;
+  }
+  const double sigma_v = options_.initialization.sigma_velocity_moving;
+  state_->resetVelocity(Vec3::Zero(), sigma_v * sigma_v);
+  widenAfterDivergence();
+  divergence_.reset();
   ++counters_.divergence_recoveries;
-  event(t_ns, "divergence: " + why + (wheels ? ": velocity re-initialized from the wheels" : ": velocity re-initialized to 0 (no wheel speed)") +
-                 ", attitude, IMU-bias and xi covariances widened");
+  event(t_ns, msg.str() + ": velocity re-initialized to 0, attitude, IMU-bias and xi covariances widened");
+  return true;
 }
 
 void Estimator::trimBuffers() {

@@ -217,6 +217,11 @@ class Estimator {
   /// the repair: velocity from the wheels, attitude, bias and xi covariances
   /// widened to their initial sigmas, an event.
   void checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry);
+  /// The covariances a divergence recovery widens: attitude, IMU biases, xi.
+  void widenAfterDivergence();
+  /// Before a still update: a recovery when its NIS is beyond the gate (the
+  /// filter moving while IMU and wheels are still). Whether it recovered.
+  bool recoverStillDivergence(TimeNs t_ns, const Vec3& mean_w_m);
   /// Mean ICR velocity of O (vx, vy, yaw rate, in O) over the wheel samples
   /// of the last `window_s` before t_ns; nullopt without samples there.
   std::optional<PlanarVelocity> wheelVelocity(TimeNs t_ns, double window_s) const;
@@ -253,6 +258,7 @@ class Estimator {
   bool imu_rate_reported_ = false, wheel_rate_reported_ = false;
   // The limits in force (updateSamplingLimits).
   double imu_gap_limit_s_ = 0.0;
+  double zupt_gate_nis_ = 0.0;  ///< chi-square quantile of zupt.gate_probability, 6 dof
   double still_window_s_ = 0.0;
   double init_window_s_ = 0.0;
   StillDetectorOptions still_;

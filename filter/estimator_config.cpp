@@ -112,6 +112,7 @@ void readEstimatorOptions(ConfigReader& in, EstimatorOptions& o) {
     ConfigReader z = in.child("zupt");
     z.readPositive("sigma_velocity", o.zupt.sigma_velocity);
     z.readPositive("sigma_gyro", o.zupt.sigma_gyro);
+    z.readInRange("gate_probability", o.zupt.gate_probability, 0.5, 1.0 - 1e-12);
     z.readPositive("still_window_s", o.still_window_s);
     z.readPositive("max_wheel_speed", o.initialization.still.max_wheel_speed);
     z.readPositive("max_gyro_deviation", o.initialization.still.max_gyro_norm);
@@ -274,6 +275,8 @@ void writeEstimatorOptions(ConfigWriter& out, const EstimatorOptions& o) {
   out.beginSection("zupt");
   out.write("sigma_velocity", o.zupt.sigma_velocity, "m/s");
   out.write("sigma_gyro", o.zupt.sigma_gyro, "rad/s");
+  out.write("gate_probability", o.zupt.gate_probability,
+            "chi-square probability (6 dof) above which a still update is a divergence");
   out.write("still_window_s", o.still_window_s, "s");
   out.write("max_wheel_speed", o.initialization.still.max_wheel_speed, "m/s");
   out.write("max_gyro_deviation", o.initialization.still.max_gyro_norm,

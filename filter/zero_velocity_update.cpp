@@ -1,5 +1,7 @@
 #include "filter/zero_velocity_update.h"
 
+#include <Eigen/Cholesky>
+
 #include "core/so3.h"
 
 namespace skidvio {
@@ -18,16 +20,41 @@ ZeroVelocityResidual zeroVelocityResidual(const ImuState& x, const ImuState& x_f
   return res;
 }
 
-UpdateResult zeroVelocityUpdate(State& state, const Vec3& mean_w_m, const ZeroVelocityOptions& options) {
-  const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), mean_w_m);
-  // Fixed sizes and a constant block list: no heap at a still keyframe (issue 21).
+namespace {
+
+// Fixed sizes and a constant block list: no heap at a still keyframe (issue 21).
+const std::vector<StateBlock>& zeroVelocityBlocks() {
   static const std::vector<StateBlock> kBlocks = {{StateLayout::kImuOffset + ImuErr::kTheta, 3},
                                                   {StateLayout::kImuOffset + ImuErr::kVel, 3},
                                                   {StateLayout::kImuOffset + ImuErr::kBg, 3}};
+  return kBlocks;
+}
+
+Mat6 zeroVelocityNoise(const ZeroVelocityOptions& options) {
   Mat6 R = Mat6::Zero();
   R.diagonal() << Vec3::Constant(options.sigma_velocity * options.sigma_velocity),
       Vec3::Constant(options.sigma_gyro * options.sigma_gyro);
-  return state.update(res.H, kBlocks, res.r, R);
+  return R;
+}
+
+}  // namespace
+
+double zeroVelocityNis(const State& state, const Vec3& mean_w_m, const ZeroVelocityOptions& options) {
+  const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), mean_w_m);
+  // The 9x9 covariance of [dtheta; dv; db_g] from P's blocks, in fixed sizes.
+  const auto P = state.covariance();
+  constexpr int kOffsets[3] = {StateLayout::kImuOffset + ImuErr::kTheta, StateLayout::kImuOffset + ImuErr::kVel,
+                               StateLayout::kImuOffset + ImuErr::kBg};
+  Eigen::Matrix<double, 9, 9> P_x;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) P_x.block<3, 3>(3 * i, 3 * j) = P.block<3, 3>(kOffsets[i], kOffsets[j]);
+  const Mat6 S = res.H * P_x * res.H.transpose() + zeroVelocityNoise(options);
+  return res.r.dot(S.ldlt().solve(res.r));
+}
+
+UpdateResult zeroVelocityUpdate(State& state, const Vec3& mean_w_m, const ZeroVelocityOptions& options) {
+  const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), mean_w_m);
+  return state.update(res.H, zeroVelocityBlocks(), res.r, zeroVelocityNoise(options));
 }
 
 }  // namespace skidvio

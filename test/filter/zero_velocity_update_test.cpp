@@ -105,3 +105,27 @@ TEST_CASE("zero-velocity update gains no information on the global yaw", "[zupt]
   // It still does its job: the velocity is pulled to zero.
   CHECK(state.imu().v_G_I.norm() < 0.1 * x0.v_G_I.norm());
 }
+
+TEST_CASE("zero-velocity NIS: r^T (H P H^T + R)^-1 r with the state's whole covariance", "[zupt]") {
+  // A covariance with every cross term, so that a block copied from the
+  // wrong place changes the result.
+  Mat15 A = Mat15::Zero();
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j) A(i, j) = 0.01 * std::sin(1.0 + 3.0 * i + 7.0 * j);
+  const Mat15 P_imu = A * A.transpose() + Mat15::Identity() * 1e-4;
+  const State state(initWithCovariance(P_imu));
+  const Vec3 w_m(0.004, -0.003, 0.002);
+  const ZeroVelocityOptions options;
+  const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), w_m);
+  MatX H = MatX::Zero(6, state.dim());
+  H.middleCols<3>(StateLayout::kImuOffset + ImuErr::kTheta) = res.H.leftCols<3>();
+  H.middleCols<3>(StateLayout::kImuOffset + ImuErr::kVel) = res.H.middleCols<3>(3);
+  H.middleCols<3>(StateLayout::kImuOffset + ImuErr::kBg) = res.H.rightCols<3>();
+  MatX S = H * MatX(state.covariance()) * H.transpose();
+  S.diagonal().head<3>().array() += options.sigma_velocity * options.sigma_velocity;
+  S.diagonal().tail<3>().array() += options.sigma_gyro * options.sigma_gyro;
+  const double reference = res.r.dot(S.ldlt().solve(res.r));
+  CHECK(zeroVelocityNis(state, w_m, options) == Approx(reference).epsilon(1e-9));
+  // This estimate believes in 0.6 m/s with a velocity sigma of ~0.05 m/s: far beyond the gate.
+  CHECK(reference > 38.3);
+}

@@ -2,6 +2,8 @@
 // rejected, repaired or at least announced, never integrated silently.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "core/config_file.h"
 #include "support/simulated_run.h"
 #include "support/temp_dir.h"
@@ -71,4 +73,28 @@ TEST_CASE("wheels stamped 0.5 s late, wheel-inertial: the divergence is detected
   for (const Run* r : {&repaired, &unrepaired}) {
     if (r->path_m > 2.0 * truth_path) CHECK(eventsContaining(r->summary, "divergence:") > 0);
   }
+}
+
+TEST_CASE("a stop after 5 s of wheels silent and a 0.4 m/s^2 accelerometer offset, wheel-inertial: the still update's gate repairs it", "[faults]") {
+  // The filter reaches the stop at ~1 m/s while the IMU and the wheels are
+  // still; updating through that innovation is what made two wheel-inertial
+  // paper-loop runs run away (docs/health.md "A still robot the filter thinks
+  // moving"). The stop of `short` seed 1 is at 21.5-24.7 s.
+  const test::TempDir dir;
+  sim::SimulatedData data = simulateShort();
+  const std::vector<std::string> wheel_inertial = {"filter.use_camera=false"};
+  const Run clean = runData(data, dir, "clean", wheel_inertial);
+  auto before_stop = [](TimeNs t) { return t >= fromSeconds(16.0) && t < fromSeconds(21.0); };
+  for (ImuSample& s : data.imu)
+    if (before_stop(s.t_ns)) s.a_m.x() += 0.4;
+  data.wheels.erase(std::remove_if(data.wheels.begin(), data.wheels.end(),
+                                   [&](const WheelSample& w) { return before_stop(w.t_ns); }),
+                    data.wheels.end());
+  const Run faulted = runData(data, dir, "moving_at_stop", wheel_inertial);
+  REQUIRE(faulted.accuracy);
+  INFO("path " << faulted.path_m << " m, truth " << faulted.accuracy->path_length_m << " m");
+  CHECK(eventsContaining(clean.summary, "still by the IMU and the wheels") == 0);
+  CHECK(eventsContaining(faulted.summary, "still by the IMU and the wheels") == 1);
+  CHECK(faulted.summary.counters.divergence_recoveries >= 1);
+  CHECK(faulted.path_m < 1.2 * faulted.accuracy->path_length_m);
 }
