@@ -871,17 +871,16 @@ void Estimator::widenAfterDivergence() {
 }
 
 bool Estimator::recoverStillDivergence(TimeNs t_ns, const Vec3& mean_w_m) {
-  // The IMU and the wheels say still (detectStill's tests), the filter says
-  // otherwise by far more than its covariance allows: its velocity has run
-  // away (a wheel-inertial run drove on at 1.1 m/s through a
-  // stop; the update that followed set the velocity to 4.6 km/s). Updating
-  // through such an innovation moves everything it is correlated with;
-  // instead, the velocity is the still robot's, and the rest is widened as
-  // in checkDivergence, so that the still update repairs the gyro bias.
-  // Both tests: healthy runs reach a stop with a NIS of 40-200 at a few cm/s
-  // (an overconfident velocity or gyro bias, which the update itself
-  // repairs), so the speed must also be a divergence by checkDivergence's
-  // measure, the wheels' speed here being 0.
+  // The IMU and the wheels say still (detectStill's tests); the filter's
+  // velocity has run away (a wheel-inertial run reached a stop at 1.1 m/s,
+  // and the update through that innovation made it 4.6 km/s one keyframe
+  // later: docs/health.md "A still robot the filter thinks moving"). Instead
+  // the velocity is the still robot's and the rest is widened as in
+  // checkDivergence; the still update then repairs the gyro bias. Two tests,
+  // because healthy runs reach stops with a NIS of 40-200 at a few cm/s (an
+  // overconfident velocity, which the update itself repairs): the speed
+  // must also be a divergence by checkDivergence's measure, the wheels'
+  // speed being 0 here.
   const double speed = state_->imu().v_G_I.norm();
   if (!(speed > options_.divergence.speed_abs_m_s)) return false;
   const double nis = zeroVelocityNis(*state_, mean_w_m, options_.zupt);

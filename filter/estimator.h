@@ -219,8 +219,9 @@ class Estimator {
   void checkDivergence(TimeNs t_ns, const OdometryUpdateStats& odometry);
   /// The covariances a divergence recovery widens: attitude, IMU biases, xi.
   void widenAfterDivergence();
-  /// Before a still update: a recovery when its NIS is beyond the gate (the
-  /// filter moving while IMU and wheels are still). Whether it recovered.
+  /// Before a still update: a recovery when the filter moves faster than the
+  /// speed sign allows and the update's NIS is beyond zupt.gate_probability's
+  /// quantile, while IMU and wheels are still. Whether it recovered.
   bool recoverStillDivergence(TimeNs t_ns, const Vec3& mean_w_m);
   /// Mean ICR velocity of O (vx, vy, yaw rate, in O) over the wheel samples
   /// of the last `window_s` before t_ns; nullopt without samples there.

@@ -43,11 +43,10 @@ double zeroVelocityNis(const State& state, const Vec3& mean_w_m, const ZeroVeloc
   const ZeroVelocityResidual res = zeroVelocityResidual(state.imu(), state.imuFej(), mean_w_m);
   // The 9x9 covariance of [dtheta; dv; db_g] from P's blocks, in fixed sizes.
   const auto P = state.covariance();
-  constexpr int kOffsets[3] = {StateLayout::kImuOffset + ImuErr::kTheta, StateLayout::kImuOffset + ImuErr::kVel,
-                               StateLayout::kImuOffset + ImuErr::kBg};
+  const std::vector<StateBlock>& blocks = zeroVelocityBlocks();
   Eigen::Matrix<double, 9, 9> P_x;
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) P_x.block<3, 3>(3 * i, 3 * j) = P.block<3, 3>(kOffsets[i], kOffsets[j]);
+    for (int j = 0; j < 3; ++j) P_x.block<3, 3>(3 * i, 3 * j) = P.block<3, 3>(blocks[i].offset, blocks[j].offset);
   const Mat6 S = res.H * P_x * res.H.transpose() + zeroVelocityNoise(options);
   return res.r.dot(S.ldlt().solve(res.r));
 }
