@@ -96,6 +96,21 @@ TEST_CASE("the BA estimates a camera clock offset the config does not know", "[b
 }
 #endif
 
+#ifdef SKIDVIO_HAVE_CERES
+TEST_CASE("the BA with a noisy gyro: its t_d needs the rate window too", "[ba][camera_time_offset]") {
+  // The filter's case above, with the BA's capture Jacobian.
+  for (const std::uint64_t seed : {63u, 64u}) {
+    const OffsetRun one =
+        runWithClockOffset(0.03, seed, {"estimator=ba", "filter.camera_time_offset.rate_window_s=0"}, 25.0);
+    const OffsetRun window = runWithClockOffset(0.03, seed, {"estimator=ba"}, 25.0);
+    WARN("BA, seed " << seed << ", 30 ms: one reading " << one.t_d_s << " +- " << one.sigma_s << " s, the window "
+                     << window.t_d_s << " +- " << window.sigma_s << " s");
+    CHECK(std::abs(window.t_d_s - 0.03) < 3.0 * window.sigma_s + 0.001);
+    CHECK(std::abs(window.t_d_s - 0.03) < 0.5 * std::abs(one.t_d_s - 0.03));
+  }
+}
+#endif
+
 TEST_CASE("a camera time offset beyond max_abs_s is reset, counted and reported", "[estimator][camera_time_offset]") {
   // A 25 ms lag with a 10 ms bound: the estimate crosses it and is put back
   // to 0 (more than once: the lag is real), never left beyond the bound.

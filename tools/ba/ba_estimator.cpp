@@ -194,6 +194,11 @@ KeyframeReason BaEstimator::decide(TimeNs t_ns, bool* still_out) const {
 
 void BaEstimator::processPending() {
   if (!pending_ || imu_.empty() || imu_.back().t_ns < pending_->t_ns) return;
+  // A camera keyframe with t_d estimated waits for the second half of the
+  // capture Jacobian's rate window, as the filter's (Estimator::processPending).
+  if (pending_->frame && options_.use_camera && options_.camera_time_offset.estimate &&
+      imu_.back().t_ns < pending_->t_ns + fromSeconds(0.5 * options_.camera_time_offset.rate_window_s))
+    return;
   const PendingKeyframe p = *pending_;
   pending_.reset();
   processKeyframe(p);
@@ -251,9 +256,11 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
       }
       observations.emplace_back(f.feature_id, *xy);
     }
-    // d(capture pose)/d(t_d) at the stamp, as the filter's clone (captureJacobianNow).
+    // d(capture pose)/d(t_d) at the stamp, with the mean gyro rate over the
+    // rate window, as the filter's clone (captureJacobianNow).
     const ImuState x = window_->newest().imuState();
-    window_->addObservations(observations, captureTimeJacobian(imuSampleAt(imu_, p.t_ns).w_m - x.b_g, x.v_G_I));
+    const Vec3 w_m = gyroRateAround(imu_, p.t_ns, options_.camera_time_offset.rate_window_s);
+    window_->addObservations(observations, captureTimeJacobian(w_m - x.b_g, x.v_G_I));
   }
   timing.propagation_ms = msSince(t_start);
 
