@@ -75,7 +75,10 @@ TEST_CASE("wheels stamped 0.5 s late, wheel-inertial: the divergence is detected
   }
 }
 
-TEST_CASE("a stop after 5 s of wheels silent and a 0.4 m/s^2 accelerometer offset, wheel-inertial: the still update's gate repairs it", "[faults]") {
+TEST_CASE(
+    "a stop after 5 s of wheels silent and a 0.4 m/s^2 accelerometer offset, wheel-inertial: the still update's gate "
+    "repairs it",
+    "[faults]") {
   // The filter reaches the stop at ~1 m/s while the IMU and the wheels are
   // still; updating through that innovation is what made two wheel-inertial
   // paper-loop runs run away (docs/health.md "A still robot the filter thinks
