@@ -101,3 +101,21 @@ TEST_CASE(
   CHECK(faulted.summary.counters.divergence_recoveries >= 1);
   CHECK(faulted.path_m < 1.2 * faulted.accuracy->path_length_m);
 }
+
+#ifdef SKIDVIO_HAVE_CERES
+TEST_CASE("the BA announces a path the raw wheels cannot explain: wheel speeds 5x the motion", "[faults][ba]") {
+  // The BA follows with alphas of 0.2 (its path stays right), but a path
+  // 0.2x the raw wheels' is no robot's slip: a collapsed estimate looks the
+  // same (docs/health.md "A path the wheels cannot explain").
+  const test::TempDir dir;
+  sim::SimulatedData data = simulateShort();
+  const Run clean = runData(data, dir, "clean", {"estimator=ba"});
+  for (WheelSample& w : data.wheels) {
+    w.v_left *= 5.0;
+    w.v_right *= 5.0;
+  }
+  const Run scaled = runData(data, dir, "wheels_5x", {"estimator=ba"});
+  CHECK(eventsContaining(clean.summary, "path scale:") == 0);
+  CHECK(eventsContaining(scaled.summary, "path scale:") > 0);
+}
+#endif

@@ -6,6 +6,7 @@
 
 #include "core/sample_window.h"
 #include "filter/camera_time_offset.h"
+#include "filter/path_scale_check.h"
 #include "tools/ba/sliding_window.h"
 
 namespace skidvio::ba {
@@ -278,6 +279,16 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   if (static_cast<int>(window_->size()) > ba_.window_keyframes) window_->marginalizeOldest();
   KeyframeEstimate e = makeEstimate(p);
   timing.manifold_ms = msSince(t_stage);
+  if (last_estimate_p_G_O_ && options_.use_wheels) {
+    const double step_m = (e.T_G_O.p - *last_estimate_p_G_O_).head<2>().norm();
+    if (path_scale_.add(step_m, rawWheelDistance(wheels_, last_keyframe_ns_, p.t_ns))) {
+      std::ostringstream msg;
+      msg << "path scale: the estimate drove " << path_scale_.lastRatio()
+          << " times what the mean track speed drives over the last stretch (alphas far from 1: a collapsed "
+             "estimate, or wheel speeds in a wrong unit or scale; the BA does not repair it)";
+      event(p.t_ns, msg.str());
+    }
+  }
 
   last_keyframe_ns_ = p.t_ns;
   last_keyframe_still_ = p.still;
@@ -288,6 +299,7 @@ void BaEstimator::processKeyframe(const PendingKeyframe& p) {
   e.msckf.used = solve.landmarks;
   e.msckf.candidates = solve.reprojections;
   e.msckf.gated_out = solve.outliers_removed;
+  last_estimate_p_G_O_ = e.T_G_O.p;
   estimates_.push_back(e);
   trimBuffers();
 }

@@ -27,6 +27,7 @@
 
 #include "filter/estimator.h"
 #include "filter/imu_rate_predictor.h"
+#include "filter/path_scale_check.h"
 #include "filter/wheel_noise_meter.h"
 #include "tools/ba/ba_options.h"
 
@@ -106,6 +107,8 @@ class BaEstimator {
   ImuRatePredictor imu_rate_;
   ChiSquareTable chi2_;
   WheelNoiseMeter wheel_noise_;
+  PathScaleCheck path_scale_;  ///< announces a lost scale (docs/health.md "A path the wheels cannot explain")
+  std::optional<Vec3> last_estimate_p_G_O_;  ///< the previous keyframe's output position, for path_scale_
   int consecutive_odometry_outliers_ = 0;
   std::vector<KeyframeEstimate> estimates_;
   EstimatorCounters counters_;
