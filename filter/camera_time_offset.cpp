@@ -27,6 +27,10 @@ Vec3 gyroRateAround(const std::vector<ImuSample>& samples, TimeNs t_ns, double w
   return window_s > 0.0 && n > 0 ? Vec3(sum / n) : imuSampleAt(samples, t_ns).w_m;
 }
 
+bool rateWindowComplete(const std::vector<ImuSample>& samples, TimeNs t_ns, double window_s) {
+  return !samples.empty() && samples.back().t_ns >= t_ns + fromSeconds(0.5 * window_s);
+}
+
 bool needsKeyTimeColumn(const State& state, const std::vector<StateBlock>& blocks) {
   if (!state.hasCameraTimeOffset()) return false;
   for (const StateBlock& b : blocks) {

@@ -34,6 +34,11 @@ Vec6 captureTimeJacobian(const Vec3& w_I, const Vec3& v_G_I);
 /// Throws std::invalid_argument when `samples` is empty.
 Vec3 gyroRateAround(const std::vector<ImuSample>& samples, TimeNs t_ns, double window_s);
 
+/// Whether `samples` (time-ordered) reach the end of gyroRateAround's window
+/// at t_ns, i.e. t_ns + window_s / 2: a keyframe whose J takes the window's
+/// mean waits until then.
+bool rateWindowComplete(const std::vector<ImuSample>& samples, TimeNs t_ns, double window_s);
+
 /// For a measurement h(poses at the clones' keys): with `blocks` naming the
 /// columns of H, appends the t_d column -sum_c H_c J_c over the camera
 /// clones among the blocks (the pose at a key is the clone minus J dt_d).

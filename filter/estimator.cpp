@@ -515,7 +515,7 @@ void Estimator::processPending() {
   // of the capture Jacobian's rate window (captureJacobianNow): a window of
   // the past alone lags the rate and biases t_d.
   if (pending_->frame && state_ && state_->hasCameraTimeOffset() &&
-      imu_.back().t_ns < pending_->t_ns + fromSeconds(0.5 * options_.camera_time_offset.rate_window_s))
+      !rateWindowComplete(imu_, pending_->t_ns, options_.camera_time_offset.rate_window_s))
     return;
   processPendingNow();
 }

@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 namespace skidvio {
 
 double rawWheelDistance(const std::vector<WheelSample>& wheels, TimeNs t0_ns, TimeNs t1_ns) {
+  // From the last sample at or before t0 (it holds into the interval) to the
+  // last one before t1.
+  auto it = std::upper_bound(wheels.begin(), wheels.end(), t0_ns,
+                             [](TimeNs t, const WheelSample& s) { return t < s.t_ns; });
+  if (it != wheels.begin()) --it;
   double d = 0.0;
-  for (std::size_t i = 0; i + 1 < wheels.size(); ++i) {
-    const TimeNs a = std::max(wheels[i].t_ns, t0_ns), b = std::min(wheels[i + 1].t_ns, t1_ns);
-    if (b > a) d += 0.5 * std::abs(wheels[i].v_left + wheels[i].v_right) * toSeconds(b - a);
+  for (; it != wheels.end() && std::next(it) != wheels.end() && it->t_ns < t1_ns; ++it) {
+    const TimeNs a = std::max(it->t_ns, t0_ns), b = std::min(std::next(it)->t_ns, t1_ns);
+    if (b > a) d += 0.5 * std::abs(it->v_left + it->v_right) * toSeconds(b - a);
   }
   return d;
 }

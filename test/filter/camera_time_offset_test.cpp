@@ -211,4 +211,9 @@ TEST_CASE("the capture Jacobian's gyro rate: the mean over the window, else the 
   // No sample within the window (a gap): the reading at the key.
   CHECK(gyroRateAround(samples, fromSeconds(2.0), 0.1).isApprox(imuSampleAt(samples, fromSeconds(2.0)).w_m, 1e-12));
   CHECK_THROWS_AS(gyroRateAround({}, t, 0.1), std::invalid_argument);
+  // The window is complete once a sample reaches t + window / 2.
+  CHECK(rateWindowComplete(samples, fromSeconds(0.95), 0.1));
+  CHECK_FALSE(rateWindowComplete(samples, fromSeconds(0.96), 0.1));
+  CHECK(rateWindowComplete(samples, fromSeconds(1.0), 0.0));
+  CHECK_FALSE(rateWindowComplete({}, t, 0.0));
 }

@@ -198,7 +198,7 @@ void BaEstimator::processPending() {
   // A camera keyframe with t_d estimated waits for the second half of the
   // capture Jacobian's rate window, as the filter's (Estimator::processPending).
   if (pending_->frame && options_.use_camera && options_.camera_time_offset.estimate &&
-      imu_.back().t_ns < pending_->t_ns + fromSeconds(0.5 * options_.camera_time_offset.rate_window_s))
+      !rateWindowComplete(imu_, pending_->t_ns, options_.camera_time_offset.rate_window_s))
     return;
   const PendingKeyframe p = *pending_;
   pending_.reset();
